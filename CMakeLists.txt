@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.22)
+# C is required: ITK's configuration probes HDF5 with a C compiler.
+project(RenderVox VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(RVX_BUILD_GUI "Build the Qt application" ON)
+option(RVX_BUILD_TESTS "Build the tests" ON)
+option(RVX_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Threads REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+
+add_subdirectory(libs)
+add_subdirectory(io)
+if(RVX_BUILD_GUI)
+  add_subdirectory(gui)
+endif()
+add_subdirectory(apps)
+if(RVX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+add_subdirectory(packaging)

@@ -1,0 +1,70 @@
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "commands.h"
+#include "io/atomic_file.h"
+#include "io/png.h"
+#include "io/scene_loader.h"
+#include "render/caster.h"
+#include "render/options.h"
+
+namespace rvx::cmd {
+namespace {
+
+Status write_text_file(const std::string& path, const std::string& text) {
+  return write_atomically(path, [&](const std::string& temp) -> Status {
+    std::ofstream out(temp);
+    out << text;
+    out.close();
+    if (!out) return Error{path + ": cannot write"};
+    return Ok{};
+  });
+}
+
+// Checked before any work, so a bad output path fails fast and nothing is written.
+std::string check_output_path(const std::string& path, const char* option, const char* ext) {
+  namespace fs = std::filesystem;
+  if (file_extension(path) != ext)
+    return std::string(option) + ": '" + path + "' must end in ." + ext;
+  const fs::path parent = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : ".";
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec))
+    return std::string(option) + ": folder '" + parent.string() + "' does not exist";
+  return {};
+}
+
+}  // namespace
+
+int render(const Args& args) {
+  for (const auto& a : args)
+    if (a == "--help" || a == "-h") {
+      std::cout << "usage: rvx render [options] -o OUT.png\n"
+                   "Without --volume or --mesh, renders the embedded demo scene.\n\n"
+                << render_options_usage();
+      return 0;
+    }
+  auto job = parse_render_args(args);
+  if (!job) return fail(job.error());
+  if (auto why = check_output_path(job->output_path, "-o", "png"); !why.empty()) return fail(why);
+  if (!job->stats_path.empty())
+    if (auto why = check_output_path(job->stats_path, "--stats", "json"); !why.empty()) return fail(why);
+
+  auto scene = load_scene(job->scene);
+  if (!scene) return fail(scene.error());
+
+  Image image;
+  auto stats = rvx::render(*scene, job->camera, job->settings, image);
+  if (!stats) return fail(stats.error());
+
+  Rgb8Image out{image.width, image.height, image.to_rgb8()};
+  if (auto st = write_png(job->output_path, out); !st) return fail(st.error());
+  if (!job->stats_path.empty())
+    if (auto st = write_text_file(job->stats_path, stats->to_json()); !st) return fail(st.error());
+  std::cout << "wrote " << std::filesystem::absolute(job->output_path).string() << " (" << image.width
+            << "x" << image.height << ", " << stats->method << ", " << stats->rays << " rays, "
+            << stats->render_ms << " ms)\n";
+  return 0;
+}
+
+}  // namespace rvx::cmd

@@ -1,0 +1,15 @@
+#pragma once
+// One function per `rvx` subcommand; each returns the process exit code.
+#include <string>
+#include <vector>
+
+namespace rvx::cmd {
+
+using Args = std::vector<std::string>;
+
+int render(const Args& args);
+
+// Prints "rvx: <message>" on stderr and returns 1: every failure is one clear line.
+int fail(const std::string& message);
+
+}  // namespace rvx::cmd

@@ -1,0 +1,51 @@
+// rvx: the RenderVox command line. Argument dispatch only; the work is in libs/ and io/.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <iostream>
+
+#include "commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const rvx::cmd::Args&);
+};
+
+const Command kCommands[] = {
+    {"render", "render a volume and meshes (or the embedded demo) to a PNG", rvx::cmd::render},
+};
+
+void usage() {
+  std::cout << "usage: rvx <command> [options]\n\ncommands:\n";
+  for (const auto& c : kCommands) std::cout << "  " << c.name << "\t" << c.summary << "\n";
+  std::cout << "\n'rvx <command> --help' shows a command's options.\n";
+}
+
+}  // namespace
+
+namespace rvx::cmd {
+int fail(const std::string& message) {
+  std::cerr << "rvx: " << message << "\n";
+  return 1;
+}
+}  // namespace rvx::cmd
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    usage();
+    return argc < 2 ? 2 : 0;
+  }
+  rvx::cmd::Args args(argv + 2, argv + argc);
+  for (const auto& c : kCommands)
+    if (!std::strcmp(argv[1], c.name)) {
+      try {
+        return c.run(args);
+      } catch (const std::exception& e) {
+        return rvx::cmd::fail(std::string("internal error: ") + e.what());
+      }
+    }
+  return rvx::cmd::fail(std::string("unknown command '") + argv[1] + "' (see rvx --help)");
+}

@@ -1,0 +1,97 @@
+#include "gui/main_window.h"
+
+#include <QApplication>
+#include <QImage>
+#include <QKeyEvent>
+#include <QMessageBox>
+#include <QPixmap>
+#include <QStatusBar>
+
+#include "io/scene_loader.h"
+#include "render/caster.h"
+
+namespace rvx::gui {
+
+MainWindow::MainWindow(Scene scene, RenderJob job) : scene_(std::move(scene)), job_(std::move(job)) {
+  setWindowTitle("RenderVox");
+  view_ = new QLabel(this);
+  view_->setAlignment(Qt::AlignCenter);
+  view_->setMinimumSize(64, 64);
+  view_->setStyleSheet("background: black;");
+  setCentralWidget(view_);
+  statusBar()->showMessage("Arrow keys turn the view, +/- zoom");
+  resize(job_.camera.width, job_.camera.height + 24);
+}
+
+MainWindow::~MainWindow() { stop_render(); }
+
+void MainWindow::stop_render() {
+  cancel_ = true;
+  if (worker_.joinable()) worker_.join();
+  cancel_ = false;
+}
+
+void MainWindow::show_image(const Image& image) {
+  const auto rgb = image.to_rgb8();
+  QImage q(rgb.data(), image.width, image.height, image.width * 3, QImage::Format_RGB888);
+  view_->setPixmap(QPixmap::fromImage(q.copy()));
+}
+
+void MainWindow::start_render() {
+  stop_render();
+  job_.camera.width = std::max(16, view_->width());
+  job_.camera.height = std::max(16, view_->height());
+  worker_ = std::thread([this, camera = job_.camera, settings = job_.settings]() mutable {
+    settings.cancel = &cancel_;
+    auto image = std::make_shared<Image>();
+    auto stats = rvx::render(scene_, camera, settings, *image);
+    if (!stats) return;  // cancelled by a newer frame, or an error already shown at load
+    const QString msg = QString("%1x%2  %3 ms  %4 rays").arg(image->width).arg(image->height)
+                            .arg(stats->render_ms, 0, 'f', 1).arg(qulonglong(stats->rays));
+    QMetaObject::invokeMethod(this, [this, image, msg] {
+      show_image(*image);
+      statusBar()->showMessage(msg);
+    }, Qt::QueuedConnection);
+  });
+}
+
+void MainWindow::resizeEvent(QResizeEvent* event) {
+  QMainWindow::resizeEvent(event);
+  start_render();
+}
+
+void MainWindow::keyPressEvent(QKeyEvent* event) {
+  auto& cam = job_.camera;
+  switch (event->key()) {
+    case Qt::Key_Left: cam.azimuth_deg -= 10; break;
+    case Qt::Key_Right: cam.azimuth_deg += 10; break;
+    case Qt::Key_Up: cam.elevation_deg = std::min(90.0, cam.elevation_deg + 10); break;
+    case Qt::Key_Down: cam.elevation_deg = std::max(-90.0, cam.elevation_deg - 10); break;
+    case Qt::Key_Plus: case Qt::Key_Equal: cam.zoom *= 1.2; break;
+    case Qt::Key_Minus: cam.zoom /= 1.2; break;
+    default: QMainWindow::keyPressEvent(event); return;
+  }
+  start_render();
+}
+
+int run_application(int argc, char** argv) {
+  QApplication app(argc, argv);
+  std::vector<std::string> args(argv + 1, argv + argc);
+  args.push_back("-o");
+  args.push_back("unused.png");
+  auto job = parse_render_args(args);
+  if (!job) {
+    QMessageBox::critical(nullptr, "RenderVox", QString::fromStdString(job.error()));
+    return 1;
+  }
+  auto scene = load_scene(job->scene);
+  if (!scene) {
+    QMessageBox::critical(nullptr, "RenderVox", QString::fromStdString(scene.error()));
+    return 1;
+  }
+  MainWindow window(std::move(scene.value()), std::move(job.value()));
+  window.show();
+  return app.exec();
+}
+
+}  // namespace rvx::gui

@@ -1,0 +1,42 @@
+#pragma once
+// The application window: shows the scene rendered by the shared caster. The frame renders on a
+// worker thread, tile by tile from the centre out, and a newer request cancels the one in flight.
+#include <QLabel>
+#include <QMainWindow>
+
+#include <atomic>
+#include <memory>
+#include <thread>
+
+#include "render/image.h"
+#include "render/options.h"
+#include "scene/scene.h"
+
+namespace rvx::gui {
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  MainWindow(Scene scene, RenderJob job);
+  ~MainWindow() override;
+
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+
+ private:
+  void start_render();
+  void stop_render();
+  void show_image(const Image& image);
+
+  Scene scene_;
+  RenderJob job_;
+  QLabel* view_ = nullptr;
+  std::thread worker_;
+  std::atomic<bool> cancel_{false};
+};
+
+// Parses the same options as `rvx render` (without -o), opens the window, runs the event loop.
+int run_application(int argc, char** argv);
+
+}  // namespace rvx::gui

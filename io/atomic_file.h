@@ -1,0 +1,18 @@
+#pragma once
+// Writers go through a temporary file renamed into place, so a failed write never leaves a
+// partial output file behind.
+#include <functional>
+#include <string>
+
+#include "scene/result.h"
+
+namespace rvx {
+
+// Calls write(temp_path); on success renames temp_path to `path`, otherwise removes it.
+Status write_atomically(const std::string& path,
+                        const std::function<Status(const std::string& temp_path)>& write);
+
+// "file.ext" -> "ext" in lower case, with ".nii.gz" style double extensions kept whole ("nii.gz").
+std::string file_extension(const std::string& path);
+
+}  // namespace rvx

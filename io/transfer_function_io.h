@@ -1,0 +1,16 @@
+#pragma once
+// Classification tables as JSON:
+//   {"opacity_unit_distance_mm": 1.0,
+//    "points": [{"value": 0, "rgba": [0,0,0,0]}, {"value": 100, "rgba": [1,1,1,0.5]}]}
+// rgba in 0..1; the opacity is that of one unit distance of material.
+#include <string>
+
+#include "scene/classification.h"
+#include "scene/result.h"
+
+namespace rvx {
+
+Result<TransferFunction> read_transfer_function(const std::string& path);
+Result<TransferFunction> parse_transfer_function(const std::string& json_text, const std::string& origin);
+
+}  // namespace rvx

@@ -1,0 +1,22 @@
+#pragma once
+// Brute force: every ray tests every face.
+#include "render/surface_methods.h"
+
+namespace rvx {
+
+class BruteForce {
+ public:
+  void prepare(const PreparedFaces& faces) { faces_ = &faces; }
+
+  template <IntersectTest Test>
+  void collect(int /*x*/, int /*y*/, const FloatRay& ray, HitList& out,
+               GeometryCounters& counters) const {
+    const std::uint32_t n = std::uint32_t(faces_->size());
+    for (std::uint32_t f = 0; f < n; ++f) test_face<Test>(*faces_, f, ray, out, counters);
+  }
+
+ private:
+  const PreparedFaces* faces_ = nullptr;
+};
+
+}  // namespace rvx

@@ -1,0 +1,236 @@
+#include "render/caster.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "render/bounding_rects.h"
+#include "render/brute.h"
+#include "render/compositor.h"
+#include "render/viewport_grid.h"
+#include "render/volume_sampler.h"
+
+namespace rvx {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+struct ThreadState {
+  HitList hits;
+  GeometryCounters geometry;
+  CompositeCounters composite;
+  double geometry_ns = 0.0;
+  std::uint64_t rays = 0;
+};
+
+// Everything the tiles read, fixed for the frame.
+struct Frame {
+  const Scene* scene = nullptr;
+  View view;
+  PreparedFaces faces;
+  std::vector<glm::vec4> mesh_rgba;
+  ClassificationLut lut;
+  CompositeParams params;
+  glm::dmat4 world_to_index{1.0};
+  glm::dvec3 box_hi{0.0};  // index-space box is [-0.5, box_hi]
+};
+
+// Entry and exit of the ray in the volume's index-space box, slab method.
+VolumeSpan volume_span(const Frame& f, const Ray& ray) {
+  VolumeSpan span;
+  const glm::dvec3 o = glm::dvec3(f.world_to_index * glm::dvec4(ray.origin, 1.0));
+  const glm::dvec3 d = glm::dvec3(f.world_to_index * glm::dvec4(ray.dir, 0.0));
+  double t0 = ray.t_min, t1 = 1e300;
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0.0) {
+      if (o[a] < -0.5 || o[a] > f.box_hi[a]) return span;
+      continue;
+    }
+    double ta = (-0.5 - o[a]) / d[a], tb = (f.box_hi[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (t1 <= t0) return span;
+  span.origin_idx = glm::vec3(o);
+  span.dir_idx = glm::vec3(d);
+  span.t0 = float(t0);
+  span.t1 = float(t1);
+  return span;
+}
+
+template <class Method, IntersectTest Test, class Voxel>
+void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile>& tiles,
+                const RenderSettings& settings, Image& image,
+                tbb::enumerable_thread_specific<ThreadState>& states, std::atomic<bool>& cancelled) {
+  std::unique_ptr<VolumeSampler<Voxel>> sampler;
+  if (frame.scene->volume) sampler = std::make_unique<VolumeSampler<Voxel>>(*frame.scene->volume);
+  const bool has_faces = frame.faces.size() > 0;
+  std::atomic<std::size_t> next{0};
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, tiles.size(), 1),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        ThreadState& st = states.local();
+        for (std::size_t n = range.begin(); n != range.end(); ++n) {
+          // Tiles start strictly in centre-out order whatever TBB's split of the range.
+          const Tile& tile = tiles[next.fetch_add(1)];
+          if (cancelled.load(std::memory_order_relaxed) ||
+              (settings.cancel && settings.cancel->load(std::memory_order_relaxed))) {
+            cancelled = true;
+            return;
+          }
+          for (int y = tile.y0; y <= tile.y1; ++y)
+            for (int x = tile.x0; x <= tile.x1; ++x) {
+              const Ray ray = frame.view.pixel_ray(x, y);
+              st.hits.clear();
+              if (has_faces) {
+                const auto g0 = Clock::now();
+                const FloatRay fray{glm::vec3(ray.origin), glm::vec3(ray.dir), float(ray.t_min)};
+                method.template collect<Test>(x, y, fray, st.hits, st.geometry);
+                st.geometry_ns += std::chrono::duration<double, std::nano>(Clock::now() - g0).count();
+              }
+              const VolumeSpan span = sampler ? volume_span(frame, ray) : VolumeSpan{};
+              const RayAccumulator acc =
+                  composite_ray<Voxel>(sampler.get(), span, st.hits, frame.params, st.composite);
+              const glm::vec3 bg = frame.scene->background;
+              image.at(x, y) = glm::vec4(acc.color + (1.f - acc.alpha) * bg, acc.alpha);
+              ++st.rays;
+            }
+          if (settings.on_tile) settings.on_tile(tile);
+        }
+      },
+      tbb::simple_partitioner());
+}
+
+template <class Method, IntersectTest Test>
+void cast_with_voxels(const Frame& frame, const Method& method, const std::vector<Tile>& tiles,
+                      const RenderSettings& settings, Image& image,
+                      tbb::enumerable_thread_specific<ThreadState>& states,
+                      std::atomic<bool>& cancelled) {
+  const std::size_t type = frame.scene->volume ? frame.scene->volume->voxels.index() : 0;
+  switch (type) {
+    case 0: return cast_tiles<Method, Test, std::uint8_t>(frame, method, tiles, settings, image, states, cancelled);
+    case 1: return cast_tiles<Method, Test, std::int16_t>(frame, method, tiles, settings, image, states, cancelled);
+    case 2: return cast_tiles<Method, Test, std::uint16_t>(frame, method, tiles, settings, image, states, cancelled);
+    default: return cast_tiles<Method, Test, float>(frame, method, tiles, settings, image, states, cancelled);
+  }
+}
+
+template <class Method>
+void cast_with_test(const Frame& frame, const Method& method, const std::vector<Tile>& tiles,
+                    const RenderSettings& settings, Image& image,
+                    tbb::enumerable_thread_specific<ThreadState>& states,
+                    std::atomic<bool>& cancelled) {
+  cast_with_voxels<Method, IntersectTest::badouel>(frame, method, tiles, settings, image, states,
+                                                   cancelled);
+}
+
+}  // namespace
+
+std::string RenderSettings::validate() const {
+  if (!(step_mm >= 0.0) || !std::isfinite(step_mm)) return "--step must be a positive number of mm";
+  if (!(ert_threshold > 0.0 && ert_threshold <= 1.0)) return "--ert must lie in (0, 1]";
+  if (cells < 0) return "--cells must be positive";
+  if (tile_px <= 0) return "tile size must be positive";
+  if (threads < 0) return "thread count must not be negative";
+  if (intersect == IntersectTest::watertight) return "the watertight intersection test is not available yet";
+  return {};
+}
+
+double effective_step_mm(const Scene& scene, const RenderSettings& settings) {
+  if (settings.step_mm > 0.0) return settings.step_mm;
+  return scene.volume ? 0.5 * scene.volume->geometry.min_spacing_mm() : 1.0;
+}
+
+Result<RenderStats> render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                           Image& image) {
+  if (auto why = camera.validate(); !why.empty()) return Error{why};
+  if (auto why = settings.validate(); !why.empty()) return Error{why};
+  if (auto why = scene.validate(); !why.empty()) return Error{why};
+
+  const auto frame_start = Clock::now();
+  RenderStats stats;
+  stats.width = std::uint64_t(camera.width);
+  stats.height = std::uint64_t(camera.height);
+  stats.method = to_string(settings.method);
+  stats.intersect = to_string(settings.intersect);
+
+  Frame frame;
+  frame.scene = &scene;
+  const BoundingSphere bounds = scene.bounds();
+  frame.view = make_view(camera, bounds.center, bounds.radius_mm);
+  image = Image(camera.width, camera.height, glm::vec4(scene.background, 0.f));
+
+  frame.faces = prepare_faces(scene.meshes);
+  stats.faces = frame.faces.size();
+  for (const auto& m : scene.meshes) frame.mesh_rgba.push_back(m.rgba);
+  const double step = effective_step_mm(scene, settings);
+  stats.step_mm = step;
+  if (scene.volume) {
+    frame.lut = ClassificationLut(scene.transfer_function, step);
+    frame.world_to_index = scene.volume->geometry.world_to_index_matrix();
+    frame.box_hi = glm::dvec3(scene.volume->geometry.dims) - 0.5;
+  }
+  frame.params.lut = &frame.lut;
+  frame.params.mesh_rgba = frame.mesh_rgba.data();
+  frame.params.mesh_of_face = frame.faces.mesh_of_face.data();
+  frame.params.step_mm = float(step);
+  frame.params.ert_threshold = float(settings.ert_threshold);
+  frame.params.opacity_correction = settings.opacity_correction;
+
+  const PixelRect scene_rect = projected_scene_bounds(scene, frame.view);
+  const std::vector<Tile> tiles =
+      centre_out_tiles(scene_rect, camera.width, camera.height, settings.tile_px);
+
+  BruteForce brute;
+  BoundingRects rects;
+  ViewportGrid grid;
+  switch (settings.method) {
+    case SurfaceMethod::brute: brute.prepare(frame.faces); break;
+    case SurfaceMethod::rects: rects.prepare(frame.faces, frame.view); break;
+    case SurfaceMethod::grid:
+      grid.prepare(frame.faces, frame.view, settings.cells);
+      stats.cells = grid.cell_count();
+      break;
+  }
+  stats.preprocess_ms = ms_since(frame_start);
+
+  tbb::enumerable_thread_specific<ThreadState> states;
+  std::atomic<bool> cancelled{false};
+  const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
+  stats.threads = threads;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    switch (settings.method) {
+      case SurfaceMethod::brute: cast_with_test(frame, brute, tiles, settings, image, states, cancelled); break;
+      case SurfaceMethod::rects: cast_with_test(frame, rects, tiles, settings, image, states, cancelled); break;
+      case SurfaceMethod::grid: cast_with_test(frame, grid, tiles, settings, image, states, cancelled); break;
+    }
+  });
+  if (cancelled) return Error{"rendering was cancelled"};
+
+  for (const ThreadState& st : states) {
+    stats.rays += st.rays;
+    stats.samples += st.composite.samples;
+    stats.samples_skipped += st.composite.samples_skipped;
+    stats.rays_terminated_early += st.composite.rays_terminated_early;
+    stats.pixel_rect_tests += st.geometry.pixel_rect_tests;
+    stats.ray_face_tests += st.geometry.ray_face_tests;
+    stats.intercepted_faces += st.geometry.intercepted_faces;
+    stats.hits_dropped += st.hits.dropped;
+    stats.geometry_ms += st.geometry_ns * 1e-6;
+  }
+  stats.rays_skipped = stats.width * stats.height - stats.rays;
+  stats.render_ms = ms_since(frame_start);
+  return stats;
+}
+
+}  // namespace rvx

@@ -1,0 +1,42 @@
+#pragma once
+// The hybrid ray caster: volume samples and mesh intersections merged along every ray.
+#include <atomic>
+#include <functional>
+
+#include "render/image.h"
+#include "render/intersect.h"
+#include "render/rays.h"
+#include "render/stats.h"
+#include "render/surface_methods.h"
+#include "scene/camera.h"
+#include "scene/result.h"
+#include "scene/scene.h"
+
+namespace rvx {
+
+struct RenderSettings {
+  SurfaceMethod method = SurfaceMethod::grid;
+  IntersectTest intersect = IntersectTest::badouel;
+  int cells = 0;             // viewport cells for the grid method; 0: heuristic
+  double step_mm = 0.0;      // volume sample step; 0: half the smallest voxel spacing
+  double ert_threshold = 0.99;  // early ray termination; 1.0 switches it off
+  bool opacity_correction = true;
+  int threads = 0;           // 0: all cores
+  int tile_px = 16;
+  // Checked between tiles: set it to abandon the frame (render returns an error).
+  const std::atomic<bool>* cancel = nullptr;
+  // Called after each finished tile, from a worker thread, in centre-out order of start.
+  std::function<void(const Tile&)> on_tile;
+
+  std::string validate() const;
+};
+
+// Renders `scene` seen by `camera` into `image` (resized; pixels outside the scene's projected
+// bounds get the background). Returns the frame's counts and times, or why it could not render.
+Result<RenderStats> render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                           Image& image);
+
+// The step the caster uses for `settings` on `scene`.
+double effective_step_mm(const Scene& scene, const RenderSettings& settings);
+
+}  // namespace rvx

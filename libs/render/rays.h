@@ -1,0 +1,22 @@
+#pragma once
+// Which pixels get rays, and in which order: only inside the projected bounds of the volume and
+// the meshes, in square tiles sorted from the viewport centre outward (the order a progressive
+// display fills the image in).
+#include <vector>
+
+#include "render/bounding_rects.h"
+#include "scene/scene.h"
+
+namespace rvx {
+
+// Viewport rectangle covering the projection of the volume box and of every mesh vertex.
+PixelRect projected_scene_bounds(const Scene& scene, const View& view);
+
+struct Tile {
+  int x0, y0, x1, y1;  // inclusive pixel range
+};
+
+// Tiles of `tile_px` covering `bounds`, nearest to the viewport centre first.
+std::vector<Tile> centre_out_tiles(const PixelRect& bounds, int width, int height, int tile_px);
+
+}  // namespace rvx

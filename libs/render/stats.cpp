@@ -1,0 +1,38 @@
+#include "render/stats.h"
+
+#include <sstream>
+
+namespace rvx {
+
+std::string RenderStats::to_json() const {
+  std::ostringstream o;
+  o.precision(6);
+  o << std::fixed;
+  o << "{\n";
+  auto u = [&](const char* k, std::uint64_t v) { o << "  \"" << k << "\": " << v << ",\n"; };
+  auto d = [&](const char* k, double v) { o << "  \"" << k << "\": " << v << ",\n"; };
+  auto s = [&](const char* k, const std::string& v) { o << "  \"" << k << "\": \"" << v << "\",\n"; };
+  u("width", width);
+  u("height", height);
+  s("method", method);
+  s("intersect", intersect);
+  u("threads", std::uint64_t(threads));
+  d("step_mm", step_mm);
+  u("faces", faces);
+  u("cells", cells);
+  u("rays", rays);
+  u("rays_skipped", rays_skipped);
+  u("samples", samples);
+  u("samples_skipped", samples_skipped);
+  u("rays_terminated_early", rays_terminated_early);
+  u("pixel_rect_tests", pixel_rect_tests);
+  u("ray_face_tests", ray_face_tests);
+  u("intercepted_faces", intercepted_faces);
+  u("hits_dropped", hits_dropped);
+  d("preprocess_ms", preprocess_ms);
+  d("geometry_ms", geometry_ms);
+  o << "  \"render_ms\": " << render_ms << "\n}\n";
+  return o.str();
+}
+
+}  // namespace rvx

@@ -1,0 +1,32 @@
+#pragma once
+// What one frame cost, counted as the seed paper's Table 1 counts it.
+#include <cstdint>
+#include <string>
+
+namespace rvx {
+
+struct RenderStats {
+  std::uint64_t width = 0, height = 0;
+  std::uint64_t rays = 0;            // rays cast (inside the projected scene bounds)
+  std::uint64_t rays_skipped = 0;    // pixels outside the projected bounds: background, no ray
+  std::uint64_t samples = 0;         // volume samples classified and composited
+  std::uint64_t samples_skipped = 0; // samples passed over by empty-space skipping
+  std::uint64_t rays_terminated_early = 0;
+  std::uint64_t pixel_rect_tests = 0;   // pixel-inside-bounding-rectangle tests
+  std::uint64_t ray_face_tests = 0;     // ray-triangle intersection tests
+  std::uint64_t intercepted_faces = 0;  // ray-triangle intersections found
+  std::uint64_t hits_dropped = 0;       // hits beyond a ray's hit-list capacity (farthest dropped)
+  std::uint64_t faces = 0;
+  std::uint64_t cells = 0;              // viewport cells (grid method)
+  std::string method;
+  std::string intersect;
+  double step_mm = 0.0;
+  double preprocess_ms = 0.0;  // projection, rectangles, cell lists, classification tables
+  double geometry_ms = 0.0;    // intersection work, summed over threads (CPU time)
+  double render_ms = 0.0;      // wall time of the whole frame, pre-processing included
+  int threads = 0;
+
+  std::string to_json() const;
+};
+
+}  // namespace rvx

@@ -1,0 +1,33 @@
+#pragma once
+// A triangle mesh placed in patient space. Vertices are in the mesh's own frame;
+// `transform` takes them to LPS mm (identity when the file is already in patient mm).
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rvx {
+
+struct TriangleMesh {
+  std::string name;
+  std::vector<glm::vec3> vertices;
+  std::vector<glm::uvec3> triangles;
+  glm::vec4 rgba{0.9f, 0.9f, 0.9f, 1.0f};  // flat colour and opacity of one surface crossing
+  glm::dmat4 transform{1.0};                 // mesh frame -> LPS mm
+
+  // Empty string if usable; otherwise the problem (NaN coordinates, out-of-range indices...).
+  std::string validate() const;
+  // Vertices with `transform` applied.
+  std::vector<glm::dvec3> world_vertices() const;
+};
+
+// Axis-aligned cylinder along +z of the given radius and length, closed with caps, centred on
+// the origin; used by the demo scene and tests.
+TriangleMesh make_cylinder(double radius_mm, double length_mm, int segments);
+// Closed axis-aligned box [lo, hi].
+TriangleMesh make_box(const glm::dvec3& lo, const glm::dvec3& hi);
+// Closed UV sphere.
+TriangleMesh make_sphere(const glm::dvec3& center, double radius_mm, int stacks, int slices);
+
+}  // namespace rvx

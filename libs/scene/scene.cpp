@@ -1,0 +1,34 @@
+#include "scene/scene.h"
+
+#include <limits>
+
+namespace rvx {
+
+BoundingSphere Scene::bounds() const {
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(std::numeric_limits<double>::lowest());
+  auto grow = [&](const glm::dvec3& p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  };
+  if (volume)
+    for (const auto& c : volume->geometry.world_corners()) grow(c);
+  for (const auto& mesh : meshes)
+    for (const auto& v : mesh.world_vertices()) grow(v);
+  if (lo.x > hi.x) return {glm::dvec3(0.0), 1.0};
+  return {0.5 * (lo + hi), std::max(0.5 * glm::length(hi - lo), 1e-3)};
+}
+
+std::string Scene::validate() const {
+  if (volume) {
+    if (auto why = volume->geometry.validate(); !why.empty()) return why;
+    if (volume->geometry.voxel_count() !=
+        std::visit([](const auto& v) { return v.size(); }, volume->voxels))
+      return "voxel count does not match the volume's dimensions";
+    if (auto why = transfer_function.validate(); !why.empty()) return why;
+  }
+  for (const auto& mesh : meshes)
+    if (auto why = mesh.validate(); !why.empty()) return "mesh '" + mesh.name + "': " + why;
+  return {};
+}
+
+}  // namespace rvx

@@ -1,0 +1,31 @@
+#pragma once
+// The scene: a plain struct of what is rendered. No graph, no shared ownership.
+#include <glm/glm.hpp>
+
+#include <optional>
+#include <vector>
+
+#include "scene/classification.h"
+#include "scene/mesh.h"
+#include "scene/volume.h"
+
+namespace rvx {
+
+struct BoundingSphere {
+  glm::dvec3 center{0.0};
+  double radius_mm = 0.0;
+};
+
+struct Scene {
+  std::optional<Volume> volume;
+  TransferFunction transfer_function;
+  std::vector<TriangleMesh> meshes;
+  glm::vec3 background{0.f, 0.f, 0.f};
+
+  // Box of the volume and all mesh vertices (world mm), as a sphere about the box centre.
+  BoundingSphere bounds() const;
+  // Empty string if the scene can be rendered; otherwise the first problem.
+  std::string validate() const;
+};
+
+}  // namespace rvx

@@ -1,0 +1,91 @@
+#include "scene/volume.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace rvx {
+
+glm::dmat4 VolumeGeometry::index_to_world_matrix() const {
+  glm::dmat4 m(1.0);
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) m[c][r] = direction[c][r] * spacing_mm[c];
+  m[3] = glm::dvec4(origin_mm, 1.0);
+  return m;
+}
+
+glm::dmat4 VolumeGeometry::world_to_index_matrix() const {
+  return glm::inverse(index_to_world_matrix());
+}
+
+glm::dvec3 VolumeGeometry::index_to_world(const glm::dvec3& ijk) const {
+  return origin_mm + direction * (spacing_mm * ijk);
+}
+
+glm::dvec3 VolumeGeometry::world_to_index(const glm::dvec3& lps_mm) const {
+  return glm::inverse(direction) * (lps_mm - origin_mm) / spacing_mm;
+}
+
+std::array<glm::dvec3, 8> VolumeGeometry::world_corners() const {
+  std::array<glm::dvec3, 8> corners;
+  const glm::dvec3 lo(-0.5), hi = glm::dvec3(dims) - 0.5;
+  for (int c = 0; c < 8; ++c) {
+    glm::dvec3 ijk((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+    corners[c] = index_to_world(ijk);
+  }
+  return corners;
+}
+
+glm::dvec3 VolumeGeometry::world_center() const {
+  return index_to_world((glm::dvec3(dims) - 1.0) * 0.5);
+}
+
+double VolumeGeometry::min_spacing_mm() const {
+  return std::min({spacing_mm.x, spacing_mm.y, spacing_mm.z});
+}
+
+std::string VolumeGeometry::validate() const {
+  std::ostringstream why;
+  if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0) {
+    why << "volume has zero size (" << dims.x << "x" << dims.y << "x" << dims.z << ")";
+    return why.str();
+  }
+  for (int a = 0; a < 3; ++a)
+    if (!(spacing_mm[a] > 0.0) || !std::isfinite(spacing_mm[a])) {
+      why << "voxel spacing must be positive and finite (axis " << a << ": " << spacing_mm[a]
+          << " mm)";
+      return why.str();
+    }
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(origin_mm[a])) return "volume origin is not finite";
+  const double det = glm::determinant(direction);
+  if (!std::isfinite(det) || std::abs(det) < 1e-6) return "direction matrix is singular";
+  return {};
+}
+
+double Volume::value(int i, int j, int k) const {
+  const std::size_t idx = geometry.linear_index(i, j, k);
+  return std::visit([idx](const auto& v) { return double(v[idx]); }, voxels);
+}
+
+std::pair<double, double> Volume::value_range() const {
+  return std::visit(
+      [](const auto& v) -> std::pair<double, double> {
+        if (v.empty()) return {0.0, 0.0};
+        auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+        return {double(*lo), double(*hi)};
+      },
+      voxels);
+}
+
+std::size_t Volume::voxel_bytes() const {
+  return std::visit([](const auto& v) { return v.size() * sizeof(v[0]); }, voxels);
+}
+
+const char* Volume::datatype_name() const {
+  static constexpr const char* names[] = {"uint8", "int16", "uint16", "float32"};
+  return names[voxels.index()];
+}
+
+}  // namespace rvx

@@ -1,0 +1,59 @@
+#pragma once
+// A scalar volume: voxels plus their placement in patient space (LPS, millimetres).
+//
+// index_to_world(ijk) = origin_mm + direction * (spacing_mm ⊙ ijk), as in DICOM and ITK:
+// the columns of `direction` are the unit directions of the i, j and k axes in LPS.
+// Voxel centres sit at integer indices; the volume covers [-0.5, dims-0.5] in index space.
+#include <glm/glm.hpp>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace rvx {
+
+struct VolumeGeometry {
+  glm::ivec3 dims{0, 0, 0};
+  glm::dvec3 spacing_mm{1.0, 1.0, 1.0};
+  glm::dvec3 origin_mm{0.0, 0.0, 0.0};
+  glm::dmat3 direction{1.0};  // columns: i, j, k axis directions in LPS
+
+  std::size_t voxel_count() const {
+    return std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z);
+  }
+  std::size_t linear_index(int i, int j, int k) const {
+    return (std::size_t(k) * std::size_t(dims.y) + std::size_t(j)) * std::size_t(dims.x) +
+           std::size_t(i);
+  }
+  // Matrix taking (i, j, k, 1) to LPS mm.
+  glm::dmat4 index_to_world_matrix() const;
+  glm::dmat4 world_to_index_matrix() const;
+  glm::dvec3 index_to_world(const glm::dvec3& ijk) const;
+  glm::dvec3 world_to_index(const glm::dvec3& lps_mm) const;
+  // The eight corners of the voxel-covered box [-0.5, dims-0.5] in LPS mm.
+  std::array<glm::dvec3, 8> world_corners() const;
+  glm::dvec3 world_center() const;
+  double min_spacing_mm() const;
+  // Empty string if the geometry is usable; otherwise what is wrong with it.
+  std::string validate() const;
+};
+
+// One copy of the voxels in the type the file had (a 512×512×600 CT stays 16-bit).
+using VoxelStorage = std::variant<std::vector<std::uint8_t>, std::vector<std::int16_t>,
+                                  std::vector<std::uint16_t>, std::vector<float>>;
+
+struct Volume {
+  VolumeGeometry geometry;
+  VoxelStorage voxels = std::vector<float>{};
+  std::string modality;  // "CT", "MR", ... when known
+
+  double value(int i, int j, int k) const;
+  // Minimum and maximum voxel value; {0, 0} for an empty volume.
+  std::pair<double, double> value_range() const;
+  std::size_t voxel_bytes() const;
+  const char* datatype_name() const;  // "uint8", "int16", "uint16", "float32"
+};
+
+}  // namespace rvx

@@ -1,0 +1,8 @@
+set(CPACK_PACKAGE_NAME "rendervox")
+set(CPACK_PACKAGE_VENDOR "RenderVox")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Hybrid volume and surface ray casting for medical images")
+set(CPACK_PACKAGE_CONTACT "RenderVox developers <dev@rendervox.invalid>")
+set(CPACK_GENERATOR "TGZ;DEB")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+install(FILES rendervox.desktop DESTINATION share/applications)
+include(CPack)
