@@ -4,9 +4,11 @@ include(${ITK_USE_FILE})
 find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_library(rvx_io
   volume_io.h volume_io.cpp
+  nifti_header.h nifti_header.cpp
   mesh_io.h mesh_io.cpp
   png.h png.cpp
   transfer_function_io.h transfer_function_io.cpp
@@ -14,5 +16,5 @@ add_library(rvx_io
   atomic_file.h atomic_file.cpp
 )
 target_include_directories(rvx_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore PNG::PNG nlohmann_json::nlohmann_json)
+target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore PNG::PNG ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(rvx_io PRIVATE _USE_MATH_DEFINES)

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "io/atomic_file.h"
+#include "io/nifti_header.h"
 
 namespace rvx {
 namespace {
@@ -50,6 +51,8 @@ Result<Volume> read_volume_file(const std::string& path) {
   if (ext != "nii" && ext != "nii.gz" && ext != "mha" && ext != "mhd")
     return Error{path + ": unsupported volume format '." + ext + "' (expected .nii, .nii.gz, .mha, .mhd)"};
   if (fs::file_size(path, ec) == 0) return Error{path + ": file is empty"};
+  if (ext == "nii" || ext == "nii.gz")
+    if (auto why = check_nifti_header(path); !why.empty()) return Error{path + ": " + why};
   try {
     itk::ImageIOBase::Pointer io =
         itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::CommonEnums::IOFileMode::ReadMode);

@@ -5,12 +5,16 @@ include(GoogleTest)
 function(rvx_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
-    RVX_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/testdata"
-    RVX_RVX_EXE="$<TARGET_FILE:rvx>")
+  target_link_libraries(${name} PRIVATE ${T_LIBS} rvx_test_support GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE RVX_RVX_EXE="$<TARGET_FILE:rvx>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
+
+# Golden-image comparison and other helpers shared by the test executables.
+add_library(rvx_test_support STATIC test_support.h test_support.cpp)
+target_link_libraries(rvx_test_support PUBLIC rvx_io rvx_render GTest::gtest)
+target_include_directories(rvx_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(rvx_test_support PUBLIC RVX_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/testdata")
 
 rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/camera_test.cpp scene/classification_test.cpp
          LIBS rvx_scene)

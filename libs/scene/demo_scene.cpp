@@ -41,7 +41,7 @@ Scene make_demo_scene(DemoSceneInfo* info) {
       for (int i = 0; i < g.dims.x; ++i) {
         const glm::dvec3 p = g.index_to_world({double(i), double(j), double(k)});
         const double r = ellipsoid_radius(p, head);
-        const double edge = 0.02;  // about one voxel
+        const double edge = 0.035;  // about two voxels
         // Layers from outside in: air, scalp (60 HU), skull (1000), brain (25), ventricles (5).
         double hu = -1000.0 + (60.0 + 1000.0) * (1.0 - outside_fraction(r, edge));
         const double in_skull = 1.0 - outside_fraction(r / skull_outer, edge);
@@ -64,9 +64,10 @@ Scene make_demo_scene(DemoSceneInfo* info) {
   scene.transfer_function.points = {
       {-1000.0, {0.f, 0.f, 0.f, 0.f}},        {-400.0, {0.9f, 0.65f, 0.55f, 0.f}},
       {0.0, {0.9f, 0.7f, 0.6f, 0.002f}},       {30.0, {0.85f, 0.8f, 0.75f, 0.004f}},
-      {60.0, {0.95f, 0.7f, 0.6f, 0.02f}},      {100.0, {0.95f, 0.5f, 0.4f, 0.02f}},
-      {140.0, {1.f, 0.15f, 0.1f, 0.35f}},      {200.0, {1.f, 0.3f, 0.2f, 0.0f}},
-      {500.0, {0.95f, 0.9f, 0.8f, 0.0f}},      {1000.0, {1.f, 1.f, 0.96f, 0.06f}},
+      {60.0, {0.95f, 0.7f, 0.6f, 0.01f}},     {90.0, {0.95f, 0.5f, 0.4f, 0.0f}},
+      {125.0, {1.f, 0.15f, 0.1f, 0.1f}},       {155.0, {1.f, 0.15f, 0.1f, 0.1f}},
+      {190.0, {1.f, 0.3f, 0.2f, 0.0f}},        {400.0, {0.95f, 0.9f, 0.8f, 0.0f}},
+      {1000.0, {1.f, 1.f, 0.96f, 0.08f}},
   };
 
   // An instrument entering from anterior-superior-left, its tip at the tumour centre.

@@ -1,1 +1,154 @@
+// `rvx render` on bad input: one clear line naming the file or option, non-zero exit, no output
+// file, no crash.
 #include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+#include <algorithm>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code = -1;
+  bool crashed = false;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+RunResult run_rvx(const std::string& args) {
+  const std::string dir = ::testing::TempDir();
+  const std::string out = dir + "/rvx_stdout.txt", err = dir + "/rvx_stderr.txt";
+  const std::string cmd = std::string(RVX_RVX_EXE) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.crashed = true;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+class RvxBadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("rvx_cli_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    output_ = (dir_ / "out.png").string();
+    fs::remove(output_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& content) {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path, std::ios::binary) << content;
+    return path;
+  }
+
+  // The run failed cleanly with a single line that mentions `needle`, and wrote nothing.
+  void expect_clean_failure(const std::string& args, const std::string& needle) {
+    const RunResult r = run_rvx(args + " -o " + output_);
+    EXPECT_FALSE(r.crashed) << args;
+    EXPECT_NE(r.exit_code, 0) << args;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr: " << r.err;
+    EXPECT_FALSE(fs::exists(output_)) << args;
+  }
+
+  fs::path dir_;
+  std::string output_;
+};
+
+TEST_F(RvxBadInput, MissingVolumeFile) {
+  expect_clean_failure("render --volume /no/such/head.nii.gz", "/no/such/head.nii.gz");
+}
+
+TEST_F(RvxBadInput, UnreadableVolumeFile) {
+  const std::string path = write("garbage.nii", std::string(400, 'x'));
+  expect_clean_failure("render --volume " + path, path);
+}
+
+TEST_F(RvxBadInput, UnsupportedExtensions) {
+  const std::string txt = write("head.txt", "hello");
+  expect_clean_failure("render --volume " + txt, "unsupported");
+  const std::string xyz = write("tool.xyz", "1 2 3");
+  expect_clean_failure("render --mesh " + xyz, "tool.xyz");
+}
+
+TEST_F(RvxBadInput, MeshWithNaN) {
+  const std::string off = write("nan.off", "OFF\n3 1 0\n0 0 0\nnan 1 0\n0 0 1\n3 0 1 2\n");
+  expect_clean_failure("render --mesh " + off, "nan.off");
+}
+
+TEST_F(RvxBadInput, MeshWithOutOfRangeIndices) {
+  const std::string off = write("bad_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 0 1\n3 0 1 7\n");
+  expect_clean_failure("render --mesh " + off, "bad_index.off");
+  const std::string obj = write("bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  expect_clean_failure("render --mesh " + obj, "bad_index.obj");
+}
+
+TEST_F(RvxBadInput, ZeroSizeVolume) {
+  // A NIfTI-1 header (348 bytes + 4 extension bytes) claiming 0 x 4 x 4 uint8 voxels.
+  std::string hdr(352, '\0');
+  auto put32 = [&](int off, std::int32_t v) { std::memcpy(&hdr[off], &v, 4); };
+  auto put16 = [&](int off, std::int16_t v) { std::memcpy(&hdr[off], &v, 2); };
+  auto putf = [&](int off, float v) { std::memcpy(&hdr[off], &v, 4); };
+  put32(0, 348);
+  const std::int16_t dims[8] = {3, 0, 4, 4, 1, 1, 1, 1};
+  for (int i = 0; i < 8; ++i) put16(40 + 2 * i, dims[i]);
+  put16(70, 2);  // DT_UNSIGNED_CHAR
+  put16(72, 8);
+  for (int i = 0; i < 8; ++i) putf(76 + 4 * i, 1.f);
+  putf(108, 352.f);
+  std::memcpy(&hdr[344], "n+1\0", 4);
+  const std::string path = write("empty.nii", hdr);
+  expect_clean_failure("render --volume " + path, path);
+}
+
+TEST_F(RvxBadInput, BadSize) {
+  for (const char* size : {"0x5", "abc", "100", "-4x4", "99999x2"})
+    expect_clean_failure(std::string("render --size ") + size, "--size");
+}
+
+TEST_F(RvxBadInput, BadOptionsAndOutput) {
+  expect_clean_failure("render --method fastest", "--method");
+  expect_clean_failure("render --bogus", "--bogus");
+  expect_clean_failure("render --zoom", "--zoom");
+  const RunResult r = run_rvx("render -o " + (dir_ / "missing_dir" / "x.png").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  const RunResult jpg = run_rvx("render -o " + (dir_ / "x.jpg").string());
+  EXPECT_NE(jpg.exit_code, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "x.jpg"));
+}
+
+TEST(RvxRender, DemoWritesPngAndStats) {
+  const fs::path dir = fs::path(::testing::TempDir());
+  const std::string png = (dir / "demo_cli.png").string(), json = (dir / "demo_cli.json").string();
+  fs::remove(png);
+  fs::remove(json);
+  const RunResult r = run_rvx("render --size 64x48 --stats " + json + " -o " + png);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("demo_cli.png"), std::string::npos);
+  ASSERT_TRUE(fs::exists(png));
+  const std::string stats = slurp(json);
+  for (const char* key : {"\"rays\"", "\"samples\"", "\"ray_face_tests\"", "\"intercepted_faces\"", "\"render_ms\""})
+    EXPECT_NE(stats.find(key), std::string::npos) << key;
+  EXPECT_NE(stats.find("\"width\": 64"), std::string::npos);
+  EXPECT_NE(stats.find("\"height\": 48"), std::string::npos);
+}
+
+}  // namespace

@@ -1,1 +1,139 @@
 #include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+
+#include "render/caster.h"
+#include "scene/demo_scene.h"
+#include "test_support.h"
+
+namespace rvx {
+namespace {
+
+Camera demo_camera(int size) {
+  Camera cam;
+  cam.width = cam.height = size;
+  cam.azimuth_deg = 30.0;
+  cam.elevation_deg = 15.0;
+  return cam;
+}
+
+TEST(Caster, ImageDoesNotDependOnThreadCount) {
+  const Scene scene = make_demo_scene();
+  const Camera cam = demo_camera(96);
+  Image one, two, four;
+  RenderSettings s;
+  s.tile_px = 8;
+  s.threads = 1;
+  auto a = render(scene, cam, s, one);
+  s.threads = 2;
+  auto b = render(scene, cam, s, two);
+  s.threads = 4;
+  auto c = render(scene, cam, s, four);
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  ASSERT_EQ(one.pixels.size(), two.pixels.size());
+  EXPECT_EQ(std::memcmp(one.pixels.data(), two.pixels.data(), one.pixels.size() * sizeof(glm::vec4)), 0);
+  EXPECT_EQ(std::memcmp(one.pixels.data(), four.pixels.data(), one.pixels.size() * sizeof(glm::vec4)), 0);
+  EXPECT_EQ(a->samples, c->samples);
+  EXPECT_EQ(a->intercepted_faces, c->intercepted_faces);
+}
+
+TEST(Caster, EveryPixelIsARayOrSkipped) {
+  const Scene scene = make_demo_scene();
+  Image image;
+  auto st = render(scene, demo_camera(64), {}, image);
+  ASSERT_TRUE(st.ok());
+  EXPECT_EQ(st->rays + st->rays_skipped, 64u * 64u);
+  EXPECT_GT(st->rays_skipped, 0u);  // the corners are outside the head's projected box
+  EXPECT_GT(st->intercepted_faces, 0u);
+  // A skipped pixel is background; the corner (0, 0) lies outside the projected bounds.
+  EXPECT_EQ(image.at(0, 0), glm::vec4(scene.background, 0.f));
+}
+
+TEST(Caster, SurfaceMethodsAgreeOnDemo) {
+  const Scene scene = make_demo_scene();
+  const Camera cam = demo_camera(80);
+  Image ref;
+  RenderSettings s;
+  s.method = SurfaceMethod::brute;
+  auto brute = render(scene, cam, s, ref);
+  ASSERT_TRUE(brute.ok());
+  for (SurfaceMethod m : {SurfaceMethod::rects, SurfaceMethod::grid}) {
+    Image img;
+    s.method = m;
+    auto st = render(scene, cam, s, img);
+    ASSERT_TRUE(st.ok());
+    EXPECT_EQ(std::memcmp(ref.pixels.data(), img.pixels.data(), ref.pixels.size() * sizeof(glm::vec4)), 0)
+        << to_string(m);
+    EXPECT_EQ(st->intercepted_faces, brute->intercepted_faces) << to_string(m);
+    EXPECT_LT(st->ray_face_tests, brute->ray_face_tests) << to_string(m);
+  }
+  EXPECT_EQ(brute->ray_face_tests, brute->rays * brute->faces);
+}
+
+TEST(Caster, CancelledFrameReturnsError) {
+  const Scene scene = make_demo_scene();
+  std::atomic<bool> cancel{true};
+  RenderSettings s;
+  s.cancel = &cancel;
+  Image image;
+  auto st = render(scene, demo_camera(64), s, image);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().find("cancel"), std::string::npos);
+}
+
+TEST(Caster, TilesStartFromTheCentre) {
+  const Scene scene = make_demo_scene();
+  std::vector<Tile> order;
+  std::mutex m;
+  RenderSettings s;
+  s.threads = 1;
+  s.tile_px = 8;
+  s.on_tile = [&](const Tile& t) {
+    std::lock_guard<std::mutex> lock(m);
+    order.push_back(t);
+  };
+  Image image;
+  ASSERT_TRUE(render(scene, demo_camera(64), s, image).ok());
+  ASSERT_GT(order.size(), 4u);
+  auto dist2 = [](const Tile& t) {
+    const double dx = 0.5 * (t.x0 + t.x1 + 1) - 32.0, dy = 0.5 * (t.y0 + t.y1 + 1) - 32.0;
+    return dx * dx + dy * dy;
+  };
+  for (std::size_t i = 1; i < order.size(); ++i) EXPECT_LE(dist2(order[i - 1]), dist2(order[i]));
+}
+
+TEST(Caster, RejectsBadScenes) {
+  Scene scene = make_demo_scene();
+  scene.meshes[0].triangles.push_back({0, 1, 999999});
+  Image image;
+  auto st = render(scene, demo_camera(16), {}, image);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().find("instrument"), std::string::npos);
+  Scene empty_volume = make_demo_scene();
+  empty_volume.volume->geometry.dims = {0, 0, 0};
+  EXPECT_FALSE(render(empty_volume, demo_camera(16), {}, image).ok());
+}
+
+// The demo at 256 x 256 against its committed baseline. Regenerate (after checking the new
+// image by eye) with: RVX_UPDATE_GOLDEN=1 ctest -R Golden
+TEST(Golden, DemoScene) {
+  const Scene scene = make_demo_scene();
+  Camera cam;
+  cam.width = cam.height = 256;
+  Image image;
+  ASSERT_TRUE(render(scene, cam, {}, image).ok());
+  expect_matches_golden(image, "demo_256.png");
+}
+
+TEST(Golden, DemoSceneTurned) {
+  const Scene scene = make_demo_scene();
+  Image image;
+  ASSERT_TRUE(render(scene, demo_camera(256), {}, image).ok());
+  expect_matches_golden(image, "demo_256_az30_el15.png");
+}
+
+}  // namespace
+}  // namespace rvx

@@ -1,1 +1,91 @@
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "scene/volume.h"
+
+namespace rvx {
+namespace {
+
+VolumeGeometry oblique_geometry() {
+  VolumeGeometry g;
+  g.dims = {4, 5, 6};
+  g.spacing_mm = {0.5, 0.8, 2.5};
+  g.origin_mm = {-10.0, 20.0, 35.0};
+  // Rotation of 30 degrees about z, then 20 about x: the columns are the axis directions.
+  const glm::dmat4 r = glm::rotate(glm::dmat4(1.0), glm::radians(20.0), glm::dvec3(1, 0, 0)) *
+                       glm::rotate(glm::dmat4(1.0), glm::radians(30.0), glm::dvec3(0, 0, 1));
+  g.direction = glm::dmat3(r);
+  return g;
+}
+
+TEST(VolumeGeometry, IndexToWorldFollowsDicomConvention) {
+  const VolumeGeometry g = oblique_geometry();
+  const glm::dvec3 ijk(1.0, 2.0, 3.0);
+  // Hand-expanded: origin + i*sx*col0 + j*sy*col1 + k*sz*col2.
+  const glm::dvec3 expected = g.origin_mm + 1.0 * 0.5 * g.direction[0] + 2.0 * 0.8 * g.direction[1] +
+                              3.0 * 2.5 * g.direction[2];
+  const glm::dvec3 w = g.index_to_world(ijk);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(w[a], expected[a], 1e-12);
+  const glm::dvec3 m = glm::dvec3(g.index_to_world_matrix() * glm::dvec4(ijk, 1.0));
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(m[a], expected[a], 1e-12);
+}
+
+TEST(VolumeGeometry, WorldToIndexInvertsIndexToWorld) {
+  const VolumeGeometry g = oblique_geometry();
+  for (const glm::dvec3 ijk : {glm::dvec3(0, 0, 0), glm::dvec3(3, 4, 5), glm::dvec3(-0.5, 2.25, 4.75)}) {
+    const glm::dvec3 back = g.world_to_index(g.index_to_world(ijk));
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(back[a], ijk[a], 1e-12);
+    const glm::dvec3 back_m =
+        glm::dvec3(g.world_to_index_matrix() * glm::dvec4(g.index_to_world(ijk), 1.0));
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(back_m[a], ijk[a], 1e-12);
+  }
+}
+
+TEST(VolumeGeometry, AxisStepsHaveSpacingLength) {
+  const VolumeGeometry g = oblique_geometry();
+  const glm::dvec3 o = g.index_to_world({0, 0, 0});
+  EXPECT_NEAR(glm::length(g.index_to_world({1, 0, 0}) - o), 0.5, 1e-12);
+  EXPECT_NEAR(glm::length(g.index_to_world({0, 1, 0}) - o), 0.8, 1e-12);
+  EXPECT_NEAR(glm::length(g.index_to_world({0, 0, 1}) - o), 2.5, 1e-12);
+}
+
+TEST(VolumeGeometry, CornersCoverHalfVoxelBeyondCentres) {
+  VolumeGeometry g;
+  g.dims = {10, 20, 30};
+  g.spacing_mm = {1.0, 2.0, 3.0};
+  g.origin_mm = {5.0, 6.0, 7.0};
+  const auto c = g.world_corners();
+  EXPECT_DOUBLE_EQ(c[0].x, 4.5);
+  EXPECT_DOUBLE_EQ(c[0].y, 5.0);
+  EXPECT_DOUBLE_EQ(c[0].z, 5.5);
+  EXPECT_DOUBLE_EQ(c[7].x, 5.0 + 9.5);
+  EXPECT_DOUBLE_EQ(c[7].y, 6.0 + 19.5 * 2.0);
+  EXPECT_DOUBLE_EQ(c[7].z, 7.0 + 29.5 * 3.0);
+}
+
+TEST(VolumeGeometry, ValidateRejectsBadGeometry) {
+  VolumeGeometry g;
+  EXPECT_NE(g.validate().find("zero size"), std::string::npos);
+  g.dims = {2, 2, 2};
+  EXPECT_EQ(g.validate(), "");
+  g.spacing_mm.y = 0.0;
+  EXPECT_NE(g.validate().find("spacing"), std::string::npos);
+  g.spacing_mm.y = 1.0;
+  g.direction[2] = glm::dvec3(0.0);
+  EXPECT_NE(g.validate().find("singular"), std::string::npos);
+}
+
+TEST(Volume, ValueRangeAndTypes) {
+  Volume v;
+  v.geometry.dims = {2, 1, 1};
+  v.voxels = std::vector<std::int16_t>{-1000, 1200};
+  EXPECT_EQ(v.value_range(), (std::pair<double, double>(-1000.0, 1200.0)));
+  EXPECT_STREQ(v.datatype_name(), "int16");
+  EXPECT_EQ(v.voxel_bytes(), 4u);
+  EXPECT_DOUBLE_EQ(v.value(1, 0, 0), 1200.0);
+}
+
+}  // namespace
+}  // namespace rvx

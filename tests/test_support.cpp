@@ -1,0 +1,29 @@
+#include "test_support.h"
+
+#include "io/png.h"
+
+namespace rvx {
+
+void expect_matches_golden(const Image& image, const std::string& name) {
+  const std::string path = std::string(RVX_TESTDATA_DIR) + "/golden/" + name;
+  const Rgb8Image got{image.width, image.height, image.to_rgb8()};
+  if (std::getenv("RVX_UPDATE_GOLDEN")) {
+    ASSERT_TRUE(write_png(path, got).ok());
+    return;
+  }
+  auto want = read_png(path);
+  ASSERT_TRUE(want.ok()) << want.error();
+  ASSERT_EQ(want->width, got.width);
+  ASSERT_EQ(want->height, got.height);
+  const ImageDifference d = compare_rgb8(got.rgb, want->rgb, 2);
+  const std::size_t pixels = std::size_t(got.width) * got.height;
+  EXPECT_LE(d.pixels_over, pixels / 1000) << name << ": max diff " << d.max_abs << ", rmse " << d.rmse;
+  EXPECT_LE(d.max_abs, 24) << name;
+  if (d.pixels_over > pixels / 1000 || d.max_abs > 24) {
+    const std::string out = std::string(::testing::TempDir()) + "/actual_" + name;
+    (void)write_png(out, got);
+    ADD_FAILURE() << "actual image written to " << out;
+  }
+}
+
+}  // namespace rvx
