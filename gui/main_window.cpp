@@ -7,12 +7,16 @@
 #include <QPixmap>
 #include <QStatusBar>
 
+#include <algorithm>
+#include <cstdio>
+
 #include "io/scene_loader.h"
 #include "render/caster.h"
 
 namespace rvx::gui {
 
-MainWindow::MainWindow(Scene scene, RenderJob job) : scene_(std::move(scene)), job_(std::move(job)) {
+MainWindow::MainWindow(Scene scene, RenderJob job, std::string grab_path)
+    : scene_(std::move(scene)), job_(std::move(job)), grab_path_(std::move(grab_path)) {
   setWindowTitle("RenderVox");
   view_ = new QLabel(this);
   view_->setAlignment(Qt::AlignCenter);
@@ -51,6 +55,11 @@ void MainWindow::start_render() {
     QMetaObject::invokeMethod(this, [this, image, msg] {
       show_image(*image);
       statusBar()->showMessage(msg);
+      if (!grab_path_.empty()) {
+        const bool saved = grab().save(QString::fromStdString(grab_path_), "PNG");
+        if (!saved) std::fprintf(stderr, "rendervox: %s: cannot write\n", grab_path_.c_str());
+        QApplication::exit(saved ? 0 : 1);
+      }
     }, Qt::QueuedConnection);
   });
 }
@@ -77,19 +86,22 @@ void MainWindow::keyPressEvent(QKeyEvent* event) {
 int run_application(int argc, char** argv) {
   QApplication app(argc, argv);
   std::vector<std::string> args(argv + 1, argv + argc);
-  args.push_back("-o");
-  args.push_back("unused.png");
+  const bool grab = std::find(args.begin(), args.end(), "-o") != args.end();
+  if (!grab) {
+    args.push_back("-o");
+    args.push_back("unused.png");
+  }
+  auto report = [&](const std::string& message) {
+    std::fprintf(stderr, "rendervox: %s\n", message.c_str());
+    if (!grab) QMessageBox::critical(nullptr, "RenderVox", QString::fromStdString(message));
+    return 1;
+  };
   auto job = parse_render_args(args);
-  if (!job) {
-    QMessageBox::critical(nullptr, "RenderVox", QString::fromStdString(job.error()));
-    return 1;
-  }
+  if (!job) return report(job.error());
   auto scene = load_scene(job->scene);
-  if (!scene) {
-    QMessageBox::critical(nullptr, "RenderVox", QString::fromStdString(scene.error()));
-    return 1;
-  }
-  MainWindow window(std::move(scene.value()), std::move(job.value()));
+  if (!scene) return report(scene.error());
+  const std::string grab_path = grab ? job->output_path : std::string();
+  MainWindow window(std::move(scene.value()), std::move(job.value()), grab_path);
   window.show();
   return app.exec();
 }

@@ -17,7 +17,9 @@ namespace rvx::gui {
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
-  MainWindow(Scene scene, RenderJob job);
+  // With a non-empty `grab_path`, the window saves itself there after its first finished frame
+  // and closes: the same image a user sees, for reports and for tests.
+  MainWindow(Scene scene, RenderJob job, std::string grab_path = {});
   ~MainWindow() override;
 
  protected:
@@ -34,9 +36,11 @@ class MainWindow : public QMainWindow {
   QLabel* view_ = nullptr;
   std::thread worker_;
   std::atomic<bool> cancel_{false};
+  std::string grab_path_;
 };
 
-// Parses the same options as `rvx render` (without -o), opens the window, runs the event loop.
+// Parses the same options as `rvx render`, opens the window, runs the event loop. With -o the
+// window is saved to that PNG after its first frame and the application quits.
 int run_application(int argc, char** argv);
 
 }  // namespace rvx::gui

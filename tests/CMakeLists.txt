@@ -24,3 +24,9 @@ rvx_test(io_tests SOURCES io/volume_io_test.cpp io/mesh_io_test.cpp io/png_test.
          LIBS rvx_io rvx_render)
 rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_io rvx_render)
 add_dependencies(cli_tests rvx)
+
+if(RVX_BUILD_GUI)
+  rvx_test(gui_tests SOURCES gui/rendervox_test.cpp LIBS rvx_io)
+  target_compile_definitions(gui_tests PRIVATE RVX_RENDERVOX_EXE="$<TARGET_FILE:rendervox>")
+  add_dependencies(gui_tests rendervox)
+endif()
