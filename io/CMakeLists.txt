@@ -4,6 +4,8 @@ include(${ITK_USE_FILE})
 find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(DCMTK REQUIRED CONFIG)
+find_package(ZLIB REQUIRED)
 
 add_library(rvx_io
   volume_io.h volume_io.cpp
@@ -12,7 +14,10 @@ add_library(rvx_io
   transfer_function_io.h transfer_function_io.cpp
   scene_loader.h scene_loader.cpp
   atomic_file.h atomic_file.cpp
+  load_control.h
+  dicom_series.h dicom_series.cpp
 )
 target_include_directories(rvx_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore PNG::PNG nlohmann_json::nlohmann_json)
+target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore PNG::PNG nlohmann_json::nlohmann_json
+  DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls ZLIB::ZLIB)
 target_compile_definitions(rvx_io PRIVATE _USE_MATH_DEFINES)

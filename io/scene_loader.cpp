@@ -7,11 +7,13 @@
 
 namespace rvx {
 
-Result<Scene> load_scene(const SceneRequest& request) {
+Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control) {
   Scene scene;
   if (request.demo) scene = make_demo_scene();
+  if (request.volume_path.empty() && !request.series_uid.empty())
+    return Error{"--series " + request.series_uid + ": needs a --volume DICOM folder"};
   if (!request.volume_path.empty()) {
-    auto volume = read_volume_file(request.volume_path);
+    auto volume = read_volume(request.volume_path, request.series_uid, control);
     if (!volume) return Error{volume.error()};
     scene.volume = std::move(volume.value());
     const auto [lo, hi] = scene.volume->value_range();
@@ -31,6 +33,11 @@ Result<Scene> load_scene(const SceneRequest& request) {
       mesh->rgba.b = m.color->b;
     }
     if (m.opacity) mesh->rgba.a = *m.opacity;
+    if (!m.transform.empty()) {
+      auto placement = parse_mesh_transform(m.transform);
+      if (!placement) return Error{m.path + ": " + placement.error()};
+      mesh->transform = *placement;
+    }
     scene.meshes.push_back(std::move(mesh.value()));
   }
   if (auto why = scene.validate(); !why.empty()) return Error{why};

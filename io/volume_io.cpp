@@ -6,15 +6,141 @@
 #include <itkImageIOFactory.h>
 #include <itkImportImageFilter.h>
 
+#include <zlib.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "io/atomic_file.h"
+#include "io/dicom_series.h"
 
 namespace rvx {
 namespace {
 
 // Refuse headers that claim more voxels than any scanner produces before ITK allocates them.
 constexpr std::uint64_t kMaxVoxels = 2048ull * 2048ull * 2048ull;
+
+std::uint64_t physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? std::uint64_t(pages) * std::uint64_t(page) : 0;
+}
+
+std::string gib(std::uint64_t bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f GiB", double(bytes) / double(1ull << 30));
+  return buf;
+}
+
+struct NiftiCheck {
+  std::string problem;
+  bool rescaled_non_integral = false;  // scl_slope/scl_inter need float voxels
+};
+
+// Checks a NIfTI-1 header before ITK sees it: ITK allocates whatever the header claims, so
+// inconsistent or absurd dims, and files too short for their voxels, are refused here.
+NiftiCheck check_nifti_header(const std::string& path, bool gz) {
+  NiftiCheck out;
+  unsigned char h[348];
+  {
+    gzFile f = gzopen(path.c_str(), "rb");
+    if (!f) return {"cannot open file"};
+    const int n = gzread(f, h, sizeof h);
+    gzclose(f);
+    if (n < int(sizeof h)) return {"file is too short for a NIfTI header (" + std::to_string(std::max(n, 0)) + " bytes)"};
+  }
+  std::int32_t sizeof_hdr;
+  std::memcpy(&sizeof_hdr, h, 4);
+  bool swap = false;
+  if (sizeof_hdr != 348) {
+    const std::uint32_t u = std::uint32_t(sizeof_hdr);
+    const std::uint32_t s = (u >> 24) | ((u >> 8) & 0xff00u) | ((u << 8) & 0xff0000u) | (u << 24);
+    if (s == 348) swap = true;
+    else if (sizeof_hdr == 540 || s == 540) return out;  // NIfTI-2: ITK checks, sizes checked after
+    else return {"not a NIfTI-1 header (sizeof_hdr " + std::to_string(sizeof_hdr) + ")"};
+  }
+  auto i16 = [&](int off) {
+    std::uint16_t v;
+    std::memcpy(&v, h + off, 2);
+    if (swap) v = std::uint16_t((v >> 8) | (v << 8));
+    return std::int16_t(v);
+  };
+  auto f32 = [&](int off) {
+    std::uint32_t v;
+    std::memcpy(&v, h + off, 4);
+    if (swap) v = (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
+    float f;
+    std::memcpy(&f, &v, 4);
+    return f;
+  };
+  const int ndim = i16(40);
+  if (ndim < 1 || ndim > 7) return {"inconsistent header: dim[0] = " + std::to_string(ndim) + " (must be 1..7)"};
+  std::uint64_t voxels = 1;
+  for (int d = 1; d <= ndim; ++d) {
+    const int n = i16(40 + 2 * d);
+    if (n < 1)
+      return {"inconsistent header: dim[" + std::to_string(d) + "] = " + std::to_string(n) + " with dim[0] = " +
+              std::to_string(ndim)};
+    voxels *= std::uint64_t(n);
+  }
+  const int bitpix = i16(72);
+  const int datatype = i16(70);
+  int expected_bits = 0;
+  switch (datatype) {
+    case 2: case 256: expected_bits = 8; break;            // uint8, int8
+    case 4: case 512: expected_bits = 16; break;           // int16, uint16
+    case 8: case 16: case 768: expected_bits = 32; break;  // int32, float32, uint32
+    case 64: case 1024: case 1280: expected_bits = 64; break;
+    case 128: expected_bits = 24; break;                  // rgb24
+    case 32: expected_bits = 64; break;                   // complex64
+    default: return {"unsupported or invalid NIfTI datatype " + std::to_string(datatype)};
+  }
+  if (bitpix != expected_bits)
+    return {"inconsistent header: bitpix " + std::to_string(bitpix) + " does not match datatype " +
+            std::to_string(datatype)};
+  const std::uint64_t bytes = voxels * std::uint64_t(bitpix / 8);
+  if (voxels > kMaxVoxels) return {"header claims an absurd image size (" + std::to_string(voxels) + " voxels)"};
+  if (const auto ram = physical_memory_bytes(); ram && bytes > ram)
+    return {"header claims " + gib(bytes) + " of voxels, more than this machine's " + gib(ram) + " of memory"};
+  const float vox_offset = f32(108);
+  const bool single_file = std::memcmp(h + 344, "n+1", 4) == 0;
+  if (single_file) {
+    if (!(vox_offset >= 348.f)) return {"inconsistent header: vox_offset " + std::to_string(vox_offset)};
+    const std::uint64_t need = std::uint64_t(vox_offset) + bytes;
+    std::error_code ec;
+    if (!gz) {
+      const auto size = std::filesystem::file_size(path, ec);
+      if (!ec && size < need)
+        return {"file holds " + std::to_string(size) + " bytes but the header needs " + std::to_string(need) +
+                " (truncated or wrong dims)"};
+    } else if (need < (1ull << 32)) {
+      // gzip keeps the uncompressed size (mod 2^32) in its last 4 bytes.
+      std::ifstream in(path, std::ios::binary | std::ios::ate);
+      const auto end = std::uint64_t(in.tellg());
+      if (in && end >= 18) {
+        in.seekg(std::streamoff(end - 4));
+        unsigned char t[4];
+        in.read(reinterpret_cast<char*>(t), 4);
+        const std::uint64_t isize = std::uint64_t(t[0]) | std::uint64_t(t[1]) << 8 | std::uint64_t(t[2]) << 16 |
+                                    std::uint64_t(t[3]) << 24;
+        if (in && isize < need)
+          return {"file holds " + std::to_string(isize) + " uncompressed bytes but the header needs " +
+                  std::to_string(need) + " (truncated or wrong dims)"};
+      }
+    }
+  }
+  for (int d = 1; d <= std::min(ndim, 3); ++d) {
+    const float p = f32(76 + 4 * d);
+    if (!std::isfinite(p) || p == 0.f) return {"inconsistent header: pixdim[" + std::to_string(d) + "] = " + std::to_string(p)};
+  }
+  const float slope = f32(112), inter = f32(116);
+  if (std::isfinite(slope) && slope != 0.f && (slope != 1.f || inter != 0.f))
+    out.rescaled_non_integral = std::abs(slope - std::round(slope)) > 0 || std::abs(inter - std::round(inter)) > 0 ||
+                                datatype == 16 || datatype == 64;
+  return out;
+}
 
 template <class T>
 Result<Volume> read_as(const std::string& path, itk::ImageIOBase* io) {
@@ -50,6 +176,12 @@ Result<Volume> read_volume_file(const std::string& path) {
   if (ext != "nii" && ext != "nii.gz" && ext != "mha" && ext != "mhd")
     return Error{path + ": unsupported volume format '." + ext + "' (expected .nii, .nii.gz, .mha, .mhd)"};
   if (fs::file_size(path, ec) == 0) return Error{path + ": file is empty"};
+  bool force_float = false;
+  if (ext == "nii" || ext == "nii.gz") {
+    const NiftiCheck check = check_nifti_header(path, ext == "nii.gz");
+    if (!check.problem.empty()) return Error{path + ": " + check.problem};
+    force_float = check.rescaled_non_integral;
+  }
   try {
     itk::ImageIOBase::Pointer io =
         itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::CommonEnums::IOFileMode::ReadMode);
@@ -67,12 +199,15 @@ Result<Volume> read_volume_file(const std::string& path) {
       voxels *= n;
       if (voxels > kMaxVoxels) return Error{path + ": header claims an absurd image size"};
     }
+    if (const auto ram = physical_memory_bytes(); ram && voxels * io->GetComponentSize() > ram)
+      return Error{path + ": header claims " + gib(voxels * io->GetComponentSize()) +
+                   " of voxels, more than this machine's " + gib(ram) + " of memory"};
     if (io->GetNumberOfComponents() != 1)
       return Error{path + ": expected scalar voxels, file has " +
                    std::to_string(io->GetNumberOfComponents()) + " components per voxel"};
     using C = itk::IOComponentEnum;
     Result<Volume> vol = Error{""};
-    switch (io->GetComponentType()) {
+    switch (force_float ? C::FLOAT : io->GetComponentType()) {
       case C::UCHAR: vol = read_as<std::uint8_t>(path, io); break;
       case C::CHAR:
       case C::SHORT: vol = read_as<std::int16_t>(path, io); break;
@@ -87,6 +222,23 @@ Result<Volume> read_volume_file(const std::string& path) {
   } catch (const std::exception& e) {
     return Error{path + ": cannot read volume (" + std::string(e.what()) + ")"};
   }
+}
+
+Result<Volume> read_volume(const std::string& path, const std::string& series_id, const LoadControl* control) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return Error{path + ": file not found"};
+  const std::string ext = file_extension(path);
+  const bool itk_format = ext == "nii" || ext == "nii.gz" || ext == "mha" || ext == "mhd";
+  if (!fs::is_directory(path, ec) && itk_format) {
+    if (!series_id.empty()) return Error{path + ": --series applies to DICOM input only"};
+    return read_volume_file(path);
+  }
+  if (fs::is_directory(path, ec) || ext == "dcm" || ext == "ima" || is_dicom_file(path))
+    return read_dicom_volume(path, series_id, control);
+  if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0) return Error{path + ": file is empty"};
+  return Error{path + ": unsupported volume format" + (ext.empty() ? std::string() : " '." + ext + "'") +
+               " (expected a DICOM folder or file, .nii, .nii.gz, .mha or .mhd)"};
 }
 
 Status write_volume_file(const std::string& path, const Volume& volume) {

@@ -3,12 +3,18 @@
 // ITK already converts NIfTI's RAS (qform/sform) to LPS, so the geometry here matches DICOM's.
 #include <string>
 
+#include "io/load_control.h"
 #include "scene/result.h"
 #include "scene/volume.h"
 
 namespace rvx {
 
 Result<Volume> read_volume_file(const std::string& path);
+
+// Any volume source: a DICOM folder (scanned recursively) or file, NIfTI or MetaImage.
+// `series_id` picks a DICOM series (see io/dicom_series.h); empty: the only one there.
+Result<Volume> read_volume(const std::string& path, const std::string& series_id = {},
+                           const LoadControl* control = nullptr);
 
 // Writes NIfTI (by extension .nii/.nii.gz) or MetaImage; LPS -> RAS is ITK's job in the header.
 Status write_volume_file(const std::string& path, const Volume& volume);

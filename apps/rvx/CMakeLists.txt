@@ -1,3 +1,5 @@
-add_executable(rvx main.cpp commands.h cmd_render.cpp)
-target_link_libraries(rvx PRIVATE rvx_render rvx_io)
+add_executable(rvx main.cpp commands.h cmd_render.cpp
+  cmd_series.cpp cmd_info.cpp cmd_convert.cpp progress.h progress.cpp volume_json.h)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(rvx PRIVATE rvx_render rvx_io nlohmann_json::nlohmann_json)
 install(TARGETS rvx RUNTIME DESTINATION bin)

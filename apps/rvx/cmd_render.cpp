@@ -6,6 +6,7 @@
 #include "io/atomic_file.h"
 #include "io/png.h"
 #include "io/scene_loader.h"
+#include "progress.h"
 #include "render/caster.h"
 #include "render/options.h"
 
@@ -50,7 +51,11 @@ int render(const Args& args) {
   if (!job->stats_path.empty())
     if (auto why = check_output_path(job->stats_path, "--stats", "json"); !why.empty()) return fail(why);
 
-  auto scene = load_scene(job->scene);
+  Result<Scene> scene = Error{""};
+  {
+    ProgressBar bar;  // a DICOM series can take a while
+    scene = load_scene(job->scene, bar.control());
+  }
   if (!scene) return fail(scene.error());
 
   Image image;

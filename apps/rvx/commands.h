@@ -8,6 +8,9 @@ namespace rvx::cmd {
 using Args = std::vector<std::string>;
 
 int render(const Args& args);
+int series(const Args& args);
+int info(const Args& args);
+int convert(const Args& args);
 
 // Prints "rvx: <message>" on stderr and returns 1: every failure is one clear line.
 int fail(const std::string& message);

@@ -16,6 +16,9 @@ struct Command {
 
 const Command kCommands[] = {
     {"render", "render a volume and meshes (or the embedded demo) to a PNG", rvx::cmd::render},
+    {"series", "list the DICOM series in a folder and their problems", rvx::cmd::series},
+    {"info", "geometry and value range of a volume (DICOM, NIfTI, MetaImage)", rvx::cmd::info},
+    {"convert", "write a volume (e.g. a DICOM series) as NIfTI", rvx::cmd::convert},
 };
 
 void usage() {

@@ -53,16 +53,22 @@ std::string set_number(double& field, const std::string& v, double lo, double hi
 
 std::vector<OptionSpec> make_specs() {
   std::vector<OptionSpec> s;
-  s.push_back({"--volume", "PATH", "volume: NIfTI (.nii, .nii.gz) or MetaImage (.mha, .mhd)",
+  s.push_back({"--volume", "PATH", "volume: DICOM folder or file, NIfTI (.nii, .nii.gz) or MetaImage (.mha, .mhd)",
                [](RenderJob& j, const std::string& v) {
                  j.scene.volume_path = v;
                  j.scene.demo = false;
                  return std::string();
                }});
+  s.push_back({"--series", "UID", "DICOM series of the --volume folder (see rvx series)",
+               [](RenderJob& j, const std::string& v) {
+                 if (v.empty()) return std::string("expected a SeriesInstanceUID");
+                 j.scene.series_uid = v;
+                 return std::string();
+               }});
   s.push_back({"--mesh", "PATH", "add a mesh (OFF, OBJ, STL, PLY) in patient mm; repeatable",
                [](RenderJob& j, const std::string& v) {
                  j.scene.demo = false;
-                 j.scene.meshes.push_back({v, std::nullopt, std::nullopt});
+                 j.scene.meshes.push_back({v, std::nullopt, std::nullopt, {}});
                  return std::string();
                }});
   s.push_back({"--mesh-color", "#RRGGBB", "colour of the --mesh before it",
@@ -71,6 +77,15 @@ std::vector<OptionSpec> make_specs() {
                  auto c = parse_hex_color(v);
                  if (!c) return "expected #RRGGBB, got '" + v + "'";
                  j.scene.meshes.back().color = *c;
+                 return std::string();
+               }});
+  s.push_back({"--mesh-transform", "t=x,y,z;r=rx,ry,rz;s=k|FILE",
+               "place the --mesh before it: scale, rotate (deg, x then y then z), translate (mm); "
+               "or a file with a 4x4 matrix",
+               [](RenderJob& j, const std::string& v) {
+                 if (j.scene.meshes.empty()) return std::string("must follow a --mesh");
+                 if (v.empty()) return std::string("expected a placement");
+                 j.scene.meshes.back().transform = v;
                  return std::string();
                }});
   s.push_back({"--mesh-opacity", "A", "opacity 0..1 of the --mesh before it",

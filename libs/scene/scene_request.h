@@ -13,10 +13,14 @@ struct MeshRequest {
   std::string path;
   std::optional<glm::vec3> color;  // 0..1
   std::optional<float> opacity;    // 0..1
+  // Placement into patient space: "t=x,y,z;r=rx,ry,rz;s=k" or a 4x4 matrix file; empty: the
+  // file is in patient mm already. Parsed by io/mesh_io (parse_mesh_transform).
+  std::string transform;
 };
 
 struct SceneRequest {
-  std::string volume_path;        // empty: no volume (unless demo)
+  std::string volume_path;        // empty: no volume (unless demo); file or DICOM folder
+  std::string series_uid;         // DICOM series (or "UID#n" stack) to load; empty: the only one
   std::vector<MeshRequest> meshes;
   std::string transfer_function_path;  // empty: default for the volume
   bool demo = false;              // the embedded demo scene; files given are added to it

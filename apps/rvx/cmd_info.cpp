@@ -1,0 +1,81 @@
+// rvx info PATH [--series UID] [--json]: geometry and value range of a volume.
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "io/atomic_file.h"
+#include "io/dicom_series.h"
+#include "io/volume_io.h"
+#include "progress.h"
+#include "volume_json.h"
+
+namespace rvx::cmd {
+
+int info(const Args& args) {
+  std::string path, series_id;
+  bool json = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << "usage: rvx info PATH [--series UID] [--json]\n"
+                   "PATH: DICOM folder or file, NIfTI (.nii, .nii.gz) or MetaImage (.mha, .mhd).\n"
+                   "Prints dims, spacing_mm, origin_mm, direction (row-major 3x3, LPS), datatype, min,\n"
+                   "max and modality.\n";
+      return 0;
+    }
+    if (a == "--json") json = true;
+    else if (a == "--series") {
+      if (i + 1 >= args.size()) return fail("--series: missing value UID");
+      series_id = args[++i];
+    } else if (!a.empty() && a[0] == '-') return fail(a + ": unknown option (see rvx info --help)");
+    else if (path.empty()) path = a;
+    else return fail(a + ": only one input may be given");
+  }
+  if (path.empty()) return fail("info: an input volume is required");
+
+  Result<Volume> volume = Error{""};
+  nlohmann::json extra = nlohmann::json::object();
+  {
+    ProgressBar bar;
+    std::error_code ec;
+    const std::string ext = file_extension(path);
+    const bool itk = ext == "nii" || ext == "nii.gz" || ext == "mha" || ext == "mhd";
+    if (!itk && (std::filesystem::is_directory(path, ec) || is_dicom_file(path))) {
+      // DICOM goes through the scan here so the series and its notes can be shown too.
+      auto scan = scan_dicom(path, bar.control());
+      if (!scan) return fail(scan.error());
+      auto stack = select_dicom_stack(*scan, series_id);
+      if (!stack) return fail(stack.error());
+      extra["series_uid"] = (*stack)->series_uid;
+      extra["series"] = (*stack)->id;
+      extra["notes"] = (*stack)->notes;
+      volume = load_dicom_stack(**stack, bar.control());
+    } else {
+      volume = read_volume(path, series_id, bar.control());
+    }
+  }
+  if (!volume) return fail(volume.error());
+  const auto [lo, hi] = volume->value_range();
+  nlohmann::json j = geometry_json(volume->geometry);
+  j["datatype"] = volume->datatype_name();
+  j["min"] = lo;
+  j["max"] = hi;
+  if (!volume->modality.empty()) j["modality"] = volume->modality;
+  j.update(extra);
+  if (json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  const auto& g = volume->geometry;
+  std::cout << path << "\n  dims       " << g.dims.x << " x " << g.dims.y << " x " << g.dims.z << "\n  spacing_mm "
+            << j["spacing_mm"].dump() << "\n  origin_mm  " << j["origin_mm"].dump() << "\n  direction  "
+            << j["direction"].dump() << "\n  datatype   " << volume->datatype_name() << "\n  range      " << lo
+            << " .. " << hi << "\n";
+  if (!volume->modality.empty()) std::cout << "  modality   " << volume->modality << "\n";
+  if (extra.contains("series")) std::cout << "  series     " << extra["series"].get<std::string>() << "\n";
+  if (extra.contains("notes"))
+    for (const auto& n : extra["notes"]) std::cout << "  note: " << n.get<std::string>() << "\n";
+  return 0;
+}
+
+}  // namespace rvx::cmd

@@ -1,0 +1,747 @@
+#include "io/dicom_series.h"
+
+#include <dcmtk/config/osconfig.h>  // must come first
+#include <dcmtk/dcmdata/dcdeftag.h>
+#include <dcmtk/dcmdata/dcfilefo.h>
+#include <dcmtk/dcmdata/dcpixel.h>
+#include <dcmtk/dcmdata/dcrledrg.h>
+#include <dcmtk/dcmdata/dcxfer.h>
+#include <dcmtk/dcmjpeg/djdecode.h>
+#include <dcmtk/dcmjpls/djdecode.h>
+#include <dcmtk/oflog/oflog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+namespace rvx {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Codecs register once per process; DCMTK's own log is silenced because every problem is
+// reported through our messages instead.
+void init_dcmtk() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    OFLog::configure(OFLogger::OFF_LOG_LEVEL);
+    DJDecoderRegistration::registerCodecs();
+    DJLSDecoderRegistration::registerCodecs();
+    DcmRLEDecoderRegistration::registerCodecs();
+  });
+}
+
+std::string fmt(double v, int precision = 4) {
+  std::ostringstream o;
+  o.precision(precision);
+  o << v;
+  return o.str();
+}
+
+std::string get_string(DcmItem* item, const DcmTagKey& key) {
+  OFString s;
+  if (item && item->findAndGetOFStringArray(key, s).good()) {
+    std::string r = s.c_str();
+    while (!r.empty() && (r.back() == ' ' || r.back() == '\0')) r.pop_back();
+    return r;
+  }
+  return {};
+}
+
+bool get_doubles(DcmItem* item, const DcmTagKey& key, double* out, int n) {
+  // DCMTK zeroes the output on failure; keep the caller's default instead.
+  if (!item) return false;
+  double tmp[16];
+  for (int i = 0; i < n && i < 16; ++i)
+    if (item->findAndGetFloat64(key, tmp[i], i).bad() || !std::isfinite(tmp[i])) return false;
+  std::copy(tmp, tmp + std::min(n, 16), out);
+  return true;
+}
+
+bool get_double(DcmItem* item, const DcmTagKey& key, double& out) { return get_doubles(item, key, &out, 1); }
+
+int get_int(DcmItem* item, const DcmTagKey& key, int fallback) {
+  Sint32 v;
+  if (item && item->findAndGetSint32(key, v).good()) return int(v);
+  Uint16 u;
+  if (item && item->findAndGetUint16(key, u).good()) return int(u);
+  return fallback;
+}
+
+// Present but unparsable (a bad VR or value, e.g. NumberOfFrames "1A") is an error, not a default.
+bool has_bad_int(DcmItem* item, const DcmTagKey& key) {
+  if (!item || !item->tagExistsWithValue(key)) return false;
+  Sint32 v;
+  if (item->findAndGetSint32(key, v).good()) return false;
+  Uint16 u;
+  return item->findAndGetUint16(key, u).bad();
+}
+
+DcmItem* sequence_item(DcmItem* item, const DcmTagKey& seq, int index = 0) {
+  DcmItem* out = nullptr;
+  if (item && item->findAndGetSequenceItem(seq, out, index).good()) return out;
+  return nullptr;
+}
+
+// First two bytes of a file without the 128-byte preamble are a group number; DICOM files
+// without meta header (old ACR-NEMA style) start with group 0x0008 or 0x0002.
+bool looks_like_dicom_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char buf[132] = {};
+  in.read(buf, sizeof buf);
+  const auto n = in.gcount();
+  if (n >= 132 && std::memcmp(buf + 128, "DICM", 4) == 0) return true;
+  if (n < 8) return false;
+  const unsigned g_le = unsigned((unsigned char)buf[0]) | unsigned((unsigned char)buf[1]) << 8;
+  const unsigned g_be = unsigned((unsigned char)buf[1]) | unsigned((unsigned char)buf[0]) << 8;
+  return g_le == 0x0002 || g_le == 0x0008 || g_be == 0x0002 || g_be == 0x0008;
+}
+
+struct ParsedFile {
+  std::string skip_reason;  // set: the file gives no slices
+  std::string series_uid;   // known even for some bad files, so their series can be refused
+  bool is_image = false;    // has Rows/Columns: a broken image counts against its series
+  std::vector<DicomSlice> slices;
+  std::vector<std::string> sop_uids;  // per slice: SOP instance + frame, to drop copies
+  DicomStack proto;  // stack-level attributes of this file
+};
+
+bool integral(double v) { return std::abs(v - std::round(v)) < 1e-6; }
+
+ParsedFile parse_file(const std::string& path) {
+  ParsedFile pf;
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec) return pf.skip_reason = "cannot read file size", pf;
+  if (size == 0) return pf.skip_reason = "file is empty", pf;
+  if (!looks_like_dicom_bytes(path)) return pf.skip_reason = "not a DICOM file", pf;
+
+  DcmFileFormat ff;
+  // Values over 4 KiB (the pixel data) stay on disk until needed.
+  const OFCondition st = ff.loadFile(path.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect);
+  DcmDataset* ds = ff.getDataset();
+  pf.series_uid = get_string(ds, DCM_SeriesInstanceUID);
+  pf.proto.modality = get_string(ds, DCM_Modality);
+  pf.proto.description = get_string(ds, DCM_SeriesDescription);
+  pf.proto.series_number = get_int(ds, DCM_SeriesNumber, 0);
+  pf.is_image = get_int(ds, DCM_Rows, 0) > 0;
+  if (st.bad()) {
+    pf.skip_reason = std::string("unreadable DICOM (") + st.text() + ")";
+    return pf;
+  }
+  if (pf.series_uid.empty() && get_string(ds, DCM_SOPClassUID).empty())
+    return pf.skip_reason = "not a DICOM file", pf;
+  DcmElement* pixel = nullptr;
+  const bool has_pixels = ds->findAndGetElement(DCM_PixelData, pixel).good() && pixel;
+  if (!pf.is_image && !has_pixels) return pf.skip_reason = "no image (no pixel data)", pf;
+  if (!has_pixels) return pf.skip_reason = "missing pixel data", pf;
+  if (pf.series_uid.empty()) return pf.skip_reason = "missing SeriesInstanceUID", pf;
+
+  auto& s = pf.proto;
+  s.series_uid = pf.series_uid;
+  s.modality = get_string(ds, DCM_Modality);
+  s.description = get_string(ds, DCM_SeriesDescription);
+  s.series_number = get_int(ds, DCM_SeriesNumber, 0);
+  const std::string image_type = get_string(ds, DCM_ImageType);
+  s.localizer = image_type.find("LOCALIZER") != std::string::npos;
+  s.rows = get_int(ds, DCM_Rows, 0);
+  s.columns = get_int(ds, DCM_Columns, 0);
+  s.bits_allocated = get_int(ds, DCM_BitsAllocated, 0);
+  s.bits_stored = get_int(ds, DCM_BitsStored, s.bits_allocated);
+  s.high_bit = get_int(ds, DCM_HighBit, s.bits_stored - 1);
+  s.pixel_representation = get_int(ds, DCM_PixelRepresentation, 0);
+  const int samples = get_int(ds, DCM_SamplesPerPixel, 1);
+  const std::string photometric = get_string(ds, DCM_PhotometricInterpretation);
+  for (const auto& key : {DCM_NumberOfFrames, DCM_Rows, DCM_Columns, DCM_BitsAllocated, DCM_BitsStored})
+    if (has_bad_int(ds, key))
+      return pf.skip_reason = std::string("invalid value '") + get_string(ds, key) + "' for " +
+                              DcmTag(key).getTagName() + " (bad VR or value)",
+             pf;
+  const int frames = get_int(ds, DCM_NumberOfFrames, 1);
+  if (frames < 1) return pf.skip_reason = "NumberOfFrames is " + std::to_string(frames), pf;
+
+  if (s.rows <= 0 || s.columns <= 0) return pf.skip_reason = "missing or zero Rows/Columns", pf;
+  if (samples != 1 || (!photometric.empty() && photometric.rfind("MONOCHROME", 0) != 0))
+    return pf.skip_reason = "colour image (" + photometric + "), not a scalar volume slice", pf;
+  if (s.bits_allocated != 8 && s.bits_allocated != 16 && s.bits_allocated != 32)
+    return pf.skip_reason = "unsupported BitsAllocated " + std::to_string(s.bits_allocated), pf;
+  if (s.bits_stored < 1 || s.bits_stored > s.bits_allocated || s.high_bit < s.bits_stored - 1 ||
+      s.high_bit >= s.bits_allocated)
+    return pf.skip_reason = "inconsistent BitsStored/HighBit", pf;
+
+  const DcmXfer xfer(ds->getOriginalXfer());
+  if (xfer.isEncapsulated()) {
+    const auto x = xfer.getXfer();
+    const bool decodable = x == EXS_RLELossless || x == EXS_JPEGLSLossless || x == EXS_JPEGLSLossy ||
+                           (x >= EXS_JPEGProcess1 && x <= EXS_JPEGProcess14SV1);
+    if (!decodable)
+      return pf.skip_reason = std::string("transfer syntax '") + xfer.getXferName() + "' cannot be decoded", pf;
+  } else {
+    const std::uint64_t need = std::uint64_t(s.rows) * s.columns * frames * (s.bits_allocated / 8);
+    if (pixel->getLength() < need)
+      return pf.skip_reason = "pixel data holds " + std::to_string(pixel->getLength()) + " bytes, " +
+                              std::to_string(need) + " needed (truncated?)",
+             pf;
+    // More than one padding byte: the header's frames or sizes do not describe the data.
+    if (pixel->getLength() > need + 1)
+      return pf.skip_reason = "pixel data holds " + std::to_string(pixel->getLength()) + " bytes but Rows, Columns, " +
+                              "BitsAllocated and NumberOfFrames describe " + std::to_string(need),
+             pf;
+  }
+
+  // Geometry: top level for single-frame files; shared/per-frame functional groups for
+  // enhanced multi-frame objects.
+  DcmItem* shared = sequence_item(ds, DCM_SharedFunctionalGroupsSequence);
+  auto find_in_groups = [&](DcmItem* frame_item, const DcmTagKey& seq) -> DcmItem* {
+    if (DcmItem* it = sequence_item(frame_item, seq)) return it;
+    return sequence_item(shared, seq);
+  };
+  double iop[6], ps[2];
+  DcmItem* first_frame = sequence_item(ds, DCM_PerFrameFunctionalGroupsSequence, 0);
+  bool have_iop = get_doubles(ds, DCM_ImageOrientationPatient, iop, 6) ||
+                  get_doubles(find_in_groups(first_frame, DCM_PlaneOrientationSequence),
+                              DCM_ImageOrientationPatient, iop, 6);
+  bool have_ps = get_doubles(ds, DCM_PixelSpacing, ps, 2) ||
+                 get_doubles(find_in_groups(first_frame, DCM_PixelMeasuresSequence), DCM_PixelSpacing, ps, 2);
+  double thickness = 0.0;
+  if (!get_double(ds, DCM_SliceThickness, thickness))
+    get_double(find_in_groups(first_frame, DCM_PixelMeasuresSequence), DCM_SliceThickness, thickness);
+  if (!have_iop) return pf.skip_reason = "missing or invalid ImageOrientationPatient (cannot place it in patient space)", pf;
+  if (!have_ps) return pf.skip_reason = "missing or invalid PixelSpacing (cannot place it in patient space)", pf;
+  if (!(ps[0] > 0.0) || !(ps[1] > 0.0)) return pf.skip_reason = "PixelSpacing is not positive", pf;
+  s.row_cosine = {iop[0], iop[1], iop[2]};
+  s.column_cosine = {iop[3], iop[4], iop[5]};
+  s.row_spacing_mm = ps[0];
+  s.column_spacing_mm = ps[1];
+  s.slice_thickness_mm = thickness;
+  get_double(ds, DCM_GantryDetectorTilt, s.gantry_tilt_tag_deg);
+
+  double slope = 1.0, intercept = 0.0;
+  get_double(ds, DCM_RescaleSlope, slope);
+  get_double(ds, DCM_RescaleIntercept, intercept);
+  if (s.modality == "RTDOSE") get_double(ds, DCM_DoseGridScaling, slope);
+  const std::string sop = get_string(ds, DCM_SOPInstanceUID);
+  const int instance = get_int(ds, DCM_InstanceNumber, 0);
+
+  auto add_slice = [&](int frame, const double* ipp, double sl, double in) {
+    DicomSlice sl_;
+    sl_.file = path;
+    sl_.frame = frame;
+    sl_.position_mm = {ipp[0], ipp[1], ipp[2]};
+    sl_.slope = sl;
+    sl_.intercept = in;
+    sl_.instance_number = instance;
+    pf.slices.push_back(sl_);
+    pf.sop_uids.push_back(sop.empty() ? path + "#" + std::to_string(frame) : sop + "#" + std::to_string(frame));
+  };
+
+  double ipp[3];
+  if (frames == 1) {
+    if (!get_doubles(ds, DCM_ImagePositionPatient, ipp, 3) &&
+        !get_doubles(find_in_groups(first_frame, DCM_PlanePositionSequence), DCM_ImagePositionPatient, ipp, 3))
+      return pf.skip_reason = "missing or invalid ImagePositionPatient (cannot place it in patient space)", pf;
+    add_slice(0, ipp, slope, intercept);
+    return pf;
+  }
+  // Multi-frame: every frame needs its own position.
+  if (first_frame) {
+    for (int f = 0; f < frames; ++f) {
+      DcmItem* fi = sequence_item(ds, DCM_PerFrameFunctionalGroupsSequence, f);
+      if (!fi || !get_doubles(find_in_groups(fi, DCM_PlanePositionSequence), DCM_ImagePositionPatient, ipp, 3))
+        return pf.skip_reason = "multi-frame file: frame " + std::to_string(f + 1) + " has no position", pf;
+      double fiop[6];
+      if (get_doubles(find_in_groups(fi, DCM_PlaneOrientationSequence), DCM_ImageOrientationPatient, fiop, 6))
+        for (int a = 0; a < 6; ++a)
+          if (std::abs(fiop[a] - iop[a]) > 1e-4)
+            return pf.skip_reason = "multi-frame file: frames differ in orientation", pf;
+      double fsl = slope, fin = intercept;
+      DcmItem* pvt = find_in_groups(fi, DCM_PixelValueTransformationSequence);
+      get_double(pvt, DCM_RescaleSlope, fsl);
+      get_double(pvt, DCM_RescaleIntercept, fin);
+      add_slice(f, ipp, fsl, fin);
+    }
+    return pf;
+  }
+  if (get_doubles(ds, DCM_ImagePositionPatient, ipp, 3)) {
+    // RT dose style: offsets along the normal from the first frame's position.
+    const glm::dvec3 n = glm::normalize(glm::cross(s.row_cosine, s.column_cosine));
+    std::vector<double> offsets(frames);
+    bool have_offsets = true;
+    for (int f = 0; f < frames && have_offsets; ++f)
+      have_offsets = ds->findAndGetFloat64(DCM_GridFrameOffsetVector, offsets[f], f).good() && std::isfinite(offsets[f]);
+    if (have_offsets) {
+      for (int f = 0; f < frames; ++f) {
+        const double p[3] = {ipp[0] + offsets[f] * n.x, ipp[1] + offsets[f] * n.y, ipp[2] + offsets[f] * n.z};
+        add_slice(f, p, slope, intercept);
+      }
+      return pf;
+    }
+  }
+  pf.skip_reason = "multi-frame file without per-frame positions (cine or capture), not a volume";
+  return pf;
+}
+
+// Key of a stack within a series: images that can share one voxel grid.
+std::string stack_key(const DicomStack& s) {
+  std::ostringstream k;
+  k << s.series_uid << '|' << s.localizer << '|' << s.rows << 'x' << s.columns << '|' << s.bits_allocated
+    << '|' << s.pixel_representation;
+  auto r = [&](double v) { k << '|' << std::llround(v * 1e4); };
+  for (int a = 0; a < 3; ++a) r(s.row_cosine[a]);
+  for (int a = 0; a < 3; ++a) r(s.column_cosine[a]);
+  r(s.row_spacing_mm);
+  r(s.column_spacing_mm);
+  return k.str();
+}
+
+// Sorts the slices and derives the voxel grid, or says why there is none.
+void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
+  if (s.localizer) {
+    s.problem = "localizer/scout images, not a volume";
+    return;
+  }
+  glm::dvec3 row = s.row_cosine, col = s.column_cosine;
+  if (std::abs(glm::length(row) - 1.0) > 1e-3 || std::abs(glm::length(col) - 1.0) > 1e-3 ||
+      std::abs(glm::dot(row, col)) > 1e-3) {
+    s.problem = "ImageOrientationPatient is not two orthonormal vectors";
+    return;
+  }
+  row = glm::normalize(row);
+  col = glm::normalize(col - glm::dot(col, row) * row);
+  const glm::dvec3 n = glm::cross(row, col);
+
+  // Identical copies of a SOP instance (the same file twice) are harmless: keep one.
+  {
+    std::vector<std::size_t> order(s.slices.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::set<std::string> seen;
+    std::vector<DicomSlice> kept;
+    std::size_t dropped = 0;
+    for (std::size_t i = 0; i < s.slices.size(); ++i) {
+      if (!seen.insert(sop_uids[i]).second) {
+        ++dropped;
+        continue;
+      }
+      kept.push_back(s.slices[i]);
+    }
+    if (dropped) s.notes.push_back(std::to_string(dropped) + " duplicate copies of the same images ignored");
+    s.slices = std::move(kept);
+  }
+  auto along = [&](const DicomSlice& sl) { return glm::dot(sl.position_mm, n); };
+  std::stable_sort(s.slices.begin(), s.slices.end(),
+                   [&](const DicomSlice& a, const DicomSlice& b) { return along(a) < along(b); });
+  const std::size_t count = s.slices.size();
+  auto& g = s.geometry;
+  g.dims = {s.columns, s.rows, int(count)};
+  g.direction = glm::dmat3(row, col, n);
+  g.origin_mm = s.slices.front().position_mm;
+  double dz = s.slice_thickness_mm > 0.0 ? s.slice_thickness_mm : 1.0;
+  if (count == 1) {
+    s.notes.push_back("single image: slice thickness " + fmt(dz) + " mm used as spacing");
+  } else {
+    std::vector<double> gaps(count - 1);
+    for (std::size_t k = 0; k + 1 < count; ++k) gaps[k] = along(s.slices[k + 1]) - along(s.slices[k]);
+    for (std::size_t k = 0; k < gaps.size(); ++k)
+      if (gaps[k] < 0.01) {
+        std::size_t same = 2;
+        while (k + same - 1 < gaps.size() && gaps[k + same - 1] < 0.01) ++same;
+        s.problem = "duplicate slice positions: " + std::to_string(same) + " images at " + fmt(along(s.slices[k]), 6) +
+                    " mm along the normal (" + fs::path(s.slices[k].file).filename().string() + ", " +
+                    fs::path(s.slices[k + 1].file).filename().string() +
+                    "); several echoes, phases or acquisitions in one series?";
+        return;
+      }
+    std::vector<double> sorted = gaps;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double m = sorted[sorted.size() / 2];
+    const double tol = 0.01 * m + 0.001;
+    std::size_t missing = 0;
+    std::string first_missing, first_uneven;
+    double gmin = gaps[0], gmax = gaps[0];
+    for (std::size_t k = 0; k < gaps.size(); ++k) {
+      gmin = std::min(gmin, gaps[k]);
+      gmax = std::max(gmax, gaps[k]);
+      if (std::abs(gaps[k] - m) <= tol) continue;
+      const double ratio = gaps[k] / m;
+      if (ratio > 1.5 && std::abs(ratio - std::round(ratio)) < 0.1) {
+        missing += std::size_t(std::round(ratio)) - 1;
+        if (first_missing.empty())
+          first_missing = "between " + fmt(along(s.slices[k]), 6) + " and " + fmt(along(s.slices[k + 1]), 6) + " mm";
+      } else if (first_uneven.empty()) {
+        first_uneven = fmt(gaps[k]) + " mm between " + fmt(along(s.slices[k]), 6) + " and " +
+                       fmt(along(s.slices[k + 1]), 6) + " mm";
+      }
+    }
+    if (!first_uneven.empty()) {
+      s.problem = "non-uniform slice spacing: gaps from " + fmt(gmin) + " to " + fmt(gmax) + " mm (usual " + fmt(m) +
+                  " mm, e.g. " + first_uneven + ")";
+      return;
+    }
+    if (missing) {
+      s.problem = "missing slices: " + std::to_string(missing) + " slice(s) missing (first gap " + first_missing +
+                  ", spacing " + fmt(m) + " mm)";
+      return;
+    }
+    dz = (along(s.slices.back()) - along(s.slices.front())) / double(count - 1);
+    if (s.slice_thickness_mm > 0.0 && std::abs(s.slice_thickness_mm - dz) > tol)
+      s.notes.push_back("slice spacing " + fmt(dz) + " mm from positions (SliceThickness says " +
+                        fmt(s.slice_thickness_mm) + " mm)");
+
+    // In-plane drift of the positions: zero for a plain stack, linear in k for a tilted gantry.
+    const glm::dvec3 p0 = s.slices.front().position_mm;
+    auto inplane = [&](std::size_t k) {
+      const glm::dvec3 d = s.slices[k].position_mm - p0;
+      return d - glm::dot(d, n) * n;
+    };
+    double max_off = 0.0;
+    for (std::size_t k = 0; k < count; ++k) max_off = std::max(max_off, glm::length(inplane(k)));
+    const double px = std::min(s.row_spacing_mm, s.column_spacing_mm);
+    if (max_off > 0.05 * px) {
+      const double span = along(s.slices.back()) - along(s.slices.front());
+      const glm::dvec3 slope = inplane(count - 1) / span;
+      double residual = 0.0;
+      for (std::size_t k = 0; k < count; ++k)
+        residual = std::max(residual, glm::length(inplane(k) - (along(s.slices[k]) - along(s.slices[0])) * slope));
+      if (residual > 0.05 * px + 0.001) {
+        s.problem = "slice positions do not lie on a straight line (in-plane offsets up to " + fmt(max_off) +
+                    " mm that are not a constant tilt); several stacks in one series?";
+        return;
+      }
+      s.tilt_deg = std::atan(glm::length(slope)) * 180.0 / M_PI;
+      const double sa = glm::dot(slope, row) * dz / s.column_spacing_mm;  // columns per slice
+      const double sb = glm::dot(slope, col) * dz / s.row_spacing_mm;     // rows per slice
+      s.tilt_shift_px_per_slice = {sa, sb};
+      const double last = double(count - 1);
+      const double amin = std::min(0.0, last * sa), amax = std::max(0.0, last * sa);
+      const double bmin = std::min(0.0, last * sb), bmax = std::max(0.0, last * sb);
+      s.tilt_origin_px = {-amin, -bmin};
+      g.dims.x = s.columns + int(std::ceil(amax - amin - 1e-6));
+      g.dims.y = s.rows + int(std::ceil(bmax - bmin - 1e-6));
+      g.origin_mm = p0 + amin * s.column_spacing_mm * row + bmin * s.row_spacing_mm * col;
+      s.notes.push_back("gantry tilt " + fmt(s.tilt_deg) + " deg: slices shifted in-plane onto a " +
+                        std::to_string(g.dims.x) + "x" + std::to_string(g.dims.y) +
+                        " grid along the slice normal (bilinear)");
+    } else if (std::abs(s.gantry_tilt_tag_deg) > 0.01) {
+      s.notes.push_back("GantryDetectorTilt says " + fmt(s.gantry_tilt_tag_deg) +
+                        " deg but the positions lie along the normal: no correction needed");
+    }
+  }
+  g.spacing_mm = {s.column_spacing_mm, s.row_spacing_mm, dz};
+  if (auto why = g.validate(); !why.empty()) s.problem = why;
+}
+
+// Raw stored value of pixel `i` of a frame buffer, masked and sign-extended.
+struct PixelDecoder {
+  int bytes, bits_stored, shift;
+  bool is_signed;
+  std::uint32_t mask;
+  explicit PixelDecoder(const DicomStack& s)
+      : bytes(s.bits_allocated / 8),
+        bits_stored(s.bits_stored),
+        shift(s.high_bit + 1 - s.bits_stored),
+        is_signed(s.pixel_representation == 1),
+        mask(s.bits_stored >= 32 ? 0xffffffffu : ((1u << s.bits_stored) - 1u)) {}
+  double operator()(const unsigned char* buf, std::size_t i) const {
+    std::uint32_t raw;
+    if (bytes == 1) raw = buf[i];
+    else if (bytes == 2) {
+      std::uint16_t v;
+      std::memcpy(&v, buf + 2 * i, 2);
+      raw = v;
+    } else std::memcpy(&raw, buf + 4 * i, 4);
+    raw = (raw >> shift) & mask;
+    if (is_signed && bits_stored < 32 && (raw >> (bits_stored - 1)) & 1u) return double(std::int64_t(raw) - (std::int64_t(1) << bits_stored));
+    if (is_signed && bits_stored == 32) return double(std::int32_t(raw));
+    return double(raw);
+  }
+  double min_raw() const { return is_signed ? -std::ldexp(1.0, bits_stored - 1) : 0.0; }
+  double max_raw() const { return is_signed ? std::ldexp(1.0, bits_stored - 1) - 1.0 : std::ldexp(1.0, bits_stored) - 1.0; }
+};
+
+enum class OutType { u8, i16, u16, f32 };
+
+// The narrowest type the values can need. `checked` means the type fits the values seen in
+// practice but not every value the header allows, so each value is checked while loading.
+OutType choose_type(const DicomStack& s, bool& checked) {
+  checked = false;
+  bool all_integral = true;
+  const PixelDecoder dec(s);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& sl : s.slices) {
+    all_integral = all_integral && integral(sl.slope) && integral(sl.intercept);
+    for (double raw : {dec.min_raw(), dec.max_raw()}) {
+      const double v = raw * sl.slope + sl.intercept;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (!all_integral) return OutType::f32;
+  if (s.bits_allocated == 8 && lo >= 0 && hi <= 255) return OutType::u8;
+  if (lo >= -32768 && hi <= 32767) return OutType::i16;
+  if (lo >= 0 && hi <= 65535) return OutType::u16;
+  // E.g. signed 16-bit CT with intercept -1024: real data fits int16, the header's range not.
+  if (s.bits_allocated <= 16) {
+    checked = true;
+    return lo < 0 ? OutType::i16 : OutType::u16;
+  }
+  return OutType::f32;
+}
+
+struct Overflow {};
+
+template <class T>
+Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* control) {
+  const auto& g = s.geometry;
+  Volume vol;
+  vol.geometry = g;
+  vol.modality = s.modality;
+  std::vector<T> voxels;
+  try {
+    voxels.assign(g.voxel_count(), T{});
+  } catch (const std::bad_alloc&) {
+    return Error{s.slices.front().file + ": not enough memory for a " + std::to_string(g.dims.x) + "x" +
+                 std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z) + " volume"};
+  }
+  const PixelDecoder dec(s);
+  const std::size_t plane_in = std::size_t(s.rows) * std::size_t(s.columns);
+  const std::size_t plane_out = std::size_t(g.dims.x) * std::size_t(g.dims.y);
+  std::vector<unsigned char> frame(plane_in * std::size_t(dec.bytes));
+  std::vector<double> values(plane_in);
+  const bool tilted = s.tilt_deg != 0.0;
+  const double fill = s.modality == "CT" ? -1024.0 : 0.0;
+
+  auto store = [&](double v) -> T {
+    if constexpr (std::is_integral_v<T>) {
+      const double r = std::round(v);
+      if (checked && (r < double(std::numeric_limits<T>::min()) || r > double(std::numeric_limits<T>::max())))
+        throw Overflow{};
+      return T(r);
+    } else {
+      return T(v);
+    }
+  };
+
+  // Frames of one file are read through one dataset; files are visited in slice order.
+  std::string open_path;
+  std::unique_ptr<DcmFileFormat> ff;
+  Uint32 start_fragment = 0;
+  int last_frame = -1;
+  for (std::size_t k = 0; k < s.slices.size(); ++k) {
+    if (control && control->cancelled()) return Error{s.slices[k].file + ": loading cancelled"};
+    const DicomSlice& sl = s.slices[k];
+    if (sl.file != open_path) {
+      ff = std::make_unique<DcmFileFormat>();
+      const OFCondition st = ff->loadFile(sl.file.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect);
+      if (st.bad()) return Error{sl.file + ": unreadable DICOM (" + std::string(st.text()) + ")"};
+      open_path = sl.file;
+      start_fragment = 0;
+      last_frame = -1;
+    }
+    DcmDataset* ds = ff->getDataset();
+    DcmElement* pixel = nullptr;
+    if (ds->findAndGetElement(DCM_PixelData, pixel).bad() || !pixel)
+      return Error{sl.file + ": missing pixel data"};
+    if (sl.frame < last_frame) start_fragment = 0;  // out of order: let DCMTK find the fragment
+    OFString colour_model;
+    const OFCondition fst = pixel->getUncompressedFrame(ds, Uint32(sl.frame), start_fragment, frame.data(),
+                                                        Uint32(frame.size()), colour_model, nullptr);
+    if (fst.bad())
+      return Error{sl.file + ": cannot decode frame " + std::to_string(sl.frame + 1) + " (" + std::string(fst.text()) +
+                   ")"};
+    last_frame = sl.frame;
+    for (std::size_t i = 0; i < plane_in; ++i) values[i] = dec(frame.data(), i) * sl.slope + sl.intercept;
+
+    T* out = voxels.data() + k * plane_out;
+    if (!tilted) {
+      for (std::size_t i = 0; i < plane_in; ++i) out[i] = store(values[i]);
+    } else {
+      // Output (i', j') in slice k comes from source (i' - ox - k*sa, j' - oy - k*sb).
+      const double ox = s.tilt_origin_px.x + double(k) * s.tilt_shift_px_per_slice.x;
+      const double oy = s.tilt_origin_px.y + double(k) * s.tilt_shift_px_per_slice.y;
+      for (int j = 0; j < g.dims.y; ++j)
+        for (int i = 0; i < g.dims.x; ++i) {
+          const double x = double(i) - ox, y = double(j) - oy;
+          double v = fill;
+          if (x >= -1e-9 && y >= -1e-9 && x <= s.columns - 1 + 1e-9 && y <= s.rows - 1 + 1e-9) {
+            const int x0 = std::min(int(std::floor(x)), s.columns - 1), y0 = std::min(int(std::floor(y)), s.rows - 1);
+            const int x1 = std::min(x0 + 1, s.columns - 1), y1 = std::min(y0 + 1, s.rows - 1);
+            const double fx = std::clamp(x - x0, 0.0, 1.0), fy = std::clamp(y - y0, 0.0, 1.0);
+            auto at = [&](int xi, int yi) { return values[std::size_t(yi) * s.columns + xi]; };
+            v = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
+          }
+          out[std::size_t(j) * g.dims.x + i] = store(v);
+        }
+    }
+    if (control) control->report(double(k + 1) / double(s.slices.size()), "reading slices");
+  }
+  vol.voxels = std::move(voxels);
+  return vol;
+}
+
+}  // namespace
+
+bool is_dicom_file(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) == 0) return false;
+  if (!looks_like_dicom_bytes(path)) return false;
+  init_dcmtk();
+  DcmFileFormat ff;
+  return ff.loadFileUntilTag(path.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect, DCM_PixelData).good();
+}
+
+Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control) {
+  init_dcmtk();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return Error{path + ": not found"};
+  DicomScan scan;
+  scan.root = path;
+  std::vector<std::string> files;
+  if (fs::is_directory(path, ec)) {
+    for (fs::recursive_directory_iterator it(path, fs::directory_options::skip_permission_denied, ec), end;
+         !ec && it != end; it.increment(ec))
+      if (it->is_regular_file(ec)) files.push_back(it->path().string());
+    if (ec) return Error{path + ": cannot list folder (" + ec.message() + ")"};
+    std::sort(files.begin(), files.end());
+  } else {
+    files.push_back(path);
+  }
+
+  std::map<std::string, DicomStack> stacks;  // by stack key
+  std::map<std::string, std::vector<std::string>> sops;
+  std::map<std::string, std::vector<std::string>> lost;  // series uid -> unreadable files
+  std::map<std::string, DicomStack> lost_proto;
+  for (std::size_t f = 0; f < files.size(); ++f) {
+    if (control && control->cancelled()) return Error{path + ": scan cancelled"};
+    ParsedFile pf = parse_file(files[f]);
+    if (!pf.skip_reason.empty()) {
+      scan.skipped.push_back({files[f], pf.skip_reason});
+      if (pf.is_image && !pf.series_uid.empty()) {
+        lost[pf.series_uid].push_back(files[f] + ": " + pf.skip_reason);
+        lost_proto.try_emplace(pf.series_uid, pf.proto);
+      }
+    } else {
+      const std::string key = stack_key(pf.proto);
+      auto [it, fresh] = stacks.try_emplace(key, pf.proto);
+      DicomStack& s = it->second;
+      if (!fresh && s.description.empty()) s.description = pf.proto.description;
+      ++s.file_count;
+      s.slices.insert(s.slices.end(), pf.slices.begin(), pf.slices.end());
+      auto& su = sops[key];
+      su.insert(su.end(), pf.sop_uids.begin(), pf.sop_uids.end());
+    }
+    if (control) control->report(double(f + 1) / double(files.size()), "scanning");
+  }
+
+  // Name the stacks: the bare UID when a series is one stack, "UID#n" otherwise (volumes first).
+  std::map<std::string, std::vector<std::string>> by_series;
+  for (auto& [key, s] : stacks) by_series[s.series_uid].push_back(key);
+  for (auto& [uid, keys] : by_series) {
+    std::stable_sort(keys.begin(), keys.end(), [&](const std::string& a, const std::string& b) {
+      const auto &sa = stacks[a], &sb = stacks[b];
+      if (sa.localizer != sb.localizer) return !sa.localizer;
+      return sa.slices.size() > sb.slices.size();
+    });
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      DicomStack& s = stacks[keys[i]];
+      s.id = keys.size() == 1 ? uid : uid + "#" + std::to_string(i + 1);
+      check_stack(s, sops[keys[i]]);
+      if (keys.size() > 1 && !s.localizer)
+        s.notes.push_back("series " + uid + " holds " + std::to_string(keys.size()) +
+                          " stacks of different orientation or image size");
+      if (auto l = lost.find(uid); l != lost.end() && s.problem.empty() && !s.localizer)
+        s.problem = std::to_string(l->second.size()) + " file(s) of this series could not be used (" + l->second.front() +
+                    ")";
+    }
+  }
+  // A series whose every file was bad still shows up, so the user sees why it is missing.
+  for (auto& [uid, why] : lost)
+    if (!by_series.count(uid) && fs::is_directory(path, ec)) {
+      DicomStack s = lost_proto[uid];
+      s.id = s.series_uid = uid;
+      s.file_count = why.size();
+      s.problem = "no usable image (" + why.front() + ")";
+      stacks.emplace("~" + uid, s);
+    }
+  for (auto& [key, s] : stacks) scan.stacks.push_back(std::move(s));
+  std::stable_sort(scan.stacks.begin(), scan.stacks.end(), [](const DicomStack& a, const DicomStack& b) {
+    if (a.series_number != b.series_number) return a.series_number < b.series_number;
+    return a.id < b.id;
+  });
+  return scan;
+}
+
+Result<const DicomStack*> select_dicom_stack(const DicomScan& scan, const std::string& id) {
+  auto list = [&] {
+    std::string o;
+    for (const auto& s : scan.stacks) {
+      o += "\n  " + s.id + " (" + (s.modality.empty() ? "?" : s.modality) + ", " + std::to_string(s.slices.size()) +
+           " images" + (s.description.empty() ? "" : ", " + s.description) + ")";
+      if (!s.problem.empty()) o += ": " + s.problem;
+    }
+    return o;
+  };
+  if (scan.stacks.empty()) {
+    if (scan.skipped.size() == 1 && scan.skipped.front().file == scan.root)
+      return Error{scan.root + ": " + scan.skipped.front().reason};
+    std::string why = scan.root + ": no DICOM image series found";
+    if (!scan.skipped.empty())
+      why += " (" + std::to_string(scan.skipped.size()) + " file(s) skipped, e.g. " + scan.skipped.front().file + ": " +
+             scan.skipped.front().reason + ")";
+    return Error{why};
+  }
+  if (id.empty()) {
+    std::vector<const DicomStack*> volumes;
+    for (const auto& s : scan.stacks)
+      if (!s.localizer) volumes.push_back(&s);
+    if (volumes.size() == 1) return volumes.front();
+    if (volumes.empty()) return Error{scan.root + ": only localizer images, no volume series:" + list()};
+    return Error{scan.root + ": " + std::to_string(volumes.size()) + " series; choose one with --series:" + list()};
+  }
+  for (const auto& s : scan.stacks)
+    if (s.id == id) return &s;
+  std::vector<const DicomStack*> by_uid;
+  for (const auto& s : scan.stacks)
+    if (s.series_uid == id && !s.localizer) by_uid.push_back(&s);
+  if (by_uid.size() == 1) return by_uid.front();
+  if (by_uid.size() > 1)
+    return Error{scan.root + ": series " + id + " holds several stacks; choose one with --series:" + list()};
+  return Error{scan.root + ": no series '" + id + "'; found:" + list()};
+}
+
+Result<Volume> load_dicom_stack(const DicomStack& s, const LoadControl* control) {
+  init_dcmtk();
+  const std::string where = s.slices.empty() ? s.id : (s.file_count == 1 ? s.slices.front().file : "series " + s.id);
+  if (!s.problem.empty()) return Error{where + ": " + s.problem};
+  bool checked = false;
+  const OutType type = choose_type(s, checked);
+  try {
+    switch (type) {
+      case OutType::u8: return load_as<std::uint8_t>(s, checked, control);
+      case OutType::i16: return load_as<std::int16_t>(s, checked, control);
+      case OutType::u16: return load_as<std::uint16_t>(s, checked, control);
+      case OutType::f32: return load_as<float>(s, false, control);
+    }
+  } catch (const Overflow&) {
+    // Rare: values beyond the 16-bit range after rescaling. Start again in float (the integer
+    // buffer is gone by now, so the peak stays one buffer).
+    return load_as<float>(s, false, control);
+  }
+  return Error{where + ": unsupported pixel format"};
+}
+
+Result<Volume> read_dicom_volume(const std::string& path, const std::string& series_id, const LoadControl* control) {
+  auto scan = scan_dicom(path, control);
+  if (!scan) return Error{scan.error()};
+  auto stack = select_dicom_stack(*scan, series_id);
+  if (!stack) return Error{stack.error()};
+  return load_dicom_stack(**stack, control);
+}
+
+}  // namespace rvx
