@@ -26,6 +26,7 @@ add_library(rvx_render
   render/compositor.h
   render/caster.h render/caster.cpp
   render/options.h render/options.cpp
+  render/closed_mesh_rays.h render/closed_mesh_rays.cpp
 )
 target_include_directories(rvx_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rvx_render PUBLIC rvx_scene TBB::tbb Threads::Threads)

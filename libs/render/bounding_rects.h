@@ -33,10 +33,11 @@ class BoundingRects {
 
   template <IntersectTest Test>
   void collect(int x, int y, const FloatRay& ray, HitList& out, GeometryCounters& counters) const {
+    const RayTester<Test> tester(ray);
     const std::uint32_t n = std::uint32_t(rects_.size());
     counters.pixel_rect_tests += n;
     for (std::uint32_t f = 0; f < n; ++f)
-      if (rects_[f].contains(x, y)) test_face<Test>(*faces_, f, ray, out, counters);
+      if (rects_[f].contains(x, y)) test_face<Test>(*faces_, f, tester, out, counters);
   }
 
  private:

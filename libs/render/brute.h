@@ -11,8 +11,9 @@ class BruteForce {
   template <IntersectTest Test>
   void collect(int /*x*/, int /*y*/, const FloatRay& ray, HitList& out,
                GeometryCounters& counters) const {
+    const RayTester<Test> tester(ray);
     const std::uint32_t n = std::uint32_t(faces_->size());
-    for (std::uint32_t f = 0; f < n; ++f) test_face<Test>(*faces_, f, ray, out, counters);
+    for (std::uint32_t f = 0; f < n; ++f) test_face<Test>(*faces_, f, tester, out, counters);
   }
 
  private:

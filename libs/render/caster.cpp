@@ -129,8 +129,12 @@ void cast_with_test(const Frame& frame, const Method& method, const std::vector<
                     const RenderSettings& settings, Image& image,
                     tbb::enumerable_thread_specific<ThreadState>& states,
                     std::atomic<bool>& cancelled) {
-  cast_with_voxels<Method, IntersectTest::badouel>(frame, method, tiles, settings, image, states,
-                                                   cancelled);
+  if (settings.intersect == IntersectTest::watertight)
+    cast_with_voxels<Method, IntersectTest::watertight>(frame, method, tiles, settings, image, states,
+                                                        cancelled);
+  else
+    cast_with_voxels<Method, IntersectTest::badouel>(frame, method, tiles, settings, image, states,
+                                                     cancelled);
 }
 
 }  // namespace
@@ -141,7 +145,6 @@ std::string RenderSettings::validate() const {
   if (cells < 0) return "--cells must be positive";
   if (tile_px <= 0) return "tile size must be positive";
   if (threads < 0) return "thread count must not be negative";
-  if (intersect == IntersectTest::watertight) return "the watertight intersection test is not available yet";
   return {};
 }
 

@@ -33,6 +33,9 @@ PreparedFaces prepare_faces(const std::vector<TriangleMesh>& meshes) {
       f.v1 = float(b[f.i2] - a[f.i2]);
       f.u2 = float(c[f.i1] - a[f.i1]);
       f.v2 = float(c[f.i2] - a[f.i2]);
+      const double den = double(f.u1) * f.v2 - double(f.u2) * f.v1;
+      f.inv_den = den != 0.0 ? float(1.0 / den) : 0.f;
+      if (den == 0.0) f.normal = glm::vec3(0.f);  // zero area where it is tested: never hit
       out.faces.push_back(f);
       out.world_positions.push_back(glm::vec3(a));
       out.world_positions.push_back(glm::vec3(b));

@@ -128,6 +128,14 @@ std::vector<OptionSpec> make_specs() {
                  else return "expected brute, rects or grid, got '" + v + "'";
                  return std::string();
                }});
+  s.push_back({"--intersect", "badouel|watertight",
+               "ray-triangle test (default badouel, as the seed paper; watertight: Woop et al. 2013)",
+               [](RenderJob& j, const std::string& v) {
+                 if (v == "badouel") j.settings.intersect = IntersectTest::badouel;
+                 else if (v == "watertight") j.settings.intersect = IntersectTest::watertight;
+                 else return "expected badouel or watertight, got '" + v + "'";
+                 return std::string();
+               }});
   s.push_back({"--cells", "N", "viewport cells for --method grid (default: from rectangle sizes)",
                [](RenderJob& j, const std::string& v) {
                  const auto n = parse_int(v);

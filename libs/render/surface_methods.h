@@ -56,18 +56,36 @@ struct GeometryCounters {
   std::uint64_t intercepted_faces = 0;
 };
 
-// One face test, the same for all methods.
+// Per-ray state of a ray-triangle test, built once per ray by the methods' collect().
 template <IntersectTest Test>
-inline void test_face(const PreparedFaces& faces, std::uint32_t f, const FloatRay& ray,
-                      HitList& out, GeometryCounters& counters);
+struct RayTester;
 
 template <>
-inline void test_face<IntersectTest::badouel>(const PreparedFaces& faces, std::uint32_t f,
-                                              const FloatRay& ray, HitList& out,
-                                              GeometryCounters& counters) {
+struct RayTester<IntersectTest::badouel> {
+  FloatRay ray;
+  explicit RayTester(const FloatRay& r) : ray(r) {}
+  bool hit(const PreparedFaces& faces, std::uint32_t f, float& t) const {
+    return intersect_badouel(faces.faces[f], ray, t);
+  }
+};
+
+template <>
+struct RayTester<IntersectTest::watertight> {
+  WatertightRay ray;
+  explicit RayTester(const FloatRay& r) : ray(make_watertight_ray(r)) {}
+  bool hit(const PreparedFaces& faces, std::uint32_t f, float& t) const {
+    const glm::vec3* v = &faces.world_positions[3 * std::size_t(f)];
+    return intersect_watertight(ray, v[0], v[1], v[2], t);
+  }
+};
+
+// One face test, the same for all methods.
+template <IntersectTest Test>
+inline void test_face(const PreparedFaces& faces, std::uint32_t f, const RayTester<Test>& tester,
+                      HitList& out, GeometryCounters& counters) {
   ++counters.ray_face_tests;
   float t;
-  if (intersect_badouel(faces.faces[f], ray, t)) {
+  if (tester.hit(faces, f, t)) {
     ++counters.intercepted_faces;
     out.insert({t, f});
   }

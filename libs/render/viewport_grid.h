@@ -22,9 +22,11 @@ class ViewportGrid {
     const std::size_t cell = std::size_t(y / cell_px_) * std::size_t(cols_) + std::size_t(x / cell_px_);
     const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
     counters.pixel_rect_tests += end - begin;
+    if (begin == end) return;
+    const RayTester<Test> tester(ray);
     for (std::uint32_t i = begin; i < end; ++i) {
       const std::uint32_t f = cell_faces_[i];
-      if (rects_[f].contains(x, y)) test_face<Test>(*faces_, f, ray, out, counters);
+      if (rects_[f].contains(x, y)) test_face<Test>(*faces_, f, tester, out, counters);
     }
   }
 

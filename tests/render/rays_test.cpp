@@ -1,0 +1,79 @@
+// Ray order and placement: tiles cover the projected bounds once, centre first; the cell-size
+// heuristic follows its formula.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "render/caster.h"
+#include "render/rays.h"
+#include "render/viewport_grid.h"
+
+namespace rvx {
+namespace {
+
+TEST(Rays, CentreOutTilesCoverBoundsOnceNearestFirst) {
+  const PixelRect bounds{13, 7, 170, 121};
+  const int w = 200, h = 150, tile = 16;
+  const auto tiles = centre_out_tiles(bounds, w, h, tile);
+  std::vector<int> covered(std::size_t(w) * h, 0);
+  double last = -1.0;
+  for (const Tile& t : tiles) {
+    ASSERT_GE(t.x0, bounds.x0);
+    ASSERT_GE(t.y0, bounds.y0);
+    ASSERT_LE(t.x1, bounds.x1);
+    ASSERT_LE(t.y1, bounds.y1);
+    for (int y = t.y0; y <= t.y1; ++y)
+      for (int x = t.x0; x <= t.x1; ++x) ++covered[std::size_t(y) * w + x];
+    const double dx = 0.5 * (t.x0 + t.x1 + 1) - 0.5 * w, dy = 0.5 * (t.y0 + t.y1 + 1) - 0.5 * h;
+    const double d = dx * dx + dy * dy;
+    EXPECT_GE(d, last);
+    last = d;
+  }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      ASSERT_EQ(covered[std::size_t(y) * w + x], bounds.contains(x, y) ? 1 : 0) << x << "," << y;
+  // The first tile holds the viewport centre's pixel when the bounds do.
+  EXPECT_TRUE(tiles.front().x0 <= w / 2 && w / 2 <= tiles.front().x1 + 1);
+  EXPECT_TRUE(tiles.front().y0 <= h / 2 && h / 2 <= tiles.front().y1 + 1);
+}
+
+TEST(Rays, RendererFinishesTilesInCentreOutOrderOnOneThread) {
+  Scene scene;
+  scene.meshes.push_back(make_box({-10, -10, -10}, {10, 10, 10}));
+  Camera cam;
+  cam.width = 90;
+  cam.height = 70;
+  RenderSettings s;
+  s.threads = 1;
+  std::vector<Tile> seen;
+  s.on_tile = [&](const Tile& t) { seen.push_back(t); };
+  Image img;
+  auto stats = render(scene, cam, s, img);
+  ASSERT_TRUE(stats.ok());
+  const BoundingSphere b = scene.bounds();
+  const View view = make_view(cam, b.center, b.radius_mm);
+  const auto expected = centre_out_tiles(projected_scene_bounds(scene, view), cam.width, cam.height, s.tile_px);
+  ASSERT_EQ(seen.size(), expected.size());
+  std::uint64_t pixels = 0;
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].x0, expected[i].x0);
+    EXPECT_EQ(seen[i].y0, expected[i].y0);
+    pixels += std::uint64_t(seen[i].x1 - seen[i].x0 + 1) * (seen[i].y1 - seen[i].y0 + 1);
+  }
+  EXPECT_EQ(stats->rays, pixels);
+}
+
+TEST(ViewportGrid, CellSizeHeuristicFormula) {
+  // 100 rectangles of 4 x 4 px inside a 40 x 40 px object area: mean side 4 px;
+  // objects' projected area 1600 px^2, summed rectangle area 1600 px^2 -> coverage 1.
+  std::vector<PixelRect> rects;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) rects.push_back({4 * i, 4 * j, 4 * i + 3, 4 * j + 3});
+  rects.push_back({});  // empty rectangles are ignored
+  EXPECT_EQ(cell_size_heuristic(rects, 360, 360), 4);
+  // No rectangles: one cell for the whole viewport.
+  EXPECT_EQ(cell_size_heuristic({}, 360, 200), 360);
+}
+
+}  // namespace
+}  // namespace rvx
