@@ -10,6 +10,9 @@ add_library(rvx_io
   mesh_io.h mesh_io.cpp
   png.h png.cpp
   transfer_function_io.h transfer_function_io.cpp
+  label_table_io.h label_table_io.cpp
+  label_volume_io.h label_volume_io.cpp
+  paper_scene.h paper_scene.cpp
   scene_loader.h scene_loader.cpp
   atomic_file.h atomic_file.cpp
 )

@@ -1,5 +1,10 @@
 #include "io/scene_loader.h"
 
+#include <filesystem>
+
+#include "io/atomic_file.h"
+#include "io/label_table_io.h"
+#include "io/label_volume_io.h"
 #include "io/mesh_io.h"
 #include "io/transfer_function_io.h"
 #include "io/volume_io.h"
@@ -9,6 +14,8 @@ namespace rvx {
 
 Result<Scene> load_scene(const SceneRequest& request) {
   Scene scene;
+  // Whether the table in effect is the automatic one (window/level then builds a greyscale ramp).
+  bool automatic_table = false;
   if (request.demo) scene = make_demo_scene();
   if (!request.volume_path.empty()) {
     auto volume = read_volume_file(request.volume_path);
@@ -16,11 +23,58 @@ Result<Scene> load_scene(const SceneRequest& request) {
     scene.volume = std::move(volume.value());
     const auto [lo, hi] = scene.volume->value_range();
     scene.transfer_function = default_transfer_function(lo, hi, scene.volume->modality);
+    automatic_table = true;
   }
+  const auto [lo, hi] = scene.volume ? scene.volume->value_range() : std::pair<double, double>{0.0, 1.0};
   if (!request.transfer_function_path.empty()) {
-    auto tf = read_transfer_function(request.transfer_function_path);
-    if (!tf) return Error{tf.error()};
-    scene.transfer_function = std::move(tf.value());
+    if (auto preset = preset_transfer_function(request.transfer_function_path, lo, hi)) {
+      scene.transfer_function = *preset;
+    } else {
+      auto tf = read_transfer_function(request.transfer_function_path);
+      if (!tf) {
+        // A bare word is more likely a mistyped preset than a missing file.
+        const std::string& name = request.transfer_function_path;
+        if (name.find('.') == std::string::npos && name.find('/') == std::string::npos) {
+          std::string known;
+          for (const auto& p : preset_names()) known += (known.empty() ? "" : ", ") + p;
+          return Error{"--tf: '" + name + "' is neither a preset (" + known + ") nor a file"};
+        }
+        return Error{tf.error()};
+      }
+      scene.transfer_function = std::move(tf.value());
+    }
+    automatic_table = false;
+  }
+  if (request.window || request.level) {
+    if (automatic_table)
+      scene.transfer_function = greyscale_ramp(request.window.value_or(hi - lo),
+                                               request.level.value_or(0.5 * (lo + hi)));
+    else
+      scene.transfer_function = apply_window_level(scene.transfer_function, request.window, request.level);
+  }
+  if (!request.labels_path.empty()) {
+    if (!scene.volume) return Error{"--labels: a label volume needs an intensity volume (--volume)"};
+    auto labels = read_label_volume(request.labels_path);
+    if (!labels) return Error{labels.error()};
+    LabelVolume on_grid = resample_labels(*labels, scene.volume->geometry);
+    std::string table_path = request.label_table_path;
+    if (table_path.empty()) {
+      // mricron atlases ship "<atlas>.nii.txt" beside "<atlas>.nii.gz": use it when present.
+      std::string base = request.labels_path;
+      if (file_extension(base) == "nii.gz") base.resize(base.size() - 3);
+      std::error_code ec;
+      if (std::filesystem::exists(base + ".txt", ec)) table_path = base + ".txt";
+    }
+    if (!table_path.empty()) {
+      auto table = read_label_table(table_path, lo, hi);
+      if (!table) return Error{table.error()};
+      on_grid.table = std::move(table.value());
+    } else {
+      on_grid.table = default_label_table(on_grid.values_present());
+    }
+    scene.labels = std::move(on_grid);
+  } else if (!request.label_table_path.empty()) {
+    return Error{"--label-table: needs a label volume (--labels)"};
   }
   for (const auto& m : request.meshes) {
     auto mesh = read_mesh_file(m.path);

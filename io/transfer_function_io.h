@@ -3,6 +3,10 @@
 //   {"opacity_unit_distance_mm": 1.0,
 //    "points": [{"value": 0, "rgba": [0,0,0,0]}, {"value": 100, "rgba": [1,1,1,0.5]}]}
 // rgba in 0..1; the opacity is that of one unit distance of material.
+// Or separate curves, each optional (merged exactly, see merge_color_opacity):
+//   {"opacity_unit_distance_mm": 1.0,
+//    "color":   [{"value": 0, "rgb": [0,0,0]}, {"value": 100, "rgb": [1,0.8,0.7]}],
+//    "opacity": [{"value": 20, "alpha": 0}, {"value": 100, "alpha": 0.3}]}
 #include <string>
 
 #include "scene/classification.h"

@@ -5,6 +5,7 @@ add_library(rvx_scene
   scene/mesh.h scene/mesh.cpp
   scene/camera.h scene/camera.cpp
   scene/classification.h scene/classification.cpp
+  scene/label_volume.h scene/label_volume.cpp
   scene/scene.h scene/scene.cpp
   scene/scene_request.h
   scene/demo_scene.h scene/demo_scene.cpp
@@ -23,6 +24,10 @@ add_library(rvx_render
   render/viewport_grid.h render/viewport_grid.cpp
   render/rays.h render/rays.cpp
   render/volume_sampler.h
+  render/label_classifier.h render/label_classifier.cpp
+  render/empty_space.h render/empty_space.cpp
+  render/chart_svg.h render/chart_svg.cpp
+  render/speed_accuracy.h render/speed_accuracy.cpp
   render/compositor.h
   render/caster.h render/caster.cpp
   render/options.h render/options.cpp

@@ -11,6 +11,8 @@
 #include "render/bounding_rects.h"
 #include "render/brute.h"
 #include "render/compositor.h"
+#include "render/empty_space.h"
+#include "render/label_classifier.h"
 #include "render/viewport_grid.h"
 #include "render/volume_sampler.h"
 
@@ -41,11 +43,18 @@ struct Frame {
   CompositeParams params;
   glm::dmat4 world_to_index{1.0};
   glm::dvec3 box_hi{0.0};  // index-space box is [-0.5, box_hi]
+  // Segmented volume: per-label classification (label_lookup.labels null when unsegmented).
+  LabelClassification label_classes;
+  LabelLookup label_lookup;
+  EmptySpaceCache own_ess;  // used when the caller keeps no cache
+  EmptySpaceView ess_view;
+  std::vector<glm::vec3> face_normals;  // unit, world; only when shading
 };
 
 // Entry and exit of the ray in the volume's index-space box, slab method.
 VolumeSpan volume_span(const Frame& f, const Ray& ray) {
   VolumeSpan span;
+  span.dir_world = glm::vec3(ray.dir);
   const glm::dvec3 o = glm::dvec3(f.world_to_index * glm::dvec4(ray.origin, 1.0));
   const glm::dvec3 d = glm::dvec3(f.world_to_index * glm::dvec4(ray.dir, 0.0));
   double t0 = ray.t_min, t1 = 1e300;
@@ -73,6 +82,13 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
                 tbb::enumerable_thread_specific<ThreadState>& states, std::atomic<bool>& cancelled) {
   std::unique_ptr<VolumeSampler<Voxel>> sampler;
   if (frame.scene->volume) sampler = std::make_unique<VolumeSampler<Voxel>>(*frame.scene->volume);
+  // One model per frame: labels or the classification table (null: no volume).
+  std::unique_ptr<TableModel<Voxel>> table_model;
+  std::unique_ptr<LabelModel<Voxel>> label_model;
+  if (sampler && frame.label_lookup.labels)
+    label_model = std::make_unique<LabelModel<Voxel>>(LabelModel<Voxel>{sampler.get(), frame.label_lookup});
+  else if (sampler)
+    table_model = std::make_unique<TableModel<Voxel>>(TableModel<Voxel>{sampler.get(), &frame.lut});
   const bool has_faces = frame.faces.size() > 0;
   std::atomic<std::size_t> next{0};
   tbb::parallel_for(
@@ -97,9 +113,12 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
                 method.template collect<Test>(x, y, fray, st.hits, st.geometry);
                 st.geometry_ns += std::chrono::duration<double, std::nano>(Clock::now() - g0).count();
               }
-              const VolumeSpan span = sampler ? volume_span(frame, ray) : VolumeSpan{};
+              VolumeSpan span;
+              if (sampler) span = volume_span(frame, ray);
+              else span.dir_world = glm::vec3(ray.dir);
               const RayAccumulator acc =
-                  composite_ray<Voxel>(sampler.get(), span, st.hits, frame.params, st.composite);
+                  label_model ? composite_volume(label_model.get(), span, st.hits, frame.params, st.composite)
+                              : composite_volume(table_model.get(), span, st.hits, frame.params, st.composite);
               const glm::vec3 bg = frame.scene->background;
               image.at(x, y) = glm::vec4(acc.color + (1.f - acc.alpha) * bg, acc.alpha);
               ++st.rays;
@@ -178,6 +197,31 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
     frame.lut = ClassificationLut(scene.transfer_function, step);
     frame.world_to_index = scene.volume->geometry.world_to_index_matrix();
     frame.box_hi = glm::dvec3(scene.volume->geometry.dims) - 0.5;
+    if (scene.labels) {
+      frame.label_classes = make_label_classification(scene.labels->table, frame.lut, step);
+      frame.label_lookup = {scene.labels->labels.data(), frame.label_classes.classes.data(),
+                            std::uint32_t(frame.label_classes.classes.size())};
+    }
+    if (settings.empty_space_skipping) {
+      EmptySpaceCache& cache = settings.ess_cache ? *settings.ess_cache : frame.own_ess;
+      const EmptySpaceMap& map =
+          cache.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
+                    scene.labels ? &frame.label_classes : nullptr);
+      frame.ess_view = view_of(map);
+      frame.params.ess = &frame.ess_view;
+    }
+    // Gradients are taken per index unit; world normals need the inverse transpose.
+    const glm::dmat3 index_to_world(scene.volume->geometry.index_to_world_matrix());
+    frame.params.gradient_to_world = glm::mat3(glm::transpose(glm::inverse(index_to_world)));
+  }
+  frame.params.shading = settings.shading;
+  if (settings.shading) {
+    frame.face_normals.reserve(frame.faces.size());
+    for (const auto& f : frame.faces.faces) {
+      const float len = glm::length(f.normal);
+      frame.face_normals.push_back(len > 0.f ? f.normal / len : glm::vec3(0.f));
+    }
+    frame.params.face_normal = frame.face_normals.data();
   }
   frame.params.lut = &frame.lut;
   frame.params.mesh_rgba = frame.mesh_rgba.data();

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <functional>
 
+#include "render/empty_space.h"
 #include "render/image.h"
 #include "render/intersect.h"
 #include "render/rays.h"
@@ -21,6 +22,11 @@ struct RenderSettings {
   double step_mm = 0.0;      // volume sample step; 0: half the smallest voxel spacing
   double ert_threshold = 0.99;  // early ray termination; 1.0 switches it off
   bool opacity_correction = true;
+  bool empty_space_skipping = true;  // same image either way; off only to measure
+  bool shading = false;              // gradient Phong for volume samples, face-normal Phong for meshes
+  // Keeps the empty-space bricks between frames (rebuilt when the volume or the classification
+  // changes); null: built for each frame.
+  EmptySpaceCache* ess_cache = nullptr;
   int threads = 0;           // 0: all cores
   int tile_px = 16;
   // Checked between tiles: set it to abandon the frame (render returns an error).

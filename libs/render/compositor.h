@@ -6,9 +6,17 @@
 // part of length l gets the corrected opacity O' = 1 - (1 - O)^(l / s), so a homogeneous medium
 // composites to the same total whatever surfaces lie inside it. Without correction the sample is
 // composited whole at its midpoint, before or after the hit (the naive merge, kept to measure).
+//
+// Empty-space skipping passes over samples in bricks the classification makes transparent
+// (they would add exactly nothing), jumping to the brick's exit when no surface lies between.
+// Early termination stops once the accumulated opacity reaches the threshold: what is left
+// could change the pixel by at most 1 - threshold per channel.
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
+#include "render/empty_space.h"
+#include "render/label_classifier.h"
 #include "render/surface_methods.h"
 #include "render/volume_sampler.h"
 
@@ -30,6 +38,16 @@ struct CompositeCounters {
   std::uint64_t rays_terminated_early = 0;
 };
 
+// Headlight Phong (light at the eye, so the half vector is the view direction); two-sided.
+struct PhongParams {
+  float ambient = 0.3f, diffuse = 0.7f, specular = 0.25f, shininess = 24.f;
+  glm::vec3 shade(const glm::vec3& rgb, float n_dot_v) const {
+    const float d = std::abs(n_dot_v);
+    return glm::min(rgb * (ambient + diffuse * d) + glm::vec3(specular * std::pow(d, shininess)),
+                    glm::vec3(1.f));
+  }
+};
+
 // Frame-constant inputs of the per-ray loop.
 struct CompositeParams {
   const ClassificationLut* lut = nullptr;
@@ -38,6 +56,12 @@ struct CompositeParams {
   float step_mm = 1.f;
   float ert_threshold = 0.99f;  // >= 1: no early termination
   bool opacity_correction = true;
+  const EmptySpaceView* ess = nullptr;  // null: no empty-space skipping
+  // Shading (off unless `shading`): volume normals from the gradient, meshes from face normals.
+  bool shading = false;
+  PhongParams phong;
+  glm::mat3 gradient_to_world{1.f};      // index-space gradient -> world (inverse transpose)
+  const glm::vec3* face_normal = nullptr;  // per face, unit, world
 };
 
 // The volume part of a ray in index space: p(t) = origin_idx + t * dir_idx for t in [t0, t1].
@@ -45,30 +69,53 @@ struct VolumeSpan {
   glm::vec3 origin_idx;
   glm::vec3 dir_idx;
   float t0 = 0.f, t1 = -1.f;  // empty when t1 <= t0
+  glm::vec3 dir_world{0.f, 1.f, 0.f};  // the ray's direction, for shading
 };
 
 inline float corrected_opacity(float step_alpha, float fraction) {
   return 1.f - std::pow(1.f - step_alpha, fraction);
 }
 
+// Sample models: where a sample's classified colour comes from. Concrete types, one per
+// instantiation of composite_volume, so the per-sample loop has no virtual call.
 template <class Voxel>
-RayAccumulator composite_ray(const VolumeSampler<Voxel>* sampler, const VolumeSpan& span,
-                             const HitList& hits, const CompositeParams& p,
-                             CompositeCounters& counters) {
+struct TableModel {
+  const VolumeSampler<Voxel>* sampler;
+  const ClassificationLut* lut;
+  glm::vec4 classify(const SampleCell& c) const { return lut->lookup(sampler->interpolate(c)); }
+};
+
+template <class Voxel>
+struct LabelModel {
+  const VolumeSampler<Voxel>* sampler;
+  LabelLookup labels;
+  glm::vec4 classify(const SampleCell& c) const {
+    return labels.classify(sampler->cells, c, sampler->interpolate(c));
+  }
+};
+
+template <class Model>
+RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, const HitList& hits,
+                                const CompositeParams& p, CompositeCounters& counters) {
   RayAccumulator acc;
   int h = 0;
   const int n = hits.count;
   auto surface = [&](int i) {
-    const glm::vec4& c = p.mesh_rgba[p.mesh_of_face[hits.hits[i].face]];
-    acc.add(glm::vec3(c), c.a);
+    const std::uint32_t face = hits.hits[i].face;
+    const glm::vec4& c = p.mesh_rgba[p.mesh_of_face[face]];
+    if (p.shading && p.face_normal)
+      acc.add(p.phong.shade(glm::vec3(c), glm::dot(p.face_normal[face], span.dir_world)), c.a);
+    else
+      acc.add(glm::vec3(c), c.a);
   };
   auto done = [&] { return acc.alpha >= p.ert_threshold; };
 
-  if (sampler && span.t1 > span.t0) {
+  if (model && span.t1 > span.t0) {
     while (h < n && hits.hits[h].t < span.t0) {
       surface(h++);
       if (done()) return ++counters.rays_terminated_early, acc;
     }
+    const auto& sampler = *model->sampler;
     const float s = p.step_mm, inv_s = 1.f / s;
     const int segments = int(std::ceil((span.t1 - span.t0) * inv_s));
     for (int k = 0; k < segments; ++k) {
@@ -76,10 +123,37 @@ RayAccumulator composite_ray(const VolumeSampler<Voxel>* sampler, const VolumeSp
       const float seg_end = std::min(seg_start + s, span.t1);
       const float len = seg_end - seg_start;
       const float mid = seg_start + 0.5f * len;
-      const glm::vec4& c = p.lut->lookup(sampler->sample(span.origin_idx + mid * span.dir_idx));
-      ++counters.samples;
-      const glm::vec3 rgb(c);
-      if (h < n && hits.hits[h].t < seg_end) {
+      const glm::vec3 pos = span.origin_idx + mid * span.dir_idx;
+      const SampleCell cell = sampler.cells.locate(pos);
+      const bool hit_here = h < n && hits.hits[h].t < seg_end;
+      glm::vec4 c(0.f);
+      if (p.ess && p.ess->empty(cell)) {
+        ++counters.samples_skipped;
+        if (!hit_here) {
+          // Segments k+1..last lie in this brick (mid before its exit) and end before the next
+          // hit; one segment of slack either way for rounding. They would add nothing.
+          const double exit = p.ess->exit_t(cell, span.origin_idx, span.dir_idx);
+          const double next_hit = h < n ? double(hits.hits[h].t) : std::numeric_limits<double>::infinity();
+          const double by_exit = std::floor((exit - span.t0) / s - 0.5) - 1.0;
+          const double by_hit = std::floor((next_hit - span.t0) / s) - 2.0;
+          const double last = std::min({by_exit, by_hit, double(segments - 1)});
+          if (last > double(k)) {
+            counters.samples_skipped += std::uint64_t(last) - std::uint64_t(k);
+            k = int(last);
+          }
+          continue;  // no hit, no opacity: the accumulator and the termination test are unchanged
+        }
+      } else {
+        c = model->classify(cell);
+        ++counters.samples;
+      }
+      glm::vec3 rgb(c);
+      if (p.shading && c.a > 0.f) {
+        const glm::vec3 g = p.gradient_to_world * sampler.gradient(pos);
+        const float g_len = glm::length(g);
+        if (g_len > 1e-6f) rgb = p.phong.shade(rgb, glm::dot(g, span.dir_world) / g_len);
+      }
+      if (hit_here) {
         if (p.opacity_correction) {
           float cur = seg_start;
           while (h < n && hits.hits[h].t < seg_end) {
@@ -113,6 +187,15 @@ RayAccumulator composite_ray(const VolumeSampler<Voxel>* sampler, const VolumeSp
     }
   }
   return acc;
+}
+
+// The classification-table case (no labels), as the caster and tests call it.
+template <class Voxel>
+RayAccumulator composite_ray(const VolumeSampler<Voxel>* sampler, const VolumeSpan& span,
+                             const HitList& hits, const CompositeParams& p, CompositeCounters& counters) {
+  if (!sampler) return composite_volume<TableModel<Voxel>>(nullptr, span, hits, p, counters);
+  const TableModel<Voxel> model{sampler, p.lut};
+  return composite_volume(&model, span, hits, p, counters);
 }
 
 }  // namespace rvx

@@ -81,9 +81,36 @@ std::vector<OptionSpec> make_specs() {
                  j.scene.meshes.back().opacity = float(a);
                  return std::string();
                }});
-  s.push_back({"--tf", "FILE.json", "classification table (scalar -> RGBA per unit distance)",
+  s.push_back({"--tf", "PRESET|FILE.json",
+               "classification table: a preset (ct-bone, ct-soft-tissue, ct-skin, ct-lung, ct-vessels, "
+               "mr-brain, mr-skin) or a JSON file",
                [](RenderJob& j, const std::string& v) {
                  j.scene.transfer_function_path = v;
+                 return std::string();
+               }});
+  s.push_back({"--window", "W", "window width: stretch the table's range onto [L-W/2, L+W/2] "
+               "(no --tf: greyscale ramp)",
+               [](RenderJob& j, const std::string& v) {
+                 double w = 0.0;
+                 if (auto why = set_number(w, v, 1e-6, 1e7, "a window width"); !why.empty()) return why;
+                 j.scene.window = w;
+                 return std::string();
+               }});
+  s.push_back({"--level", "L", "window centre (level), in the volume's units (HU for CT)",
+               [](RenderJob& j, const std::string& v) {
+                 double l = 0.0;
+                 if (auto why = set_number(l, v, -1e7, 1e7, "a level"); !why.empty()) return why;
+                 j.scene.level = l;
+                 return std::string();
+               }});
+  s.push_back({"--labels", "PATH", "label volume (NIfTI) segmenting --volume; resampled onto its grid",
+               [](RenderJob& j, const std::string& v) {
+                 j.scene.labels_path = v;
+                 return std::string();
+               }});
+  s.push_back({"--label-table", "FILE", "labels' names, colours, visibility: JSON, or mricron .txt/.lut",
+               [](RenderJob& j, const std::string& v) {
+                 j.scene.label_table_path = v;
                  return std::string();
                }});
   s.push_back({"--size", "WxH", "image size in pixels (default 512x512)",
@@ -146,6 +173,17 @@ std::vector<OptionSpec> make_specs() {
   s.push_back({"--no-opacity-correction", nullptr, "composite split samples whole (for comparison)",
                [](RenderJob& j, const std::string&) {
                  j.settings.opacity_correction = false;
+                 return std::string();
+               }});
+  s.push_back({"--no-ess", nullptr, "no empty-space skipping (same image, slower; for comparison)",
+               [](RenderJob& j, const std::string&) {
+                 j.settings.empty_space_skipping = false;
+                 return std::string();
+               }});
+  s.push_back({"--shading", nullptr, "Phong lighting: volume gradient normals, mesh face normals "
+               "(default: flat)",
+               [](RenderJob& j, const std::string&) {
+                 j.settings.shading = true;
                  return std::string();
                }});
   s.push_back({"--threads", "N", "worker threads (default: all cores)",

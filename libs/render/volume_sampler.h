@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -13,35 +14,67 @@
 
 namespace rvx {
 
-template <class Voxel>
-struct VolumeSampler {
-  const Voxel* data = nullptr;
+// The cell (8 voxels) a continuous index position falls in, and the position inside it.
+// i, j, k: the cell's lowest voxel; base: its linear index. Positions outside [0, n-1] are
+// clamped to the edge, so every position has a cell.
+struct SampleCell {
+  std::size_t base;
+  int i, j, k;
+  float fx, fy, fz;
+};
+
+// Cell geometry of a grid, shared by the intensity sampler, the label lookup and the bricks.
+struct CellLocator {
   int nx = 0, ny = 0, nz = 0;
   std::size_t stride_y = 0, stride_z = 0;
+  std::size_t di = 0, dj = 0, dk = 0;  // offsets to the other corners (0 along a 1-voxel axis)
 
-  explicit VolumeSampler(const Volume& v)
-      : data(std::get<std::vector<Voxel>>(v.voxels).data()),
-        nx(v.geometry.dims.x), ny(v.geometry.dims.y), nz(v.geometry.dims.z),
-        stride_y(std::size_t(nx)), stride_z(std::size_t(nx) * std::size_t(ny)) {}
+  CellLocator() = default;
+  explicit CellLocator(const glm::ivec3& dims)
+      : nx(dims.x), ny(dims.y), nz(dims.z), stride_y(std::size_t(nx)),
+        stride_z(std::size_t(nx) * std::size_t(ny)), di(nx > 1 ? 1 : 0),
+        dj(ny > 1 ? stride_y : 0), dk(nz > 1 ? stride_z : 0) {}
 
-  // Value at continuous index p; clamped to the edge voxels outside [0, n-1].
-  float sample(const glm::vec3& p) const {
+  SampleCell locate(const glm::vec3& p) const {
     const float x = std::clamp(p.x, 0.f, float(nx - 1));
     const float y = std::clamp(p.y, 0.f, float(ny - 1));
     const float z = std::clamp(p.z, 0.f, float(nz - 1));
     const int i = std::min(int(x), std::max(nx - 2, 0));
     const int j = std::min(int(y), std::max(ny - 2, 0));
     const int k = std::min(int(z), std::max(nz - 2, 0));
-    const float fx = x - float(i), fy = y - float(j), fz = z - float(k);
-    const std::size_t di = nx > 1 ? 1 : 0, dj = ny > 1 ? stride_y : 0, dk = nz > 1 ? stride_z : 0;
-    const Voxel* b = data + std::size_t(k) * stride_z + std::size_t(j) * stride_y + std::size_t(i);
-    const float c00 = float(b[0]) + (float(b[di]) - float(b[0])) * fx;
-    const float c10 = float(b[dj]) + (float(b[dj + di]) - float(b[dj])) * fx;
-    const float c01 = float(b[dk]) + (float(b[dk + di]) - float(b[dk])) * fx;
-    const float c11 = float(b[dk + dj]) + (float(b[dk + dj + di]) - float(b[dk + dj])) * fx;
-    const float c0 = c00 + (c10 - c00) * fy;
-    const float c1 = c01 + (c11 - c01) * fy;
-    return c0 + (c1 - c0) * fz;
+    return {std::size_t(k) * stride_z + std::size_t(j) * stride_y + std::size_t(i), i, j, k,
+            x - float(i), y - float(j), z - float(k)};
+  }
+};
+
+template <class Voxel>
+struct VolumeSampler {
+  const Voxel* data = nullptr;
+  CellLocator cells;
+
+  explicit VolumeSampler(const Volume& v)
+      : data(std::get<std::vector<Voxel>>(v.voxels).data()), cells(v.geometry.dims) {}
+
+  float interpolate(const SampleCell& c) const {
+    const std::size_t di = cells.di, dj = cells.dj, dk = cells.dk;
+    const Voxel* b = data + c.base;
+    const float c00 = float(b[0]) + (float(b[di]) - float(b[0])) * c.fx;
+    const float c10 = float(b[dj]) + (float(b[dj + di]) - float(b[dj])) * c.fx;
+    const float c01 = float(b[dk]) + (float(b[dk + di]) - float(b[dk])) * c.fx;
+    const float c11 = float(b[dk + dj]) + (float(b[dk + dj + di]) - float(b[dk + dj])) * c.fx;
+    const float c0 = c00 + (c10 - c00) * c.fy;
+    const float c1 = c01 + (c11 - c01) * c.fy;
+    return c0 + (c1 - c0) * c.fz;
+  }
+
+  // Value at continuous index p; clamped to the edge voxels outside [0, n-1].
+  float sample(const glm::vec3& p) const { return interpolate(cells.locate(p)); }
+
+  // Central differences of the interpolated field, one voxel either side, per index unit.
+  glm::vec3 gradient(const glm::vec3& p) const {
+    return 0.5f * glm::vec3(sample(p + glm::vec3(1, 0, 0)) - sample(p - glm::vec3(1, 0, 0)),
+                            sample(p + glm::vec3(0, 1, 0)) - sample(p - glm::vec3(0, 1, 0)),
+                            sample(p + glm::vec3(0, 0, 1)) - sample(p - glm::vec3(0, 0, 1)));
   }
 };
 
@@ -50,6 +83,9 @@ struct VolumeSampler {
 struct ClassificationLut {
   float lo = 0.f, scale = 0.f;
   std::vector<glm::vec4> rgba_step;  // rgb, opacity of one full step
+  // opaque_before[i]: entries before i with opacity > 0; answers "transparent over a value range"
+  // in O(1) for empty-space skipping.
+  std::vector<std::uint32_t> opaque_before;
 
   ClassificationLut() = default;
   ClassificationLut(const TransferFunction& tf, double step_mm, int size = 4096) {
@@ -65,11 +101,36 @@ struct ClassificationLut {
       c.a = float(1.0 - std::pow(1.0 - double(c.a), exponent));
       rgba_step[std::size_t(i)] = c;
     }
+    opaque_before.assign(std::size_t(size) + 1, 0);
+    for (int i = 0; i < size; ++i)
+      opaque_before[std::size_t(i) + 1] = opaque_before[std::size_t(i)] + (rgba_step[std::size_t(i)].a > 0.f);
   }
 
-  const glm::vec4& lookup(float value) const {
+  std::size_t index(float value) const {
     const float f = std::clamp((value - lo) * scale + 0.5f, 0.f, float(rgba_step.size() - 1));
-    return rgba_step[std::size_t(f)];
+    return std::size_t(f);
+  }
+  const glm::vec4& lookup(float value) const { return rgba_step[index(value)]; }
+
+  // True when every value in [vlo, vhi] classifies to opacity 0 (one entry of slack either side
+  // for the rounding of interpolated values).
+  bool transparent(float vlo, float vhi) const {
+    const std::size_t a = index(vlo), b = index(vhi);
+    const std::size_t i0 = a > 0 ? a - 1 : 0, i1 = std::min(b + 1, rgba_step.size() - 1);
+    return opaque_before[i1 + 1] == opaque_before[i0];
+  }
+  // Identifies what empty-space skipping depends on: where the table is transparent.
+  std::uint64_t transparency_key() const {
+    std::uint64_t h = 1469598103934665603ull;
+    auto mix = [&](std::uint64_t x) { h = (h ^ x) * 1099511628211ull; };
+    std::uint32_t bits;
+    std::memcpy(&bits, &lo, 4);
+    mix(bits);
+    std::memcpy(&bits, &scale, 4);
+    mix(bits);
+    mix(rgba_step.size());
+    for (const auto& c : rgba_step) mix(c.a > 0.f);
+    return h;
   }
 };
 

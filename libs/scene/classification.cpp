@@ -59,3 +59,130 @@ TransferFunction default_transfer_function(double lo, double hi, const std::stri
 }
 
 }  // namespace rvx
+
+namespace rvx {
+namespace {
+
+template <class P, class Get>
+auto interpolate_points(const std::vector<P>& pts, double v, Get get) {
+  if (v <= pts.front().value) return get(pts.front());
+  if (v >= pts.back().value) return get(pts.back());
+  auto hi = std::upper_bound(pts.begin(), pts.end(), v,
+                             [](double x, const P& p) { return x < p.value; });
+  auto lo = hi - 1;
+  const double span = hi->value - lo->value;
+  const float f = span > 0.0 ? float((v - lo->value) / span) : 1.f;
+  return get(*lo) + (get(*hi) - get(*lo)) * f;
+}
+
+struct Preset {
+  const char* name;
+  bool relative;  // values are fractions of the volume's range
+  std::vector<ControlPoint> points;
+};
+
+const std::vector<Preset>& presets() {
+  // Opacities per 1 mm. CT values from the usual HU ranges (fat -100, soft tissue 20..80,
+  // contrast vessels 200..400, cancellous bone 300..700, cortical bone >1000).
+  static const std::vector<Preset> all = {
+      {"ct-bone", false,
+       {{150.0, {0.9f, 0.8f, 0.7f, 0.f}}, {300.0, {0.93f, 0.85f, 0.75f, 0.12f}},
+        {700.0, {0.98f, 0.95f, 0.88f, 0.5f}}, {1500.0, {1.f, 1.f, 1.f, 0.9f}}}},
+      {"ct-soft-tissue", false,
+       {{-300.0, {0.f, 0.f, 0.f, 0.f}}, {-100.0, {0.9f, 0.8f, 0.45f, 0.01f}},
+        {20.0, {0.8f, 0.35f, 0.3f, 0.03f}}, {80.0, {0.9f, 0.45f, 0.4f, 0.08f}},
+        {300.0, {1.f, 0.9f, 0.8f, 0.2f}}, {1000.0, {1.f, 1.f, 1.f, 0.4f}}}},
+      {"ct-skin", false,
+       {{-500.0, {0.93f, 0.72f, 0.6f, 0.f}}, {-300.0, {0.93f, 0.72f, 0.6f, 0.3f}},
+        {-100.0, {0.93f, 0.75f, 0.65f, 0.9f}}}},
+      {"ct-lung", false,
+       {{-1000.0, {0.f, 0.f, 0.f, 0.f}}, {-900.0, {0.9f, 0.6f, 0.6f, 0.f}},
+        {-700.0, {0.9f, 0.6f, 0.6f, 0.02f}}, {-400.0, {0.9f, 0.5f, 0.5f, 0.f}},
+        {0.0, {0.8f, 0.2f, 0.2f, 0.f}}, {100.0, {0.85f, 0.2f, 0.2f, 0.3f}},
+        {1000.0, {1.f, 1.f, 1.f, 0.3f}}}},
+      {"ct-vessels", false,
+       {{100.0, {0.8f, 0.1f, 0.1f, 0.f}}, {200.0, {0.9f, 0.2f, 0.15f, 0.3f}},
+        {400.0, {1.f, 0.6f, 0.5f, 0.6f}}, {1000.0, {1.f, 1.f, 1.f, 0.8f}}}},
+      // T1 MR of the head: CSF dark and transparent, grey matter faint, white matter brighter.
+      {"mr-brain", true,
+       {{0.25, {0.f, 0.f, 0.f, 0.f}}, {0.45, {0.6f, 0.35f, 0.3f, 0.01f}},
+        {0.65, {0.85f, 0.6f, 0.55f, 0.03f}}, {0.85, {0.95f, 0.9f, 0.85f, 0.1f}},
+        {1.0, {1.f, 1.f, 1.f, 0.2f}}}},
+      // T1 MR with scalp: the outer surface only.
+      {"mr-skin", true,
+       {{0.08, {0.93f, 0.72f, 0.6f, 0.f}}, {0.2, {0.93f, 0.75f, 0.65f, 0.8f}},
+        {1.0, {0.95f, 0.85f, 0.8f, 0.9f}}}},
+  };
+  return all;
+}
+
+}  // namespace
+
+TransferFunction merge_color_opacity(std::vector<ColorPoint> color, std::vector<OpacityPoint> opacity,
+                                     double opacity_unit_distance_mm) {
+  TransferFunction tf;
+  tf.opacity_unit_distance_mm = opacity_unit_distance_mm;
+  if (color.empty() && opacity.empty()) return tf;
+  auto by_value = [](const auto& a, const auto& b) { return a.value < b.value; };
+  std::stable_sort(color.begin(), color.end(), by_value);
+  std::stable_sort(opacity.begin(), opacity.end(), by_value);
+  std::vector<double> values;
+  for (const auto& c : color) values.push_back(c.value);
+  for (const auto& o : opacity) values.push_back(o.value);
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  for (double v : values) {
+    const glm::vec3 rgb = color.empty() ? glm::vec3(1.f)
+                                        : interpolate_points(color, v, [](const ColorPoint& p) { return p.rgb; });
+    const float a = opacity.empty() ? 0.f
+                                    : interpolate_points(opacity, v, [](const OpacityPoint& p) { return p.alpha; });
+    tf.points.push_back({v, glm::vec4(rgb, a)});
+  }
+  return tf;
+}
+
+TransferFunction apply_window_level(const TransferFunction& tf, std::optional<double> window,
+                                    std::optional<double> level) {
+  if (tf.points.empty() || (!window && !level)) return tf;
+  const double first = tf.points.front().value, last = tf.points.back().value;
+  const double w0 = last - first, c0 = 0.5 * (first + last);
+  const double w = window ? *window : w0, c = level ? *level : c0;
+  TransferFunction out = tf;
+  for (auto& p : out.points)
+    p.value = w0 > 0.0 ? c + (p.value - c0) * (w / w0) : c;  // a one-value table just moves
+  return out;
+}
+
+TransferFunction greyscale_ramp(double window, double level) {
+  TransferFunction tf;
+  tf.opacity_unit_distance_mm = 1.0;
+  const double half = 0.5 * std::max(window, 1e-6);
+  tf.points = {{level - half, {0.f, 0.f, 0.f, 0.f}}, {level + half, {1.f, 1.f, 1.f, 1.f}}};
+  return tf;
+}
+
+std::optional<TransferFunction> preset_transfer_function(const std::string& name, double lo, double hi) {
+  for (const auto& p : presets()) {
+    if (name != p.name) continue;
+    TransferFunction tf;
+    tf.opacity_unit_distance_mm = 1.0;
+    tf.points = p.points;
+    if (p.relative) {
+      const double range = std::max(hi - lo, 1e-6);
+      for (auto& cp : tf.points) cp.value = lo + cp.value * range;
+    }
+    return tf;
+  }
+  return std::nullopt;
+}
+
+const std::vector<std::string>& preset_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& p : presets()) n.push_back(p.name);
+    return n;
+  }();
+  return names;
+}
+
+}  // namespace rvx

@@ -26,6 +26,12 @@ std::string Scene::validate() const {
       return "voxel count does not match the volume's dimensions";
     if (auto why = transfer_function.validate(); !why.empty()) return why;
   }
+  if (labels) {
+    if (!volume) return "a label volume needs an intensity volume";
+    if (labels->geometry.dims != volume->geometry.dims)
+      return "label volume is not on the intensity volume's grid";
+    if (auto why = labels->validate(); !why.empty()) return why;
+  }
   for (const auto& mesh : meshes)
     if (auto why = mesh.validate(); !why.empty()) return "mesh '" + mesh.name + "': " + why;
   return {};

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "scene/classification.h"
+#include "scene/label_volume.h"
 #include "scene/mesh.h"
 #include "scene/volume.h"
 
@@ -19,6 +20,8 @@ struct BoundingSphere {
 struct Scene {
   std::optional<Volume> volume;
   TransferFunction transfer_function;
+  // Segmentation of `volume`, on the volume's own grid (io/scene_loader resamples it there).
+  std::optional<LabelVolume> labels;
   std::vector<TriangleMesh> meshes;
   glm::vec3 background{0.f, 0.f, 0.f};
 

@@ -18,7 +18,10 @@ struct MeshRequest {
 struct SceneRequest {
   std::string volume_path;        // empty: no volume (unless demo)
   std::vector<MeshRequest> meshes;
-  std::string transfer_function_path;  // empty: default for the volume
+  std::string transfer_function_path;  // a preset name (ct-bone, ...) or a JSON file; empty: default
+  std::optional<double> window, level;  // remap the table, or a greyscale ramp (see classification.h)
+  std::string labels_path;              // label volume (NIfTI), resampled onto the volume's grid
+  std::string label_table_path;         // JSON, or mricron .txt (+ .lut) / .lut; empty: see loader
   bool demo = false;              // the embedded demo scene; files given are added to it
 };
 

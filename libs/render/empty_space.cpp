@@ -1,0 +1,128 @@
+#include "render/empty_space.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+namespace rvx {
+namespace {
+
+int bricks_along(int voxels) { return std::max(1, (voxels - 1 + kBrickCells - 1) / kBrickCells); }
+
+// Voxels touched by the cells of brick b along an axis of n voxels: cells [b*8, b*8+7] use
+// voxels up to one past the last cell.
+void voxel_range(int b, int n, int& first, int& last) {
+  first = b * kBrickCells;
+  last = std::min(first + kBrickCells, n - 1);
+}
+
+}  // namespace
+
+MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels) {
+  MinMaxBricks out;
+  const glm::ivec3 n = volume.geometry.dims;
+  out.dims = n;
+  out.count = {bricks_along(n.x), bricks_along(n.y), bricks_along(n.z)};
+  const std::size_t bricks = std::size_t(out.count.x) * out.count.y * out.count.z;
+  out.lo.assign(bricks, 0.f);
+  out.hi.assign(bricks, 0.f);
+  out.voxels = std::visit([](const auto& v) -> const void* { return v.data(); }, volume.voxels);
+  out.labels = labels ? labels->labels.data() : nullptr;
+  std::vector<std::vector<Label>> brick_labels(labels ? bricks : 0);
+  const VolumeGeometry& g = volume.geometry;
+  std::visit(
+      [&](const auto& voxels) {
+        tbb::parallel_for(0, out.count.z, [&](int bz) {
+          std::vector<Label> seen;
+          for (int by = 0; by < out.count.y; ++by)
+            for (int bx = 0; bx < out.count.x; ++bx) {
+              int i0, i1, j0, j1, k0, k1;
+              voxel_range(bx, n.x, i0, i1);
+              voxel_range(by, n.y, j0, j1);
+              voxel_range(bz, n.z, k0, k1);
+              float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+              seen.clear();
+              Label last = 0;
+              bool any = false;
+              for (int k = k0; k <= k1; ++k)
+                for (int j = j0; j <= j1; ++j) {
+                  const std::size_t row = g.linear_index(0, j, k);
+                  for (int i = i0; i <= i1; ++i) {
+                    const float v = float(voxels[row + std::size_t(i)]);
+                    lo = std::min(lo, v);
+                    hi = std::max(hi, v);
+                    if (labels) {
+                      const Label l = labels->labels[row + std::size_t(i)];
+                      if (any && l == last) continue;
+                      any = true;
+                      last = l;
+                      if (std::find(seen.begin(), seen.end(), l) == seen.end()) seen.push_back(l);
+                    }
+                  }
+                }
+              const std::size_t b = (std::size_t(bz) * out.count.y + std::size_t(by)) * out.count.x + std::size_t(bx);
+              out.lo[b] = lo;
+              out.hi[b] = hi;
+              if (labels) brick_labels[b] = seen;
+            }
+        });
+      },
+      volume.voxels);
+  if (labels) {
+    out.label_begin.assign(bricks + 1, 0);
+    for (std::size_t b = 0; b < bricks; ++b)
+      out.label_begin[b + 1] = out.label_begin[b] + std::uint32_t(brick_labels[b].size());
+    out.label_values.reserve(out.label_begin.back());
+    for (const auto& s : brick_labels) out.label_values.insert(out.label_values.end(), s.begin(), s.end());
+  }
+  return out;
+}
+
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut) {
+  EmptySpaceMap m;
+  m.count = bricks.count;
+  m.occupied.resize(bricks.brick_count());
+  for (std::size_t b = 0; b < bricks.brick_count(); ++b) {
+    m.occupied[b] = !lut.transparent(bricks.lo[b], bricks.hi[b]);
+    m.empty_bricks += !m.occupied[b];
+  }
+  return m;
+}
+
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels) {
+  EmptySpaceMap m;
+  m.count = bricks.count;
+  m.occupied.resize(bricks.brick_count());
+  for (std::size_t b = 0; b < bricks.brick_count(); ++b) {
+    bool visible = false;
+    for (std::uint32_t i = bricks.label_begin[b]; i < bricks.label_begin[b + 1] && !visible; ++i)
+      visible = !labels.transparent(bricks.label_values[i], bricks.lo[b], bricks.hi[b]);
+    m.occupied[b] = visible;
+    m.empty_bricks += !visible;
+  }
+  return m;
+}
+
+const EmptySpaceMap& EmptySpaceCache::get(const Volume& volume, const LabelVolume* labels,
+                                          const ClassificationLut& lut,
+                                          const LabelClassification* label_classes) {
+  const void* voxels = std::visit([](const auto& v) -> const void* { return v.data(); }, volume.voxels);
+  const void* label_data = labels ? labels->labels.data() : nullptr;
+  if (bricks_.voxels != voxels || bricks_.labels != label_data || bricks_.dims != volume.geometry.dims ||
+      bricks_.brick_count() == 0) {
+    bricks_ = build_minmax_bricks(volume, labels);
+    ++brick_builds;
+    have_map_ = false;
+  }
+  const std::uint64_t key = label_classes ? label_classes->transparency_key() ^ 0x9e3779b97f4a7c15ull
+                                          : lut.transparency_key();
+  if (!have_map_ || key != key_) {
+    map_ = label_classes ? classify_bricks(bricks_, *label_classes) : classify_bricks(bricks_, lut);
+    key_ = key;
+    have_map_ = true;
+    ++map_builds;
+  }
+  return map_;
+}
+
+}  // namespace rvx

@@ -1,0 +1,97 @@
+#pragma once
+// Empty-space skipping: bricks of 8x8x8 cells that the current classification makes fully
+// transparent are passed over without sampling. The image is bitwise the same as without:
+// a skipped sample is one whose opacity would have been exactly 0.
+//
+// Two layers, so that a change of classification costs little:
+//   MinMaxBricks  per volume: each brick's intensity range (over all voxels its cells touch)
+//                 and the labels present there; built once per volume.
+//   EmptySpaceMap per classification: which bricks can give opacity > 0, from the ranges and
+//                 the baked tables (ClassificationLut::transparent). EmptySpaceCache keeps both
+//                 and rebuilds the map when the tables' transparency key changes.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "render/label_classifier.h"
+#include "render/volume_sampler.h"
+#include "scene/label_volume.h"
+#include "scene/volume.h"
+
+namespace rvx {
+
+constexpr int kBrickShift = 3;  // 8 cells per brick side
+constexpr int kBrickCells = 1 << kBrickShift;
+
+struct MinMaxBricks {
+  glm::ivec3 dims{0};   // voxels
+  glm::ivec3 count{0};  // bricks per axis
+  std::vector<float> lo, hi;
+  std::vector<std::uint32_t> label_begin;  // CSR: labels of brick b are label_values[begin[b]..begin[b+1])
+  std::vector<Label> label_values;
+  // What the bricks were built from, to notice a different volume.
+  const void* voxels = nullptr;
+  const void* labels = nullptr;
+  std::size_t brick_count() const { return lo.size(); }
+};
+
+MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels);
+
+struct EmptySpaceMap {
+  glm::ivec3 count{0};
+  std::vector<std::uint8_t> occupied;  // 1: some sample may be visible
+  std::size_t empty_bricks = 0;
+};
+
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut);
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels);
+
+class EmptySpaceCache {
+ public:
+  // `labels` (with `label_classes`) when the scene is segmented, else null.
+  const EmptySpaceMap& get(const Volume& volume, const LabelVolume* labels, const ClassificationLut& lut,
+                           const LabelClassification* label_classes);
+  int brick_builds = 0;  // how often the min/max bricks were (re)built
+  int map_builds = 0;    // how often the occupancy was (re)computed
+
+ private:
+  MinMaxBricks bricks_;
+  EmptySpaceMap map_;
+  std::uint64_t key_ = 0;
+  bool have_map_ = false;
+};
+
+// What the per-sample loop reads.
+struct EmptySpaceView {
+  const std::uint8_t* occupied = nullptr;
+  int cx = 0, cy = 0, cz = 0;
+
+  std::size_t brick_of(const SampleCell& c) const {
+    return (std::size_t(c.k >> kBrickShift) * std::size_t(cy) + std::size_t(c.j >> kBrickShift)) *
+               std::size_t(cx) + std::size_t(c.i >> kBrickShift);
+  }
+  bool empty(const SampleCell& c) const { return !occupied[brick_of(c)]; }
+
+  // A ray parameter before which p(t) = o + t d stays in the brick of cell `c` (from where it is
+  // now): the brick's exit, pulled in by 0.01 voxel so that float rounding of sample positions
+  // never carries a skipped sample into the next brick. Bricks at the volume's faces extend to
+  // infinity there, as the clamped sampling does.
+  double exit_t(const SampleCell& c, const glm::vec3& o, const glm::vec3& d) const {
+    constexpr double margin = 0.01;
+    const int b[3] = {c.i >> kBrickShift, c.j >> kBrickShift, c.k >> kBrickShift};
+    const int n[3] = {cx, cy, cz};
+    double t = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      const double da = d[a];
+      if (da > 0.0 && b[a] + 1 < n[a]) t = std::min(t, (double(b[a] + 1) * kBrickCells - margin - o[a]) / da);
+      if (da < 0.0 && b[a] > 0) t = std::min(t, (double(b[a]) * kBrickCells + margin - o[a]) / da);
+    }
+    return t;
+  }
+};
+
+inline EmptySpaceView view_of(const EmptySpaceMap& m) {
+  return {m.occupied.data(), m.count.x, m.count.y, m.count.z};
+}
+
+}  // namespace rvx
