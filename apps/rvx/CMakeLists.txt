@@ -1,3 +1,3 @@
-add_executable(rvx main.cpp commands.h cmd_render.cpp)
+add_executable(rvx main.cpp commands.h cmd_render.cpp cmd_chart.cpp)
 target_link_libraries(rvx PRIVATE rvx_render rvx_io)
 install(TARGETS rvx RUNTIME DESTINATION bin)

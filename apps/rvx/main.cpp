@@ -16,6 +16,7 @@ struct Command {
 
 const Command kCommands[] = {
     {"render", "render a volume and meshes (or the embedded demo) to a PNG", rvx::cmd::render},
+    {"chart", "speed-accuracy chart (SVG + CSV) of the sampling settings", rvx::cmd::chart},
 };
 
 void usage() {

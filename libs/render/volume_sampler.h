@@ -35,7 +35,7 @@ struct CellLocator {
         stride_z(std::size_t(nx) * std::size_t(ny)), di(nx > 1 ? 1 : 0),
         dj(ny > 1 ? stride_y : 0), dk(nz > 1 ? stride_z : 0) {}
 
-  SampleCell locate(const glm::vec3& p) const {
+  [[gnu::always_inline]] SampleCell locate(const glm::vec3& p) const {
     const float x = std::clamp(p.x, 0.f, float(nx - 1));
     const float y = std::clamp(p.y, 0.f, float(ny - 1));
     const float z = std::clamp(p.z, 0.f, float(nz - 1));
@@ -55,7 +55,7 @@ struct VolumeSampler {
   explicit VolumeSampler(const Volume& v)
       : data(std::get<std::vector<Voxel>>(v.voxels).data()), cells(v.geometry.dims) {}
 
-  float interpolate(const SampleCell& c) const {
+  [[gnu::always_inline]] float interpolate(const SampleCell& c) const {
     const std::size_t di = cells.di, dj = cells.dj, dk = cells.dk;
     const Voxel* b = data + c.base;
     const float c00 = float(b[0]) + (float(b[di]) - float(b[0])) * c.fx;
@@ -112,12 +112,13 @@ struct ClassificationLut {
   }
   const glm::vec4& lookup(float value) const { return rgba_step[index(value)]; }
 
-  // True when every value in [vlo, vhi] classifies to opacity 0 (one entry of slack either side
-  // for the rounding of interpolated values).
+  // True when every value in [vlo, vhi] classifies to opacity 0. index() is monotone in the
+  // value, so the range maps onto the entries [index(vlo), index(vhi)]; the range is widened by
+  // a few float ulps because trilinear interpolation of float voxels can overshoot them by that.
   bool transparent(float vlo, float vhi) const {
-    const std::size_t a = index(vlo), b = index(vhi);
-    const std::size_t i0 = a > 0 ? a - 1 : 0, i1 = std::min(b + 1, rgba_step.size() - 1);
-    return opaque_before[i1 + 1] == opaque_before[i0];
+    const float slack_lo = 4e-6f * std::abs(vlo) + 1e-30f, slack_hi = 4e-6f * std::abs(vhi) + 1e-30f;
+    const std::size_t a = index(vlo - slack_lo), b = index(vhi + slack_hi);
+    return opaque_before[b + 1] == opaque_before[a];
   }
   // Identifies what empty-space skipping depends on: where the table is transparent.
   std::uint64_t transparency_key() const {

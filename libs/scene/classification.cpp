@@ -103,11 +103,12 @@ const std::vector<Preset>& presets() {
       {"ct-vessels", false,
        {{100.0, {0.8f, 0.1f, 0.1f, 0.f}}, {200.0, {0.9f, 0.2f, 0.15f, 0.3f}},
         {400.0, {1.f, 0.6f, 0.5f, 0.6f}}, {1000.0, {1.f, 1.f, 1.f, 0.8f}}}},
-      // T1 MR of the head: CSF dark and transparent, grey matter faint, white matter brighter.
+      // T1 MR of a (skull-stripped) brain: CSF transparent, the grey-matter cortex a pink surface
+      // over cream white matter.
       {"mr-brain", true,
-       {{0.25, {0.f, 0.f, 0.f, 0.f}}, {0.45, {0.6f, 0.35f, 0.3f, 0.01f}},
-        {0.65, {0.85f, 0.6f, 0.55f, 0.03f}}, {0.85, {0.95f, 0.9f, 0.85f, 0.1f}},
-        {1.0, {1.f, 1.f, 1.f, 0.2f}}}},
+       {{0.3, {0.f, 0.f, 0.f, 0.f}}, {0.5, {0.7f, 0.4f, 0.35f, 0.03f}},
+        {0.65, {0.88f, 0.58f, 0.52f, 0.12f}}, {0.85, {0.96f, 0.9f, 0.82f, 0.3f}},
+        {1.0, {1.f, 1.f, 0.95f, 0.4f}}}},
       // T1 MR with scalp: the outer surface only.
       {"mr-skin", true,
        {{0.08, {0.93f, 0.72f, 0.6f, 0.f}}, {0.2, {0.93f, 0.75f, 0.65f, 0.8f}},
