@@ -19,6 +19,7 @@ const Command kCommands[] = {
     {"series", "list the DICOM series in a folder and their problems", rvx::cmd::series},
     {"info", "geometry and value range of a volume (DICOM, NIfTI, MetaImage)", rvx::cmd::info},
     {"convert", "write a volume (e.g. a DICOM series) as NIfTI", rvx::cmd::convert},
+    {"chart", "speed-accuracy chart (SVG + CSV) of the sampling settings", rvx::cmd::chart},
 };
 
 void usage() {
