@@ -78,6 +78,8 @@ int get_int(DcmItem* item, const DcmTagKey& key, int fallback) {
 // Present but unparsable (a bad VR or value, e.g. NumberOfFrames "1A") is an error, not a default.
 bool has_bad_int(DcmItem* item, const DcmTagKey& key) {
   if (!item || !item->tagExistsWithValue(key)) return false;
+  const std::string text = get_string(item, key);
+  if (!text.empty() && text.find_first_not_of("0123456789+- ") != std::string::npos) return true;
   Sint32 v;
   if (item->findAndGetSint32(key, v).good()) return false;
   Uint16 u;
@@ -189,8 +191,10 @@ ParsedFile parse_file(const std::string& path) {
       return pf.skip_reason = "pixel data holds " + std::to_string(pixel->getLength()) + " bytes, " +
                               std::to_string(need) + " needed (truncated?)",
              pf;
-    // More than one padding byte: the header's frames or sizes do not describe the data.
-    if (pixel->getLength() > need + 1)
+    // Trailing padding is tolerated; a whole frame or more means the header's frames or sizes
+    // do not describe the data.
+    const std::uint64_t frame_bytes = need / std::uint64_t(frames);
+    if (pixel->getLength() >= need + frame_bytes)
       return pf.skip_reason = "pixel data holds " + std::to_string(pixel->getLength()) + " bytes but Rows, Columns, " +
                               "BitsAllocated and NumberOfFrames describe " + std::to_string(need),
              pf;
@@ -548,7 +552,8 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
     DcmElement* pixel = nullptr;
     if (ds->findAndGetElement(DCM_PixelData, pixel).bad() || !pixel)
       return Error{sl.file + ": missing pixel data"};
-    if (sl.frame < last_frame) start_fragment = 0;  // out of order: let DCMTK find the fragment
+    // The fragment hint is only valid for the next frame; otherwise DCMTK finds the fragment.
+    if (sl.frame != last_frame + 1) start_fragment = 0;
     OFString colour_model;
     const OFCondition fst = pixel->getUncompressedFrame(ds, Uint32(sl.frame), start_fragment, frame.data(),
                                                         Uint32(frame.size()), colour_model, nullptr);

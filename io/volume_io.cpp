@@ -115,18 +115,37 @@ NiftiCheck check_nifti_header(const std::string& path, bool gz) {
       if (!ec && size < need)
         return {"file holds " + std::to_string(size) + " bytes but the header needs " + std::to_string(need) +
                 " (truncated or wrong dims)"};
-    } else if (need < (1ull << 32)) {
-      // gzip keeps the uncompressed size (mod 2^32) in its last 4 bytes.
-      std::ifstream in(path, std::ios::binary | std::ios::ate);
-      const auto end = std::uint64_t(in.tellg());
-      if (in && end >= 18) {
-        in.seekg(std::streamoff(end - 4));
-        unsigned char t[4];
-        in.read(reinterpret_cast<char*>(t), 4);
-        const std::uint64_t isize = std::uint64_t(t[0]) | std::uint64_t(t[1]) << 8 | std::uint64_t(t[2]) << 16 |
-                                    std::uint64_t(t[3]) << 24;
-        if (in && isize < need)
-          return {"file holds " + std::to_string(isize) + " uncompressed bytes but the header needs " +
+    } else {
+      // gzip keeps the uncompressed size (mod 2^32) in its last 4 bytes. When it matches, trust
+      // it; otherwise (a cut-off file has garbage there, or the data exceed 4 GiB) count the
+      // decompressed bytes, so a short file is refused instead of read as zeros.
+      std::uint64_t isize = 0;
+      bool have_isize = false;
+      {
+        std::ifstream in(path, std::ios::binary | std::ios::ate);
+        const auto end = std::uint64_t(in.tellg());
+        if (in && end >= 18) {
+          in.seekg(std::streamoff(end - 4));
+          unsigned char t[4];
+          in.read(reinterpret_cast<char*>(t), 4);
+          isize = std::uint64_t(t[0]) | std::uint64_t(t[1]) << 8 | std::uint64_t(t[2]) << 16 | std::uint64_t(t[3]) << 24;
+          have_isize = bool(in);
+        }
+      }
+      const bool small = need < (1ull << 32);
+      if (have_isize && small && isize < need)
+        return {"file holds " + std::to_string(isize) + " uncompressed bytes but the header needs " +
+                std::to_string(need) + " (truncated or wrong dims)"};
+      if (!(have_isize && small && isize == need)) {
+        gzFile f = gzopen(path.c_str(), "rb");
+        if (!f) return {"cannot open file"};
+        std::vector<char> scratch(1 << 20);
+        std::uint64_t total = 0;
+        int n = 0;
+        while (total < need && (n = gzread(f, scratch.data(), unsigned(scratch.size()))) > 0) total += std::uint64_t(n);
+        gzclose(f);
+        if (total < need)
+          return {"file holds " + std::to_string(total) + " uncompressed bytes but the header needs " +
                   std::to_string(need) + " (truncated or wrong dims)"};
       }
     }

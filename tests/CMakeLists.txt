@@ -20,3 +20,20 @@ rvx_test(io_tests SOURCES io/volume_io_test.cpp io/mesh_io_test.cpp io/png_test.
          LIBS rvx_io rvx_render)
 rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_io rvx_render)
 add_dependencies(cli_tests rvx)
+
+# Patient data I/O (issue 5): DICOM series assembly on generated and real files, NIfTI and
+# mesh robustness, and the rvx series/info/convert commands.
+find_package(DCMTK REQUIRED CONFIG)
+find_package(ZLIB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+add_library(rvx_dicom_test_writer STATIC io/dicom_test_writer.h io/dicom_test_writer.cpp)
+target_link_libraries(rvx_dicom_test_writer PUBLIC glm::glm DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls)
+rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp
+         LIBS rvx_io rvx_dicom_test_writer)
+target_include_directories(dicom_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
+rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp
+         LIBS rvx_io ZLIB::ZLIB)
+rvx_test(dicom_cli_tests SOURCES apps/rvx_dicom_cli_test.cpp
+         LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)
+target_include_directories(dicom_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
+add_dependencies(dicom_cli_tests rvx)
