@@ -363,36 +363,41 @@ void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
         return;
       }
     std::vector<double> sorted = gaps;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    std::sort(sorted.begin(), sorted.end());
     const double m = sorted[sorted.size() / 2];
-    const double tol = 0.01 * m + 0.001;
-    std::size_t missing = 0;
-    std::string first_missing, first_uneven;
-    double gmin = gaps[0], gmax = gaps[0];
-    for (std::size_t k = 0; k < gaps.size(); ++k) {
-      gmin = std::min(gmin, gaps[k]);
-      gmax = std::max(gmax, gaps[k]);
-      if (std::abs(gaps[k] - m) <= tol) continue;
-      const double ratio = gaps[k] / m;
-      if (ratio > 1.5 && std::abs(ratio - std::round(ratio)) < 0.1) {
-        missing += std::size_t(std::round(ratio)) - 1;
-        if (first_missing.empty())
-          first_missing = "between " + fmt(along(s.slices[k]), 6) + " and " + fmt(along(s.slices[k + 1]), 6) + " mm";
-      } else if (first_uneven.empty()) {
-        first_uneven = fmt(gaps[k]) + " mm between " + fmt(along(s.slices[k]), 6) + " and " +
-                       fmt(along(s.slices[k + 1]), 6) + " mm";
+    const double gmin = sorted.front(), gmax = sorted.back();
+    auto close = [](double g, double ref) { return std::abs(g - ref) <= 0.01 * ref + 0.001; };
+    bool uniform = true;
+    for (double g : gaps) uniform = uniform && close(g, m);
+    if (!uniform) {
+      // Gaps that are whole multiples of the smallest one: slices are missing. Anything else:
+      // the spacing really varies.
+      std::size_t missing = 0;
+      std::string first_missing;
+      bool multiples = true;
+      for (std::size_t k = 0; k < gaps.size() && multiples; ++k) {
+        const double n = std::round(gaps[k] / gmin);
+        multiples = n >= 1.0 && close(gaps[k], n * gmin);
+        if (multiples && n >= 2.0) {
+          missing += std::size_t(n) - 1;
+          if (first_missing.empty())
+            first_missing = "between " + fmt(along(s.slices[k]), 6) + " and " + fmt(along(s.slices[k + 1]), 6) + " mm";
+        }
       }
-    }
-    if (!first_uneven.empty()) {
+      if (multiples && missing) {
+        s.problem = "missing slices: " + std::to_string(missing) + " slice(s) missing (first gap " + first_missing +
+                    ", spacing " + fmt(gmin) + " mm)";
+        return;
+      }
+      std::string example;
+      for (std::size_t k = 0; k < gaps.size() && example.empty(); ++k)
+        if (!close(gaps[k], m))
+          example = fmt(gaps[k]) + " mm between " + fmt(along(s.slices[k]), 6) + " and " + fmt(along(s.slices[k + 1]), 6) + " mm";
       s.problem = "non-uniform slice spacing: gaps from " + fmt(gmin) + " to " + fmt(gmax) + " mm (usual " + fmt(m) +
-                  " mm, e.g. " + first_uneven + ")";
+                  " mm, e.g. " + example + ")";
       return;
     }
-    if (missing) {
-      s.problem = "missing slices: " + std::to_string(missing) + " slice(s) missing (first gap " + first_missing +
-                  ", spacing " + fmt(m) + " mm)";
-      return;
-    }
+    const double tol = 0.01 * m + 0.001;
     dz = (along(s.slices.back()) - along(s.slices.front())) / double(count - 1);
     if (s.slice_thickness_mm > 0.0 && std::abs(s.slice_thickness_mm - dz) > tol)
       s.notes.push_back("slice spacing " + fmt(dz) + " mm from positions (SliceThickness says " +
@@ -684,13 +689,14 @@ Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control
 
 Result<const DicomStack*> select_dicom_stack(const DicomScan& scan, const std::string& id) {
   auto list = [&] {
+    // One line: the command line prints errors as a single line.
     std::string o;
     for (const auto& s : scan.stacks) {
-      o += "\n  " + s.id + " (" + (s.modality.empty() ? "?" : s.modality) + ", " + std::to_string(s.slices.size()) +
-           " images" + (s.description.empty() ? "" : ", " + s.description) + ")";
-      if (!s.problem.empty()) o += ": " + s.problem;
+      o += (o.empty() ? " " : "; ") + s.id + " (" + (s.modality.empty() ? "?" : s.modality) + ", " +
+           std::to_string(s.slices.size()) + " images" + (s.description.empty() ? "" : ", " + s.description) +
+           (s.problem.empty() ? "" : ", cannot load") + ")";
     }
-    return o;
+    return o + " (rvx series lists the details)";
   };
   if (scan.stacks.empty()) {
     if (scan.skipped.size() == 1 && scan.skipped.front().file == scan.root)
