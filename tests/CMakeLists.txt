@@ -37,3 +37,9 @@ rvx_test(dicom_cli_tests SOURCES apps/rvx_dicom_cli_test.cpp
          LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 target_include_directories(dicom_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
 add_dependencies(dicom_cli_tests rvx)
+# Peak RSS of loading a 512x512x600 CT series; generates ~300 MB in the temp folder first.
+add_executable(dicom_load_memory io/dicom_load_memory.cpp)
+target_link_libraries(dicom_load_memory PRIVATE rvx_io rvx_dicom_test_writer)
+target_include_directories(dicom_load_memory PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
+add_test(NAME dicom_load_memory COMMAND dicom_load_memory)
+set_tests_properties(dicom_load_memory PROPERTIES LABELS slow TIMEOUT 900)
