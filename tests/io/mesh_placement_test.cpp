@@ -100,3 +100,79 @@ TEST(MeshFiles, OutOfRangeIndicesAndNanAreRefused) {
   fs::remove(off);
   fs::remove(obj);
 }
+
+TEST(MeshFiles, BinaryAndAsciiStlByHand) {
+  const std::string bin = temp_path("tri_bin.stl");
+  {
+    std::ofstream out(bin, std::ios::binary);
+    out << std::string(80, ' ');
+    const std::uint32_t n = 1;
+    out.write(reinterpret_cast<const char*>(&n), 4);
+    const float f[12] = {0, 0, 1, 1, 2, 3, 4, 2, 3, 1, 5, 3};  // normal, then 3 vertices
+    out.write(reinterpret_cast<const char*>(f), sizeof f);
+    out.write("\0\0", 2);
+  }
+  auto b = read_mesh_file(bin);
+  ASSERT_TRUE(b.ok()) << b.error();
+  ASSERT_EQ(b->triangles.size(), 1u);
+  ASSERT_EQ(b->vertices.size(), 3u);
+  EXPECT_EQ(b->vertices[b->triangles[0][1]], glm::vec3(4, 2, 3));
+  const std::string ascii = temp_path("tri_ascii.stl");
+  std::ofstream(ascii) << "solid t\nfacet normal 0 0 1\nouter loop\nvertex 1 2 3\nvertex 4 2 3\nvertex 1 5 3\n"
+                          "endloop\nendfacet\nendsolid t\n";
+  auto a = read_mesh_file(ascii);
+  ASSERT_TRUE(a.ok()) << a.error();
+  ASSERT_EQ(a->triangles.size(), 1u);
+  EXPECT_EQ(a->vertices[a->triangles[0][2]], glm::vec3(1, 5, 3));
+  fs::remove(bin);
+  fs::remove(ascii);
+}
+
+TEST(MeshFiles, RoundTripThroughEveryFormat) {
+  const TriangleMesh box = make_box({-1, -2, -3}, {1, 2, 3});
+  for (const char* ext : {"off", "obj", "stl", "ply"}) {
+    SCOPED_TRACE(ext);
+    const std::string path = temp_path(std::string("box.") + ext);
+    ASSERT_TRUE(write_mesh_file(path, box).ok());
+    auto back = read_mesh_file(path);
+    ASSERT_TRUE(back.ok()) << back.error();
+    EXPECT_EQ(back->triangles.size(), box.triangles.size());
+    EXPECT_EQ(back->vertices.size(), box.vertices.size());
+    fs::remove(path);
+  }
+}
+
+// femur.off from CGAL's data (unit-sized): scaled to millimetres and moved into patient space.
+TEST(MeshFiles, FemurPlacedInPatientSpace) {
+  const std::string tarball = "/usr/share/doc/libcgal-dev/data.tar.gz";
+  if (!fs::exists(tarball)) GTEST_SKIP() << "libcgal-dev data not installed";
+  const fs::path dir = fs::temp_directory_path() / ("rvx_femur_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::string cmd = "tar -xzf " + tarball + " -C " + dir.string() + " data/meshes/femur.off";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string path = (dir / "data/meshes/femur.off").string();
+  std::ifstream head(path);
+  std::string magic;
+  std::size_t nv = 0, nf = 0;
+  head >> magic >> nv >> nf;
+  SceneRequest req;
+  req.meshes.push_back({path, std::nullopt, std::nullopt, "s=100;t=10,-20,300"});
+  auto scene = load_scene(req);
+  ASSERT_TRUE(scene.ok()) << scene.error();
+  const TriangleMesh& m = scene->meshes[0];
+  EXPECT_EQ(m.vertices.size(), nv);
+  EXPECT_EQ(m.triangles.size(), nf);  // all triangles already
+  glm::dvec3 lo(1e30), hi(-1e30), wlo(1e30), whi(-1e30);
+  const auto world = m.world_vertices();
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    lo = glm::min(lo, glm::dvec3(m.vertices[i]));
+    hi = glm::max(hi, glm::dvec3(m.vertices[i]));
+    wlo = glm::min(wlo, world[i]);
+    whi = glm::max(whi, world[i]);
+  }
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(wlo[c], 100.0 * lo[c] + glm::dvec3(10, -20, 300)[c], 1e-9);
+    EXPECT_NEAR(whi[c], 100.0 * hi[c] + glm::dvec3(10, -20, 300)[c], 1e-9);
+  }
+  fs::remove_all(dir);
+}
