@@ -138,3 +138,51 @@ TEST(VolumeDispatch, UnknownFileIsRefusedClearly) {
   EXPECT_EQ(error_of(path), path + ": unsupported volume format '.xyz' (expected a DICOM folder or file, .nii, .nii.gz, .mha or .mhd)");
   EXPECT_NE(read_volume("/nonexistent/ct.nii.gz").error().find("file not found"), std::string::npos);
 }
+
+namespace {
+
+// The same header with an sform (and no qform): srow rows in RAS mm.
+std::vector<char> nifti_with_sform(const double srow[3][4], short qform_code, short sform_code) {
+  auto h = nifti_bytes();
+  auto put16 = [&](int off, std::int16_t v) { std::memcpy(&h[std::size_t(off)], &v, 2); };
+  auto putf = [&](int off, float v) { std::memcpy(&h[std::size_t(off)], &v, 4); };
+  put16(252, qform_code);
+  put16(254, sform_code);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) putf(280 + 16 * r + 4 * c, float(srow[r][c]));
+  // pixdim: the column lengths of the sform
+  for (int c = 0; c < 3; ++c)
+    putf(80 + 4 * c, float(std::sqrt(srow[0][c] * srow[0][c] + srow[1][c] * srow[1][c] + srow[2][c] * srow[2][c])));
+  return h;
+}
+
+}  // namespace
+
+TEST(NiftiGeometry, SformIsConvertedFromRasToLps) {
+  // 30 degrees about the superior axis, spacing 2, 3, 4 mm, origin (10, -20, 30) RAS.
+  const double a = glm::radians(30.0), c = std::cos(a), s = std::sin(a);
+  const double srow[3][4] = {{2 * c, -3 * s, 0, 10}, {2 * s, 3 * c, 0, -20}, {0, 0, 4, 30}};
+  const std::string path = write_file("sform.nii", nifti_with_sform(srow, 0, 2));
+  auto v = read_volume(path);
+  fs::remove(path);
+  ASSERT_TRUE(v.ok()) << v.error();
+  const auto& g = v->geometry;
+  // LPS = diag(-1, -1, 1) * RAS.
+  EXPECT_NEAR(g.origin_mm.x, -10, 1e-4);
+  EXPECT_NEAR(g.origin_mm.y, 20, 1e-4);
+  EXPECT_NEAR(g.origin_mm.z, 30, 1e-4);
+  EXPECT_NEAR(g.spacing_mm.x, 2, 1e-5);
+  EXPECT_NEAR(g.spacing_mm.y, 3, 1e-5);
+  EXPECT_NEAR(g.spacing_mm.z, 4, 1e-5);
+  for (int col = 0; col < 3; ++col) {
+    const double len = g.spacing_mm[col];
+    EXPECT_NEAR(g.direction[col][0], -srow[0][col] / len, 1e-5) << "column " << col;
+    EXPECT_NEAR(g.direction[col][1], -srow[1][col] / len, 1e-5) << "column " << col;
+    EXPECT_NEAR(g.direction[col][2], srow[2][col] / len, 1e-5) << "column " << col;
+  }
+  // The voxel at index (1, 2, 1) lies at the sform's point, in LPS.
+  const glm::dvec3 p = g.index_to_world({1, 2, 1});
+  EXPECT_NEAR(p.x, -(srow[0][0] * 1 + srow[0][1] * 2 + srow[0][2] * 1 + srow[0][3]), 1e-4);
+  EXPECT_NEAR(p.y, -(srow[1][0] * 1 + srow[1][1] * 2 + srow[1][2] * 1 + srow[1][3]), 1e-4);
+  EXPECT_NEAR(p.z, srow[2][0] * 1 + srow[2][1] * 2 + srow[2][2] * 1 + srow[2][3], 1e-4);
+}
