@@ -292,17 +292,18 @@ ParsedFile parse_file(const std::string& path) {
   return pf;
 }
 
-// Key of a stack within a series: images that can share one voxel grid.
-std::string stack_key(const DicomStack& s) {
-  std::ostringstream k;
-  k << s.series_uid << '|' << s.localizer << '|' << s.rows << 'x' << s.columns << '|' << s.bits_allocated
-    << '|' << s.pixel_representation;
-  auto r = [&](double v) { k << '|' << std::llround(v * 1e4); };
-  for (int a = 0; a < 3; ++a) r(s.row_cosine[a]);
-  for (int a = 0; a < 3; ++a) r(s.column_cosine[a]);
-  r(s.row_spacing_mm);
-  r(s.column_spacing_mm);
-  return k.str();
+// Whether two images can share one voxel grid: same series, size, pixel format and (within
+// DS rounding) orientation and pixel spacing. A tolerance, not a rounded key, so values that
+// straddle a rounding boundary stay together.
+bool same_stack(const DicomStack& a, const DicomStack& b) {
+  if (a.series_uid != b.series_uid || a.localizer != b.localizer || a.rows != b.rows || a.columns != b.columns ||
+      a.bits_allocated != b.bits_allocated || a.pixel_representation != b.pixel_representation)
+    return false;
+  for (int c = 0; c < 3; ++c)
+    if (std::abs(a.row_cosine[c] - b.row_cosine[c]) > 1e-4 || std::abs(a.column_cosine[c] - b.column_cosine[c]) > 1e-4)
+      return false;
+  auto near = [](double x, double y) { return std::abs(x - y) <= 1e-4 * std::max(1.0, std::abs(x)); };
+  return near(a.row_spacing_mm, b.row_spacing_mm) && near(a.column_spacing_mm, b.column_spacing_mm);
 }
 
 // Sorts the slices and derives the voxel grid, or says why there is none.
@@ -366,10 +367,14 @@ void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
     std::sort(sorted.begin(), sorted.end());
     const double m = sorted[sorted.size() / 2];
     const double gmin = sorted.front(), gmax = sorted.back();
-    auto close = [](double g, double ref) { return std::abs(g - ref) <= 0.01 * ref + 0.001; };
-    bool uniform = true;
-    for (double g : gaps) uniform = uniform && close(g, m);
-    if (!uniform) {
+    // Regular when every position lies within a tenth of a slice of the grid through the first
+    // and last: positions written with few decimals still count, and error cannot accumulate.
+    auto close = [](double g, double ref) { return std::abs(g - ref) <= 0.1 * ref + 0.001; };
+    dz = (along(s.slices.back()) - along(s.slices.front())) / double(count - 1);
+    double drift = 0.0;
+    for (std::size_t k = 0; k < count; ++k)
+      drift = std::max(drift, std::abs(along(s.slices[k]) - along(s.slices[0]) - double(k) * dz));
+    if (drift > 0.1 * dz + 0.001) {
       // Gaps that are whole multiples of the smallest one: slices are missing. Anything else:
       // the spacing really varies.
       std::size_t missing = 0;
@@ -392,13 +397,15 @@ void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
       std::string example;
       for (std::size_t k = 0; k < gaps.size() && example.empty(); ++k)
         if (!close(gaps[k], m))
-          example = fmt(gaps[k]) + " mm between " + fmt(along(s.slices[k]), 6) + " and " + fmt(along(s.slices[k + 1]), 6) + " mm";
+          example = ", e.g. " + fmt(gaps[k]) + " mm between " + fmt(along(s.slices[k]), 6) + " and " +
+                    fmt(along(s.slices[k + 1]), 6) + " mm";
       s.problem = "non-uniform slice spacing: gaps from " + fmt(gmin) + " to " + fmt(gmax) + " mm (usual " + fmt(m) +
-                  " mm, e.g. " + example + ")";
+                  " mm" + example + "; positions drift up to " + fmt(drift) + " mm from a regular grid)";
       return;
     }
     const double tol = 0.01 * m + 0.001;
-    dz = (along(s.slices.back()) - along(s.slices.front())) / double(count - 1);
+    if (drift > 0.01)
+      s.notes.push_back("slice positions deviate up to " + fmt(drift) + " mm from the regular grid");
     if (s.slice_thickness_mm > 0.0 && std::abs(s.slice_thickness_mm - dz) > tol)
       s.notes.push_back("slice spacing " + fmt(dz) + " mm from positions (SliceThickness says " +
                         fmt(s.slice_thickness_mm) + " mm)");
@@ -627,6 +634,7 @@ Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control
   std::map<std::string, std::vector<std::string>> sops;
   std::map<std::string, std::vector<std::string>> lost;  // series uid -> unreadable files
   std::map<std::string, DicomStack> lost_proto;
+  std::map<std::string, std::vector<std::string>> keys_of_series;
   for (std::size_t f = 0; f < files.size(); ++f) {
     if (control && control->cancelled()) return Error{path + ": scan cancelled"};
     ParsedFile pf = parse_file(files[f]);
@@ -637,7 +645,14 @@ Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control
         lost_proto.try_emplace(pf.series_uid, pf.proto);
       }
     } else {
-      const std::string key = stack_key(pf.proto);
+      auto& candidates = keys_of_series[pf.series_uid];
+      std::string key;
+      for (const auto& k : candidates)
+        if (same_stack(stacks.at(k), pf.proto)) key = k;
+      if (key.empty()) {
+        key = pf.series_uid + "|" + std::to_string(candidates.size());
+        candidates.push_back(key);
+      }
       auto [it, fresh] = stacks.try_emplace(key, pf.proto);
       DicomStack& s = it->second;
       if (!fresh && s.description.empty()) s.description = pf.proto.description;

@@ -14,7 +14,9 @@
 // What is detected and what is done (never a silently wrong volume):
 //   duplicate positions        refused (identical copies of one SOP instance are dropped, noted)
 //   missing slices             refused (a gap of about n× the usual spacing)
-//   non-uniform spacing        refused (gaps differ by more than 1% + 0.001 mm)
+//   non-uniform spacing        refused (a gap differs from the usual one by more than 10%, or a
+//                              position lies more than 0.1 slice off the regular grid; smaller
+//                              deviations, e.g. positions written with few decimals, are noted)
 //   gantry/detector tilt       loaded: each slice is shifted in-plane (bilinear) onto a grid
 //                              whose third axis is the normal; the grid grows to keep all data;
 //                              integer voxels are rounded. Noted with the tilt angle.

@@ -674,3 +674,36 @@ TEST(DicomCorpus, WholeCorpusFolderScansWithoutCrashing) {
       EXPECT_TRUE(load_dicom_stack(s).ok()) << s.id;
     }
 }
+
+TEST(DicomSeries, CoarselyRoundedPositionsStillLoadWithANote) {
+  TempDir dir;
+  Stack st;
+  st.dz = 0.625;
+  st.slices = 6;
+  for (int s = 0; s < st.slices; ++s) {
+    auto p = st.spec(s);
+    p.position.z = std::round(p.position.z * 10.0) / 10.0;  // "101.6" instead of 101.625
+    rvx::test::write_dicom(dir / ("s" + std::to_string(s) + ".dcm"), p);
+  }
+  auto scan = scan_dicom(dir.str());
+  ASSERT_TRUE(scan.ok());
+  const auto& s = scan->stacks.at(0);
+  ASSERT_TRUE(s.loadable()) << s.problem;
+  EXPECT_NEAR(s.geometry.spacing_mm.z, (std::round((101.0 + 5 * 0.625) * 10) / 10 - 101.0) / 5, 1e-9);
+  bool noted = false;
+  for (const auto& n : s.notes) noted = noted || n.find("deviate up to") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
+TEST(DicomSeries, SlowDriftIsRefused) {
+  TempDir dir;
+  Stack st;
+  st.slices = 12;
+  for (int s = 0; s < st.slices; ++s) {
+    auto p = st.spec(s);
+    p.position.z = st.origin.z + s * 1.0 + (s > 5 ? (s - 5) * 0.08 : 0.0);  // gaps 1.0 then 1.08
+    rvx::test::write_dicom(dir / ("s" + std::to_string(s) + ".dcm"), p);
+  }
+  const std::string why = load_error(dir.str());
+  EXPECT_NE(why.find("non-uniform slice spacing"), std::string::npos) << why;
+}
