@@ -36,7 +36,7 @@ std::string gib(std::uint64_t bytes) {
 
 struct NiftiCheck {
   std::string problem;
-  bool rescaled_non_integral = false;  // scl_slope/scl_inter need float voxels
+  bool rescaled = false;  // scl_slope/scl_inter present: voxels become float
 };
 
 // Checks a NIfTI-1 header before ITK sees it: ITK allocates whatever the header claims, so
@@ -154,10 +154,10 @@ NiftiCheck check_nifti_header(const std::string& path, bool gz) {
     const float p = f32(76 + 4 * d);
     if (!std::isfinite(p) || p == 0.f) return {"inconsistent header: pixdim[" + std::to_string(d) + "] = " + std::to_string(p)};
   }
+  // Any scl_slope/scl_inter: read as float so ITK's rescale cannot overflow an integer type
+  // (labels and plain CT/MR carry none and keep their type).
   const float slope = f32(112), inter = f32(116);
-  if (std::isfinite(slope) && slope != 0.f && (slope != 1.f || inter != 0.f))
-    out.rescaled_non_integral = std::abs(slope - std::round(slope)) > 0 || std::abs(inter - std::round(inter)) > 0 ||
-                                datatype == 16 || datatype == 64;
+  out.rescaled = std::isfinite(slope) && slope != 0.f && (slope != 1.f || inter != 0.f);
   return out;
 }
 
@@ -184,6 +184,34 @@ Result<Volume> read_as(const std::string& path, itk::ImageIOBase* io) {
   return vol;
 }
 
+// Reads the file's own voxel type straight into the Volume's buffer (no second copy, so the
+// peak stays one volume).
+template <class T>
+Result<Volume> read_direct(itk::ImageIOBase* io) {
+  const unsigned nd = io->GetNumberOfDimensions();
+  itk::ImageIORegion region(nd);
+  for (unsigned d = 0; d < nd; ++d) {
+    region.SetIndex(d, 0);
+    region.SetSize(d, io->GetDimensions(d));
+  }
+  io->SetIORegion(region);
+  Volume vol;
+  auto& g = vol.geometry;
+  g.dims = {1, 1, 1};
+  for (unsigned a = 0; a < std::min(nd, 3u); ++a) {
+    g.dims[int(a)] = int(io->GetDimensions(a));
+    g.spacing_mm[int(a)] = io->GetSpacing(a);
+    g.origin_mm[int(a)] = io->GetOrigin(a);
+    const std::vector<double> axis = io->GetDirection(a);  // column a, in LPS
+    for (unsigned b = 0; b < std::min<std::size_t>(axis.size(), 3); ++b) g.direction[int(a)][int(b)] = axis[b];
+  }
+  if (nd == 2) g.direction[2] = glm::cross(g.direction[0], g.direction[1]);
+  std::vector<T> voxels(g.voxel_count());
+  io->Read(voxels.data());
+  vol.voxels = std::move(voxels);
+  return vol;
+}
+
 }  // namespace
 
 Result<Volume> read_volume_file(const std::string& path) {
@@ -199,7 +227,7 @@ Result<Volume> read_volume_file(const std::string& path) {
   if (ext == "nii" || ext == "nii.gz") {
     const NiftiCheck check = check_nifti_header(path, ext == "nii.gz");
     if (!check.problem.empty()) return Error{path + ": " + check.problem};
-    force_float = check.rescaled_non_integral;
+    force_float = check.rescaled;
   }
   try {
     itk::ImageIOBase::Pointer io =
@@ -226,7 +254,13 @@ Result<Volume> read_volume_file(const std::string& path) {
                    std::to_string(io->GetNumberOfComponents()) + " components per voxel"};
     using C = itk::IOComponentEnum;
     Result<Volume> vol = Error{""};
-    switch (force_float ? C::FLOAT : io->GetComponentType()) {
+    const auto type = io->GetComponentType();
+    if (force_float) vol = read_as<float>(path, io);
+    else if (type == C::UCHAR) vol = read_direct<std::uint8_t>(io);
+    else if (type == C::SHORT) vol = read_direct<std::int16_t>(io);
+    else if (type == C::USHORT) vol = read_direct<std::uint16_t>(io);
+    else if (type == C::FLOAT) vol = read_direct<float>(io);
+    else switch (type) {  // converted on the way in
       case C::UCHAR: vol = read_as<std::uint8_t>(path, io); break;
       case C::CHAR:
       case C::SHORT: vol = read_as<std::int16_t>(path, io); break;

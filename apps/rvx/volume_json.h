@@ -6,7 +6,8 @@
 
 namespace rvx::cmd {
 
-inline nlohmann::json vec_json(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+// "+ 0.0" turns -0.0 (from RAS -> LPS flips) into 0.0 for readable output.
+inline nlohmann::json vec_json(const glm::dvec3& v) { return {v.x + 0.0, v.y + 0.0, v.z + 0.0}; }
 
 // dims, spacing_mm, origin_mm and direction (row-major 3x3, LPS; columns are the i, j, k axes).
 inline nlohmann::json geometry_json(const VolumeGeometry& g) {
@@ -15,7 +16,7 @@ inline nlohmann::json geometry_json(const VolumeGeometry& g) {
   j["spacing_mm"] = vec_json(g.spacing_mm);
   j["origin_mm"] = vec_json(g.origin_mm);
   nlohmann::json dir = nlohmann::json::array();
-  for (int r = 0; r < 3; ++r) dir.push_back({g.direction[0][r], g.direction[1][r], g.direction[2][r]});
+  for (int r = 0; r < 3; ++r) dir.push_back({g.direction[0][r] + 0.0, g.direction[1][r] + 0.0, g.direction[2][r] + 0.0});
   j["direction"] = dir;
   return j;
 }
