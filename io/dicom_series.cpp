@@ -322,19 +322,24 @@ void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
   col = glm::normalize(col - glm::dot(col, row) * row);
   const glm::dvec3 n = glm::cross(row, col);
 
-  // Identical copies of a SOP instance (the same file twice) are harmless: keep one.
+  // Identical copies of a SOP instance (the same file twice) are harmless: keep one. Copies
+  // that disagree on the position are not copies.
   {
-    std::vector<std::size_t> order(s.slices.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::set<std::string> seen;
+    std::map<std::string, std::size_t> seen;  // uid -> index in kept
     std::vector<DicomSlice> kept;
     std::size_t dropped = 0;
     for (std::size_t i = 0; i < s.slices.size(); ++i) {
-      if (!seen.insert(sop_uids[i]).second) {
-        ++dropped;
+      auto [it, fresh] = seen.try_emplace(sop_uids[i], kept.size());
+      if (fresh) {
+        kept.push_back(s.slices[i]);
         continue;
       }
-      kept.push_back(s.slices[i]);
+      if (glm::length(kept[it->second].position_mm - s.slices[i].position_mm) > 0.01) {
+        s.problem = "two files claim the same image (SOP instance " + sop_uids[i] + ") at different positions: " +
+                    kept[it->second].file + ", " + s.slices[i].file;
+        return;
+      }
+      ++dropped;
     }
     if (dropped) s.notes.push_back(std::to_string(dropped) + " duplicate copies of the same images ignored");
     s.slices = std::move(kept);

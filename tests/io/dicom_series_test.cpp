@@ -707,3 +707,15 @@ TEST(DicomSeries, SlowDriftIsRefused) {
   const std::string why = load_error(dir.str());
   EXPECT_NE(why.find("non-uniform slice spacing"), std::string::npos) << why;
 }
+
+TEST(DicomSeries, SameSopInstanceAtTwoPositionsIsRefused) {
+  TempDir dir;
+  Stack st;
+  st.write(dir.str());
+  auto p = st.spec(1);
+  p.sop_uid = st.series_uid + ".3";  // slice 2's identity, slice 1's position
+  p.position.z += 0.3;
+  rvx::test::write_dicom(dir / "clash.dcm", p);
+  const std::string why = load_error(dir.str());
+  EXPECT_NE(why.find("at different positions"), std::string::npos) << why;
+}
