@@ -18,7 +18,6 @@
 #include <limits>
 #include <map>
 #include <mutex>
-#include <set>
 #include <sstream>
 
 namespace rvx {
@@ -78,6 +77,8 @@ int get_int(DcmItem* item, const DcmTagKey& key, int fallback) {
 // Present but unparsable (a bad VR or value, e.g. NumberOfFrames "1A") is an error, not a default.
 bool has_bad_int(DcmItem* item, const DcmTagKey& key) {
   if (!item || !item->tagExistsWithValue(key)) return false;
+  const std::string text = get_string(item, key);
+  if (!text.empty() && text.find_first_not_of("0123456789+- ") != std::string::npos) return true;
   Sint32 v;
   if (item->findAndGetSint32(key, v).good()) return false;
   Uint16 u;
@@ -189,8 +190,10 @@ ParsedFile parse_file(const std::string& path) {
       return pf.skip_reason = "pixel data holds " + std::to_string(pixel->getLength()) + " bytes, " +
                               std::to_string(need) + " needed (truncated?)",
              pf;
-    // More than one padding byte: the header's frames or sizes do not describe the data.
-    if (pixel->getLength() > need + 1)
+    // Trailing padding is tolerated; a whole frame or more means the header's frames or sizes
+    // do not describe the data.
+    const std::uint64_t frame_bytes = need / std::uint64_t(frames);
+    if (pixel->getLength() >= need + frame_bytes)
       return pf.skip_reason = "pixel data holds " + std::to_string(pixel->getLength()) + " bytes but Rows, Columns, " +
                               "BitsAllocated and NumberOfFrames describe " + std::to_string(need),
              pf;
@@ -288,17 +291,18 @@ ParsedFile parse_file(const std::string& path) {
   return pf;
 }
 
-// Key of a stack within a series: images that can share one voxel grid.
-std::string stack_key(const DicomStack& s) {
-  std::ostringstream k;
-  k << s.series_uid << '|' << s.localizer << '|' << s.rows << 'x' << s.columns << '|' << s.bits_allocated
-    << '|' << s.pixel_representation;
-  auto r = [&](double v) { k << '|' << std::llround(v * 1e4); };
-  for (int a = 0; a < 3; ++a) r(s.row_cosine[a]);
-  for (int a = 0; a < 3; ++a) r(s.column_cosine[a]);
-  r(s.row_spacing_mm);
-  r(s.column_spacing_mm);
-  return k.str();
+// Whether two images can share one voxel grid: same series, size, pixel format and (within
+// DS rounding) orientation and pixel spacing. A tolerance, not a rounded key, so values that
+// straddle a rounding boundary stay together.
+bool same_stack(const DicomStack& a, const DicomStack& b) {
+  if (a.series_uid != b.series_uid || a.localizer != b.localizer || a.rows != b.rows || a.columns != b.columns ||
+      a.bits_allocated != b.bits_allocated || a.pixel_representation != b.pixel_representation)
+    return false;
+  for (int c = 0; c < 3; ++c)
+    if (std::abs(a.row_cosine[c] - b.row_cosine[c]) > 1e-4 || std::abs(a.column_cosine[c] - b.column_cosine[c]) > 1e-4)
+      return false;
+  auto near = [](double x, double y) { return std::abs(x - y) <= 1e-4 * std::max(1.0, std::abs(x)); };
+  return near(a.row_spacing_mm, b.row_spacing_mm) && near(a.column_spacing_mm, b.column_spacing_mm);
 }
 
 // Sorts the slices and derives the voxel grid, or says why there is none.
@@ -317,19 +321,24 @@ void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
   col = glm::normalize(col - glm::dot(col, row) * row);
   const glm::dvec3 n = glm::cross(row, col);
 
-  // Identical copies of a SOP instance (the same file twice) are harmless: keep one.
+  // Identical copies of a SOP instance (the same file twice) are harmless: keep one. Copies
+  // that disagree on the position are not copies.
   {
-    std::vector<std::size_t> order(s.slices.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::set<std::string> seen;
+    std::map<std::string, std::size_t> seen;  // uid -> index in kept
     std::vector<DicomSlice> kept;
     std::size_t dropped = 0;
     for (std::size_t i = 0; i < s.slices.size(); ++i) {
-      if (!seen.insert(sop_uids[i]).second) {
-        ++dropped;
+      auto [it, fresh] = seen.try_emplace(sop_uids[i], kept.size());
+      if (fresh) {
+        kept.push_back(s.slices[i]);
         continue;
       }
-      kept.push_back(s.slices[i]);
+      if (glm::length(kept[it->second].position_mm - s.slices[i].position_mm) > 0.01) {
+        s.problem = "two files claim the same image (SOP instance " + sop_uids[i] + ") at different positions: " +
+                    kept[it->second].file + ", " + s.slices[i].file;
+        return;
+      }
+      ++dropped;
     }
     if (dropped) s.notes.push_back(std::to_string(dropped) + " duplicate copies of the same images ignored");
     s.slices = std::move(kept);
@@ -359,37 +368,48 @@ void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
         return;
       }
     std::vector<double> sorted = gaps;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    std::sort(sorted.begin(), sorted.end());
     const double m = sorted[sorted.size() / 2];
-    const double tol = 0.01 * m + 0.001;
-    std::size_t missing = 0;
-    std::string first_missing, first_uneven;
-    double gmin = gaps[0], gmax = gaps[0];
-    for (std::size_t k = 0; k < gaps.size(); ++k) {
-      gmin = std::min(gmin, gaps[k]);
-      gmax = std::max(gmax, gaps[k]);
-      if (std::abs(gaps[k] - m) <= tol) continue;
-      const double ratio = gaps[k] / m;
-      if (ratio > 1.5 && std::abs(ratio - std::round(ratio)) < 0.1) {
-        missing += std::size_t(std::round(ratio)) - 1;
-        if (first_missing.empty())
-          first_missing = "between " + fmt(along(s.slices[k]), 6) + " and " + fmt(along(s.slices[k + 1]), 6) + " mm";
-      } else if (first_uneven.empty()) {
-        first_uneven = fmt(gaps[k]) + " mm between " + fmt(along(s.slices[k]), 6) + " and " +
-                       fmt(along(s.slices[k + 1]), 6) + " mm";
-      }
-    }
-    if (!first_uneven.empty()) {
-      s.problem = "non-uniform slice spacing: gaps from " + fmt(gmin) + " to " + fmt(gmax) + " mm (usual " + fmt(m) +
-                  " mm, e.g. " + first_uneven + ")";
-      return;
-    }
-    if (missing) {
-      s.problem = "missing slices: " + std::to_string(missing) + " slice(s) missing (first gap " + first_missing +
-                  ", spacing " + fmt(m) + " mm)";
-      return;
-    }
+    const double gmin = sorted.front(), gmax = sorted.back();
+    // Regular when every position lies within a tenth of a slice of the grid through the first
+    // and last: positions written with few decimals still count, and error cannot accumulate.
+    auto close = [](double g, double ref) { return std::abs(g - ref) <= 0.1 * ref + 0.001; };
     dz = (along(s.slices.back()) - along(s.slices.front())) / double(count - 1);
+    double drift = 0.0;
+    for (std::size_t k = 0; k < count; ++k)
+      drift = std::max(drift, std::abs(along(s.slices[k]) - along(s.slices[0]) - double(k) * dz));
+    if (drift > 0.1 * dz + 0.001) {
+      // Gaps that are whole multiples of the smallest one: slices are missing. Anything else:
+      // the spacing really varies.
+      std::size_t missing = 0;
+      std::string first_missing;
+      bool multiples = true;
+      for (std::size_t k = 0; k < gaps.size() && multiples; ++k) {
+        const double n = std::round(gaps[k] / gmin);
+        multiples = n >= 1.0 && close(gaps[k], n * gmin);
+        if (multiples && n >= 2.0) {
+          missing += std::size_t(n) - 1;
+          if (first_missing.empty())
+            first_missing = "between " + fmt(along(s.slices[k]), 6) + " and " + fmt(along(s.slices[k + 1]), 6) + " mm";
+        }
+      }
+      if (multiples && missing) {
+        s.problem = "missing slices: " + std::to_string(missing) + " slice(s) missing (first gap " + first_missing +
+                    ", spacing " + fmt(gmin) + " mm)";
+        return;
+      }
+      std::string example;
+      for (std::size_t k = 0; k < gaps.size() && example.empty(); ++k)
+        if (!close(gaps[k], m))
+          example = ", e.g. " + fmt(gaps[k]) + " mm between " + fmt(along(s.slices[k]), 6) + " and " +
+                    fmt(along(s.slices[k + 1]), 6) + " mm";
+      s.problem = "non-uniform slice spacing: gaps from " + fmt(gmin) + " to " + fmt(gmax) + " mm (usual " + fmt(m) +
+                  " mm" + example + "; positions drift up to " + fmt(drift) + " mm from a regular grid)";
+      return;
+    }
+    const double tol = 0.01 * m + 0.001;
+    if (drift > 0.01)
+      s.notes.push_back("slice positions deviate up to " + fmt(drift) + " mm from the regular grid");
     if (s.slice_thickness_mm > 0.0 && std::abs(s.slice_thickness_mm - dz) > tol)
       s.notes.push_back("slice spacing " + fmt(dz) + " mm from positions (SliceThickness says " +
                         fmt(s.slice_thickness_mm) + " mm)");
@@ -548,7 +568,8 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
     DcmElement* pixel = nullptr;
     if (ds->findAndGetElement(DCM_PixelData, pixel).bad() || !pixel)
       return Error{sl.file + ": missing pixel data"};
-    if (sl.frame < last_frame) start_fragment = 0;  // out of order: let DCMTK find the fragment
+    // The fragment hint is only valid for the next frame; otherwise DCMTK finds the fragment.
+    if (sl.frame != last_frame + 1) start_fragment = 0;
     OFString colour_model;
     const OFCondition fst = pixel->getUncompressedFrame(ds, Uint32(sl.frame), start_fragment, frame.data(),
                                                         Uint32(frame.size()), colour_model, nullptr);
@@ -617,6 +638,7 @@ Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control
   std::map<std::string, std::vector<std::string>> sops;
   std::map<std::string, std::vector<std::string>> lost;  // series uid -> unreadable files
   std::map<std::string, DicomStack> lost_proto;
+  std::map<std::string, std::vector<std::string>> keys_of_series;
   for (std::size_t f = 0; f < files.size(); ++f) {
     if (control && control->cancelled()) return Error{path + ": scan cancelled"};
     ParsedFile pf = parse_file(files[f]);
@@ -627,7 +649,14 @@ Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control
         lost_proto.try_emplace(pf.series_uid, pf.proto);
       }
     } else {
-      const std::string key = stack_key(pf.proto);
+      auto& candidates = keys_of_series[pf.series_uid];
+      std::string key;
+      for (const auto& k : candidates)
+        if (same_stack(stacks.at(k), pf.proto)) key = k;
+      if (key.empty()) {
+        key = pf.series_uid + "|" + std::to_string(candidates.size());
+        candidates.push_back(key);
+      }
       auto [it, fresh] = stacks.try_emplace(key, pf.proto);
       DicomStack& s = it->second;
       if (!fresh && s.description.empty()) s.description = pf.proto.description;
@@ -679,13 +708,14 @@ Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control
 
 Result<const DicomStack*> select_dicom_stack(const DicomScan& scan, const std::string& id) {
   auto list = [&] {
+    // One line: the command line prints errors as a single line.
     std::string o;
     for (const auto& s : scan.stacks) {
-      o += "\n  " + s.id + " (" + (s.modality.empty() ? "?" : s.modality) + ", " + std::to_string(s.slices.size()) +
-           " images" + (s.description.empty() ? "" : ", " + s.description) + ")";
-      if (!s.problem.empty()) o += ": " + s.problem;
+      o += (o.empty() ? " " : "; ") + s.id + " (" + (s.modality.empty() ? "?" : s.modality) + ", " +
+           std::to_string(s.slices.size()) + " images" + (s.description.empty() ? "" : ", " + s.description) +
+           (s.problem.empty() ? "" : ", cannot load") + ")";
     }
-    return o;
+    return o + " (rvx series lists the details)";
   };
   if (scan.stacks.empty()) {
     if (scan.skipped.size() == 1 && scan.skipped.front().file == scan.root)

@@ -36,7 +36,7 @@ std::string gib(std::uint64_t bytes) {
 
 struct NiftiCheck {
   std::string problem;
-  bool rescaled_non_integral = false;  // scl_slope/scl_inter need float voxels
+  bool rescaled = false;  // scl_slope/scl_inter present: voxels become float
 };
 
 // Checks a NIfTI-1 header before ITK sees it: ITK allocates whatever the header claims, so
@@ -115,18 +115,37 @@ NiftiCheck check_nifti_header(const std::string& path, bool gz) {
       if (!ec && size < need)
         return {"file holds " + std::to_string(size) + " bytes but the header needs " + std::to_string(need) +
                 " (truncated or wrong dims)"};
-    } else if (need < (1ull << 32)) {
-      // gzip keeps the uncompressed size (mod 2^32) in its last 4 bytes.
-      std::ifstream in(path, std::ios::binary | std::ios::ate);
-      const auto end = std::uint64_t(in.tellg());
-      if (in && end >= 18) {
-        in.seekg(std::streamoff(end - 4));
-        unsigned char t[4];
-        in.read(reinterpret_cast<char*>(t), 4);
-        const std::uint64_t isize = std::uint64_t(t[0]) | std::uint64_t(t[1]) << 8 | std::uint64_t(t[2]) << 16 |
-                                    std::uint64_t(t[3]) << 24;
-        if (in && isize < need)
-          return {"file holds " + std::to_string(isize) + " uncompressed bytes but the header needs " +
+    } else {
+      // gzip keeps the uncompressed size (mod 2^32) in its last 4 bytes. When it matches, trust
+      // it; otherwise (a cut-off file has garbage there, or the data exceed 4 GiB) count the
+      // decompressed bytes, so a short file is refused instead of read as zeros.
+      std::uint64_t isize = 0;
+      bool have_isize = false;
+      {
+        std::ifstream in(path, std::ios::binary | std::ios::ate);
+        const auto end = std::uint64_t(in.tellg());
+        if (in && end >= 18) {
+          in.seekg(std::streamoff(end - 4));
+          unsigned char t[4];
+          in.read(reinterpret_cast<char*>(t), 4);
+          isize = std::uint64_t(t[0]) | std::uint64_t(t[1]) << 8 | std::uint64_t(t[2]) << 16 | std::uint64_t(t[3]) << 24;
+          have_isize = bool(in);
+        }
+      }
+      const bool small = need < (1ull << 32);
+      if (have_isize && small && isize < need)
+        return {"file holds " + std::to_string(isize) + " uncompressed bytes but the header needs " +
+                std::to_string(need) + " (truncated or wrong dims)"};
+      if (!(have_isize && small && isize == need)) {
+        gzFile f = gzopen(path.c_str(), "rb");
+        if (!f) return {"cannot open file"};
+        std::vector<char> scratch(1 << 20);
+        std::uint64_t total = 0;
+        int n = 0;
+        while (total < need && (n = gzread(f, scratch.data(), unsigned(scratch.size()))) > 0) total += std::uint64_t(n);
+        gzclose(f);
+        if (total < need)
+          return {"file holds " + std::to_string(total) + " uncompressed bytes but the header needs " +
                   std::to_string(need) + " (truncated or wrong dims)"};
       }
     }
@@ -135,10 +154,10 @@ NiftiCheck check_nifti_header(const std::string& path, bool gz) {
     const float p = f32(76 + 4 * d);
     if (!std::isfinite(p) || p == 0.f) return {"inconsistent header: pixdim[" + std::to_string(d) + "] = " + std::to_string(p)};
   }
+  // Any scl_slope/scl_inter: read as float so ITK's rescale cannot overflow an integer type
+  // (labels and plain CT/MR carry none and keep their type).
   const float slope = f32(112), inter = f32(116);
-  if (std::isfinite(slope) && slope != 0.f && (slope != 1.f || inter != 0.f))
-    out.rescaled_non_integral = std::abs(slope - std::round(slope)) > 0 || std::abs(inter - std::round(inter)) > 0 ||
-                                datatype == 16 || datatype == 64;
+  out.rescaled = std::isfinite(slope) && slope != 0.f && (slope != 1.f || inter != 0.f);
   return out;
 }
 
@@ -165,6 +184,34 @@ Result<Volume> read_as(const std::string& path, itk::ImageIOBase* io) {
   return vol;
 }
 
+// Reads the file's own voxel type straight into the Volume's buffer (no second copy, so the
+// peak stays one volume).
+template <class T>
+Result<Volume> read_direct(itk::ImageIOBase* io) {
+  const unsigned nd = io->GetNumberOfDimensions();
+  itk::ImageIORegion region(nd);
+  for (unsigned d = 0; d < nd; ++d) {
+    region.SetIndex(d, 0);
+    region.SetSize(d, io->GetDimensions(d));
+  }
+  io->SetIORegion(region);
+  Volume vol;
+  auto& g = vol.geometry;
+  g.dims = {1, 1, 1};
+  for (unsigned a = 0; a < std::min(nd, 3u); ++a) {
+    g.dims[int(a)] = int(io->GetDimensions(a));
+    g.spacing_mm[int(a)] = io->GetSpacing(a);
+    g.origin_mm[int(a)] = io->GetOrigin(a);
+    const std::vector<double> axis = io->GetDirection(a);  // column a, in LPS
+    for (unsigned b = 0; b < std::min<std::size_t>(axis.size(), 3); ++b) g.direction[int(a)][int(b)] = axis[b];
+  }
+  if (nd == 2) g.direction[2] = glm::cross(g.direction[0], g.direction[1]);
+  std::vector<T> voxels(g.voxel_count());
+  io->Read(voxels.data());
+  vol.voxels = std::move(voxels);
+  return vol;
+}
+
 }  // namespace
 
 Result<Volume> read_volume_file(const std::string& path) {
@@ -180,7 +227,7 @@ Result<Volume> read_volume_file(const std::string& path) {
   if (ext == "nii" || ext == "nii.gz") {
     const NiftiCheck check = check_nifti_header(path, ext == "nii.gz");
     if (!check.problem.empty()) return Error{path + ": " + check.problem};
-    force_float = check.rescaled_non_integral;
+    force_float = check.rescaled;
   }
   try {
     itk::ImageIOBase::Pointer io =
@@ -207,7 +254,13 @@ Result<Volume> read_volume_file(const std::string& path) {
                    std::to_string(io->GetNumberOfComponents()) + " components per voxel"};
     using C = itk::IOComponentEnum;
     Result<Volume> vol = Error{""};
-    switch (force_float ? C::FLOAT : io->GetComponentType()) {
+    const auto type = io->GetComponentType();
+    if (force_float) vol = read_as<float>(path, io);
+    else if (type == C::UCHAR) vol = read_direct<std::uint8_t>(io);
+    else if (type == C::SHORT) vol = read_direct<std::int16_t>(io);
+    else if (type == C::USHORT) vol = read_direct<std::uint16_t>(io);
+    else if (type == C::FLOAT) vol = read_direct<float>(io);
+    else switch (type) {  // converted on the way in
       case C::UCHAR: vol = read_as<std::uint8_t>(path, io); break;
       case C::CHAR:
       case C::SHORT: vol = read_as<std::int16_t>(path, io); break;

@@ -32,3 +32,26 @@ if(RVX_BUILD_GUI)
   target_compile_definitions(gui_tests PRIVATE RVX_RENDERVOX_EXE="$<TARGET_FILE:rendervox>")
   add_dependencies(gui_tests rendervox)
 endif()
+
+# Patient data I/O (issue 5): DICOM series assembly on generated and real files, NIfTI and
+# mesh robustness, and the rvx series/info/convert commands.
+find_package(DCMTK REQUIRED CONFIG)
+find_package(ZLIB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+add_library(rvx_dicom_test_writer STATIC io/dicom_test_writer.h io/dicom_test_writer.cpp)
+target_link_libraries(rvx_dicom_test_writer PUBLIC glm::glm DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls)
+rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp
+         LIBS rvx_io rvx_dicom_test_writer)
+target_include_directories(dicom_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
+rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp
+         LIBS rvx_io ZLIB::ZLIB)
+rvx_test(dicom_cli_tests SOURCES apps/rvx_dicom_cli_test.cpp
+         LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)
+target_include_directories(dicom_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
+add_dependencies(dicom_cli_tests rvx)
+# Peak RSS of loading a 512x512x600 CT series; generates ~300 MB in the temp folder first.
+add_executable(dicom_load_memory io/dicom_load_memory.cpp)
+target_link_libraries(dicom_load_memory PRIVATE rvx_io rvx_dicom_test_writer)
+target_include_directories(dicom_load_memory PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
+add_test(NAME dicom_load_memory COMMAND dicom_load_memory)
+set_tests_properties(dicom_load_memory PROPERTIES LABELS slow TIMEOUT 900)
