@@ -262,6 +262,7 @@ std::string render_options_usage() {
   for (const auto& s : render_option_specs()) {
     std::string left = std::string(s.name) + (s.value ? std::string(" ") + s.value : "");
     o << "  " << left;
+    if (left.size() >= 34) o << "\n  " << std::string(34, ' ');  // long names: help on its own line
     for (std::size_t pad = left.size(); pad < 34; ++pad) o << ' ';
     o << s.help << "\n";
   }
