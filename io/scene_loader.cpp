@@ -94,6 +94,7 @@ Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control
     }
     scene.meshes.push_back(std::move(mesh.value()));
   }
+  if (request.background) scene.background = *request.background;
   if (auto why = scene.validate(); !why.empty()) return Error{why};
   return scene;
 }

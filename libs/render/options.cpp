@@ -128,6 +128,13 @@ std::vector<OptionSpec> make_specs() {
                  j.scene.label_table_path = v;
                  return std::string();
                }});
+  s.push_back({"--background", "#RRGGBB", "background colour (default #000000)",
+               [](RenderJob& j, const std::string& v) {
+                 auto c = parse_hex_color(v);
+                 if (!c) return "expected #RRGGBB, got '" + v + "'";
+                 j.scene.background = *c;
+                 return std::string();
+               }});
   s.push_back({"--size", "WxH", "image size in pixels (default 512x512)",
                [](RenderJob& j, const std::string& v) {
                  const auto x = v.find('x');

@@ -26,6 +26,7 @@ struct SceneRequest {
   std::optional<double> window, level;  // remap the table, or a greyscale ramp (see classification.h)
   std::string labels_path;              // label volume (NIfTI), resampled onto the volume's grid
   std::string label_table_path;         // JSON, or mricron .txt (+ .lut) / .lut; empty: see loader
+  std::optional<glm::vec3> background;  // 0..1; default black
   bool demo = false;              // the embedded demo scene; files given are added to it
 };
 

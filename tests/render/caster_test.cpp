@@ -73,6 +73,22 @@ TEST(Caster, SurfaceMethodsAgreeOnDemo) {
   EXPECT_EQ(brute->ray_face_tests, brute->rays * brute->faces);
 }
 
+TEST(Caster, BackgroundShowsThroughWhatIsNotOpaque) {
+  Scene scene = make_demo_scene();
+  Image black, grey;
+  ASSERT_TRUE(render(scene, demo_camera(48), {}, black).ok());
+  scene.background = {0.2f, 0.4f, 0.6f};
+  ASSERT_TRUE(render(scene, demo_camera(48), {}, grey).ok());
+  // Every pixel: final = C + (1 - A) * background, with the same C and A as over black.
+  for (std::size_t i = 0; i < black.pixels.size(); ++i) {
+    const float a = black.pixels[i].a;
+    EXPECT_FLOAT_EQ(grey.pixels[i].a, a);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(grey.pixels[i][c], black.pixels[i][c] + (1.f - a) * scene.background[c], 1e-6f);
+  }
+  EXPECT_EQ(grey.at(0, 0), glm::vec4(scene.background, 0.f));
+}
+
 TEST(Caster, CancelledFrameReturnsError) {
   const Scene scene = make_demo_scene();
   std::atomic<bool> cancel{true};
