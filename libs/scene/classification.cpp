@@ -54,7 +54,7 @@ TransferFunction default_transfer_function(double lo, double hi, const std::stri
   tf.points = {{lo, {0.f, 0.f, 0.f, 0.f}},
                {lo + 0.2 * range, {0.f, 0.f, 0.f, 0.f}},
                {lo + 0.5 * range, {0.9f, 0.75f, 0.6f, 0.05f}},
-               {hi, {1.f, 1.f, 1.f, 0.3f}}};
+               {lo + range, {1.f, 1.f, 1.f, 0.3f}}};  // not `hi`: a constant volume stays sorted
   return tf;
 }
 
