@@ -46,6 +46,8 @@ struct EmptySpaceMap {
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut);
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels);
 
+// One per render loop (e.g. the application's view): get() is called by render() before the
+// tiles start and is not safe against a second render() using the same cache at the same time.
 class EmptySpaceCache {
  public:
   // `labels` (with `label_classes`) when the scene is segmented, else null.
