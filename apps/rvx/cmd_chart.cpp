@@ -36,6 +36,8 @@ const char* kUsage =
     "  --size WxH           image size (default 256x256)\n"
     "  --repeat N           renders per configuration, median reported (default 3)\n"
     "  --threads N          worker threads (default all cores)\n"
+    "  --time wall|cpu      time basis: wall clock (default) or process CPU time (steadier on a\n"
+    "                       shared machine; use with --threads 1)\n"
     "  --azimuth DEG, --elevation DEG   view (default 30, 15)\n"
     "  --brain PATH, --head PATH        paper scene files (default Colin27 from mricron-data)\n";
 
@@ -64,6 +66,10 @@ int chart(const Args& args) {
     else if (a == "--scenes") scenes = v;
     else if (a == "--brain") brain = v;
     else if (a == "--head") head = v;
+    else if (a == "--time") {
+      if (v != "wall" && v != "cpu") return fail("--time: expected wall or cpu, got '" + v + "'");
+      opt.cpu_time = v == "cpu";
+    }
     else if (a == "--size") {
       const auto x = v.find('x');
       const auto w = x == std::string::npos ? std::nullopt : parse_int(v.substr(0, x));
@@ -119,13 +125,13 @@ int chart(const Args& args) {
   const unsigned threads = opt.threads > 0 ? unsigned(opt.threads) : std::thread::hardware_concurrency();
   machine << "One run, one machine: " << threads << " threads, " << opt.camera.width << "x" << opt.camera.height
           << " pixels, azimuth " << opt.camera.azimuth_deg << ", elevation " << opt.camera.elevation_deg
-          << "; time = median of " << opt.repeats << " frames (empty-space bricks built once per volume, kept between frames).";
+          << "; time = median " << (opt.cpu_time ? "CPU" : "wall") << " time of " << opt.repeats << " frames (empty-space bricks built once per volume, kept between frames).";
   std::vector<std::string> notes = {machine.str(),
                                     "Error over pixels covered by the reference or the image, RGB in 0..1. "
                                     "Paper-scene head surface: ellipsoid fitted to Colin27's head (stand-in "
                                     "for the extracted head mesh)."};
   for (const auto& line : speed_accuracy_summary(rows)) notes.push_back(line);
-  const std::string svg = chart_to_svg(speed_accuracy_chart(rows, notes));
+  const std::string svg = chart_to_svg(speed_accuracy_chart(rows, notes, opt.cpu_time));
   if (auto st = write_text(out_csv, speed_accuracy_csv(rows)); !st) return fail(st.error());
   if (auto st = write_text(out_svg, svg); !st) return fail(st.error());
   for (const auto& line : speed_accuracy_summary(rows)) std::cout << line << "\n";

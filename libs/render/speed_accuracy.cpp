@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -133,16 +134,21 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
     s.empty_space_skipping = cfg.ess;
     s.ert_threshold = cfg.ert;
     s.ess_cache = &cache;
-    std::vector<double> times;
+    std::vector<double> wall, cpu;
     Image img;
     RenderStats last;
     for (int r = 0; r < std::max(1, options.repeats); ++r) {
+      const std::clock_t c0 = std::clock();
       auto st = render(scene, options.camera, s, img);
+      const std::clock_t c1 = std::clock();
       if (!st) return Error{name + ": " + cfg.label() + ": " + st.error()};
-      times.push_back(st->render_ms);
+      wall.push_back(st->render_ms);
+      cpu.push_back(1000.0 * double(c1 - c0) / CLOCKS_PER_SEC);
       last = *st;
     }
-    std::sort(times.begin(), times.end());
+    std::sort(wall.begin(), wall.end());
+    std::sort(cpu.begin(), cpu.end());
+    const std::vector<double>& times = options.cpu_time ? cpu : wall;
     SpeedAccuracyRow row;
     row.scene = name;
     row.config = cfg;
@@ -150,6 +156,8 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
     row.median_ms = times[times.size() / 2];
     row.ess_build_ms = ess_build_ms;
     row.min_ms = times.front();
+    row.median_wall_ms = wall[wall.size() / 2];
+    row.median_cpu_ms = cpu[cpu.size() / 2];
     const ErrorPair e = image_error(img, reference);
     row.rmse_pct = 100.0 * e.rmse;
     row.max_abs_pct = 100.0 * e.max_abs;
@@ -177,13 +185,14 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
 std::string speed_accuracy_csv(const std::vector<SpeedAccuracyRow>& rows) {
   std::ostringstream o;
   o << "scene,config,step_voxels,step_mm,opacity_correction,ess,ert,median_ms,min_ms,rmse_pct,max_abs_pct,"
-       "samples,samples_skipped,rays_terminated_early,ert_change_pct,same_as_without_ess,ess_build_ms\n";
+       "samples,samples_skipped,rays_terminated_early,ert_change_pct,same_as_without_ess,ess_build_ms,"
+       "median_wall_ms,median_cpu_ms\n";
   for (const auto& r : rows)
     o << r.scene << "," << r.config.label() << "," << r.config.step_voxels << "," << r.step_mm << ","
       << r.config.opacity_correction << "," << r.config.ess << "," << r.config.ert << "," << r.median_ms << ","
       << r.min_ms << "," << r.rmse_pct << "," << r.max_abs_pct << "," << r.samples << "," << r.samples_skipped
       << "," << r.rays_terminated_early << "," << r.ert_change_pct << "," << r.same_as_without_ess << ","
-      << r.ess_build_ms << "\n";
+      << r.ess_build_ms << "," << r.median_wall_ms << "," << r.median_cpu_ms << "\n";
   return o.str();
 }
 
@@ -219,7 +228,8 @@ std::vector<std::string> speed_accuracy_summary(const std::vector<SpeedAccuracyR
   return lines;
 }
 
-Chart speed_accuracy_chart(const std::vector<SpeedAccuracyRow>& rows, std::vector<std::string> notes) {
+Chart speed_accuracy_chart(const std::vector<SpeedAccuracyRow>& rows, std::vector<std::string> notes,
+                           bool cpu_time) {
   Chart chart;
   chart.title = "RenderVox speed against accuracy (reference: step 1/16 voxel)";
   chart.notes = std::move(notes);
@@ -232,7 +242,7 @@ Chart speed_accuracy_chart(const std::vector<SpeedAccuracyRow>& rows, std::vecto
       p.title = scene + (metric == 0 ? ": RMSE" : ": max abs error");
       p.x_label = metric == 0 ? "RMSE against reference (% of full scale, log)"
                               : "max abs error against reference (% of full scale, log)";
-      p.y_label = "frame time (ms, median, log)";
+      p.y_label = cpu_time ? "frame CPU time (ms, median, log)" : "frame time (ms, wall clock, median, log)";
       for (const auto& r : rows) {
         if (r.scene != scene) continue;
         ChartPoint pt;

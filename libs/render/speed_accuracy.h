@@ -29,7 +29,8 @@ struct SpeedAccuracyRow {
   std::string scene;
   SpeedAccuracyConfig config;
   double step_mm = 0.0;
-  double median_ms = 0.0, min_ms = 0.0;
+  double median_ms = 0.0, min_ms = 0.0;  // of the chosen time basis (SpeedAccuracyOptions::cpu_time)
+  double median_wall_ms = 0.0, median_cpu_ms = 0.0;
   // Against the reference, over pixels the reference or the image covers, RGB in 0..1, in %.
   double rmse_pct = 0.0, max_abs_pct = 0.0;
   std::uint64_t samples = 0, samples_skipped = 0, rays_terminated_early = 0;
@@ -43,6 +44,9 @@ struct SpeedAccuracyOptions {
   int repeats = 3;
   int threads = 0;
   double reference_step_voxels = 1.0 / 16.0;
+  // Time by the process's CPU time instead of wall time: on a shared machine the wall time of a
+  // frame depends on everyone else's load, its CPU time much less (use with threads = 1).
+  bool cpu_time = false;
   std::vector<SpeedAccuracyConfig> configs = speed_accuracy_configs();
   std::function<void(const std::string&)> progress;  // one line per configuration
 };
@@ -55,6 +59,7 @@ std::string speed_accuracy_csv(const std::vector<SpeedAccuracyRow>& rows);
 // and the fastest setting under 0.5 % RMSE.
 std::vector<std::string> speed_accuracy_summary(const std::vector<SpeedAccuracyRow>& rows);
 // Per scene two panels (RMSE, max error) of time against error, Pareto fronts marked.
-Chart speed_accuracy_chart(const std::vector<SpeedAccuracyRow>& rows, std::vector<std::string> notes);
+Chart speed_accuracy_chart(const std::vector<SpeedAccuracyRow>& rows, std::vector<std::string> notes,
+                           bool cpu_time = false);
 
 }  // namespace rvx
