@@ -51,15 +51,22 @@ std::string marker(const ChartStyle& st, double x, double y, double r) {
   return o.str();
 }
 
-// Decades covering [lo, hi] (log axis).
+// Log-axis range [10^a, 10^b] covering [lo, hi], snapped outward to 1, 2 or 5 times a power of 10.
 void log_range(double lo, double hi, double& a, double& b) {
   lo = std::max(lo, 1e-12);
   hi = std::max(hi, lo * 1.0001);
-  a = std::floor(std::log10(lo));
-  b = std::ceil(std::log10(hi));
-  if (b - a < 1) b = a + 1;
+  auto snap = [](double v, bool down) {
+    const double e = std::floor(std::log10(v));
+    const double m = v / std::pow(10.0, e);
+    double k;
+    if (down) k = m >= 5 ? 5 : m >= 2 ? 2 : 1;
+    else k = m <= 1 ? 1 : m <= 2 ? 2 : m <= 5 ? 5 : 10;
+    return std::log10(k) + e;
+  };
+  a = snap(lo, true);
+  b = snap(hi, false);
+  if (b - a < 0.3) b = a + 0.3;
 }
-
 std::string tick_text(double v) {
   std::ostringstream o;
   if (v >= 1 && v < 1e6) o << std::fixed << std::setprecision(0) << v;
@@ -78,24 +85,27 @@ void draw_panel(std::ostringstream& o, const ChartPanel& p, double ox, double oy
   if (!(xmin < INFINITY)) xmin = 0.1, xmax = 1;
   if (!(ymin < INFINITY)) ymin = 0.1, ymax = 1;
   double xa, xb, ya, yb;
-  log_range(xmin, xmax, xa, xb);
-  log_range(ymin, ymax, ya, yb);
+  // Some room beyond the data so markers and their labels stay inside the frame.
+  log_range(xmin / 1.1, xmax * 1.3, xa, xb);
+  log_range(ymin / 1.1, ymax * 1.1, ya, yb);
   auto X = [&](double v) { return ox + ml + (std::log10(std::max(v, 1e-12)) - xa) / (xb - xa) * pw; };
   auto Y = [&](double v) { return oy + mt + ph - (std::log10(std::max(v, 1e-12)) - ya) / (yb - ya) * ph; };
   o << "<text x=\"" << ox + ml + pw / 2 << "\" y=\"" << oy + 24 << "\" text-anchor=\"middle\" font-size=\"15\" font-weight=\"bold\">" << esc(p.title) << "</text>\n";
   o << "<rect x=\"" << ox + ml << "\" y=\"" << oy + mt << "\" width=\"" << pw << "\" height=\"" << ph << "\" fill=\"none\" stroke=\"#333\"/>\n";
   // Grid and ticks at 1, 2, 5 per decade.
-  for (double d = xa; d <= xb + 1e-9; ++d)
+  for (double d = std::floor(xa); d <= xb + 1e-9; ++d)
     for (double m : {1.0, 2.0, 5.0}) {
       const double v = m * std::pow(10.0, d);
+      if (std::log10(v) < xa - 1e-9) continue;
       if (std::log10(v) > xb + 1e-9) break;
       const double x = X(v);
-      o << "<line x1=\"" << x << "\" y1=\"" << oy + mt << "\" x2=\"" << x << "\" y2=\"" << oy + mt + ph << "\" stroke=\"" << (m == 1 ? "#ccc" : "#eee") << "\"/>";
+      o << "<line x1=\"" << x << "\" y1=\"" << oy + mt << "\" x2=\"" << x << "\" y2=\"" << oy + mt + ph << "\" stroke=\"" << (m == 1 ? "#bbb" : "#e4e4e4") << "\"/>";
       o << "<text x=\"" << x << "\" y=\"" << oy + mt + ph + 16 << "\" text-anchor=\"middle\" font-size=\"11\">" << tick_text(v) << "</text>\n";
     }
-  for (double d = ya; d <= yb + 1e-9; ++d)
+  for (double d = std::floor(ya); d <= yb + 1e-9; ++d)
     for (double m : {1.0, 2.0, 5.0}) {
       const double v = m * std::pow(10.0, d);
+      if (std::log10(v) < ya - 1e-9) continue;
       if (std::log10(v) > yb + 1e-9) break;
       const double y = Y(v);
       o << "<line x1=\"" << ox + ml << "\" y1=\"" << y << "\" x2=\"" << ox + ml + pw << "\" y2=\"" << y << "\" stroke=\"" << (m == 1 ? "#ccc" : "#eee") << "\"/>";

@@ -201,19 +201,28 @@ std::vector<std::string> speed_accuracy_summary(const std::vector<SpeedAccuracyR
   for (const auto& scene : scenes_of(rows)) {
     std::ostringstream o;
     o.precision(3);
+    auto flush = [&] {
+      lines.push_back(o.str());
+      o.str("");
+      o << "    ";
+    };
     const auto* def = find_row(rows, scene, 0.5, true, true, 0.99);
     const auto* bare = find_row(rows, scene, 0.5, true, false, 1.0);
     if (def) {
       o << scene << ": default (1/2 voxel, oc, ess, ERT .99) RMSE " << def->rmse_pct << " %, max "
         << def->max_abs_pct << " %, " << def->median_ms << " ms";
-      if (bare)
-        o << "; without ESS and ERT " << bare->median_ms << " ms (" << bare->median_ms / def->median_ms
+      if (bare) {
+        flush();
+        o << "without ESS and ERT " << bare->median_ms << " ms (" << bare->median_ms / def->median_ms
           << "x), largest change " << def->ert_change_pct << " % (ERT bound 1 %)";
+      }
     }
     const SpeedAccuracyRow* best = nullptr;
     for (const auto& r : rows)
       if (r.scene == scene && r.rmse_pct <= 0.5 && (!best || r.median_ms < best->median_ms)) best = &r;
-    if (best) o << "; fastest with RMSE <= 0.5 %: " << best->config.label() << " (" << best->median_ms << " ms)";
+    flush();
+    if (best) o << "fastest with RMSE <= 0.5 %: " << best->config.label() << " (" << best->median_ms << " ms)";
+    else o << "no setting reaches RMSE <= 0.5 %";
     bool all_same = true;
     for (const auto& r : rows)
       if (r.scene == scene) all_same = all_same && r.same_as_without_ess;
@@ -223,6 +232,24 @@ std::vector<std::string> speed_accuracy_summary(const std::vector<SpeedAccuracyR
         break;
       }
     o << "; ESS images " << (all_same ? "bitwise identical" : "DIFFER") << " to ESS off";
+    flush();
+    // The Pareto front of time against RMSE: the settings worth choosing, fastest first.
+    std::vector<const SpeedAccuracyRow*> mine;
+    std::vector<double> xs, ys;
+    for (const auto& r : rows)
+      if (r.scene == scene) {
+        mine.push_back(&r);
+        xs.push_back(r.rmse_pct);
+        ys.push_back(r.median_ms);
+      }
+    auto front = pareto_front(xs, ys);
+    std::reverse(front.begin(), front.end());
+    o << "Pareto (time vs RMSE):";
+    for (std::size_t i = 0; i < front.size(); ++i) {
+      if (i > 0 && i % 5 == 0) flush();
+      o << " " << mine[front[i]]->config.label() << " (" << mine[front[i]]->median_ms << " ms, "
+        << mine[front[i]]->rmse_pct << " %)" << (i + 1 < front.size() ? ";" : "");
+    }
     lines.push_back(o.str());
   }
   return lines;
