@@ -118,6 +118,7 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
     const auto& sampler = *model->sampler;
     const float s = p.step_mm, inv_s = 1.f / s;
     const int segments = int(std::ceil((span.t1 - span.t0) * inv_s));
+    const glm::dvec3 o_idx(span.origin_idx), d_idx(span.dir_idx), inv_d = 1.0 / d_idx;
     for (int k = 0; k < segments; ++k) {
       const float seg_start = span.t0 + float(k) * s;
       const float seg_end = std::min(seg_start + s, span.t1);
@@ -132,7 +133,7 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
         if (!hit_here) {
           // Segments k+1..last lie in this brick (mid before its exit) and end before the next
           // hit; one segment of slack either way for rounding. They would add nothing.
-          const double exit = p.ess->exit_t(cell, span.origin_idx, span.dir_idx);
+          const double exit = p.ess->exit_t(cell, o_idx, d_idx, inv_d);
           const double next_hit = h < n ? double(hits.hits[h].t) : std::numeric_limits<double>::infinity();
           const double by_exit = std::floor((exit - span.t0) / s - 0.5) - 1.0;
           const double by_hit = std::floor((next_hit - span.t0) / s) - 2.0;

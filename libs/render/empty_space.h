@@ -78,15 +78,15 @@ struct EmptySpaceView {
   // now): the brick's exit, pulled in by 0.01 voxel so that float rounding of sample positions
   // never carries a skipped sample into the next brick. Bricks at the volume's faces extend to
   // infinity there, as the clamped sampling does.
-  double exit_t(const SampleCell& c, const glm::vec3& o, const glm::vec3& d) const {
+  // inv_d: 1 / d per axis (computed once per ray; infinite where d is 0).
+  double exit_t(const SampleCell& c, const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& inv_d) const {
     constexpr double margin = 0.01;
     const int b[3] = {c.i >> kBrickShift, c.j >> kBrickShift, c.k >> kBrickShift};
     const int n[3] = {cx, cy, cz};
     double t = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a) {
-      const double da = d[a];
-      if (da > 0.0 && b[a] + 1 < n[a]) t = std::min(t, (double(b[a] + 1) * kBrickCells - margin - o[a]) / da);
-      if (da < 0.0 && b[a] > 0) t = std::min(t, (double(b[a]) * kBrickCells + margin - o[a]) / da);
+      if (d[a] > 0.0 && b[a] + 1 < n[a]) t = std::min(t, (double(b[a] + 1) * kBrickCells - margin - o[a]) * inv_d[a]);
+      if (d[a] < 0.0 && b[a] > 0) t = std::min(t, (double(b[a]) * kBrickCells + margin - o[a]) * inv_d[a]);
     }
     return t;
   }
