@@ -229,6 +229,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   frame.params.step_mm = float(step);
   frame.params.ert_threshold = float(settings.ert_threshold);
   frame.params.opacity_correction = settings.opacity_correction;
+  frame.params.ert_mean_fill = settings.ert_mean_fill;
 
   const PixelRect scene_rect = projected_scene_bounds(scene, frame.view);
   const std::vector<Tile> tiles =

@@ -22,6 +22,10 @@ struct RenderSettings {
   double step_mm = 0.0;      // volume sample step; 0: half the smallest voxel spacing
   double ert_threshold = 0.99;  // early ray termination; 1.0 switches it off
   bool opacity_correction = true;
+  // A ray stopped by early termination is closed with the mean colour it has so far (colour /
+  // alpha, alpha 1) instead of dropping the rest: the error stays within 1 - threshold either
+  // way, and where what lies behind resembles what is in front (tissue) it is far smaller.
+  bool ert_mean_fill = true;
   bool empty_space_skipping = true;  // same image either way; off only to measure
   bool shading = false;              // gradient Phong for volume samples, face-normal Phong for meshes
   // Keeps the empty-space bricks between frames (rebuilt when the volume or the classification

@@ -10,7 +10,9 @@
 // Empty-space skipping passes over samples in bricks the classification makes transparent
 // (they would add exactly nothing), jumping to the brick's exit when no surface lies between.
 // Early termination stops once the accumulated opacity reaches the threshold: what is left
-// could change the pixel by at most 1 - threshold per channel.
+// could change the pixel by at most 1 - threshold per channel. The stopped ray is closed with
+// its mean colour (colour / alpha, alpha 1), an estimate of what lies behind whose error has
+// the same bound and is much smaller behind homogeneous tissue (ert_mean_fill).
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -56,6 +58,7 @@ struct CompositeParams {
   float step_mm = 1.f;
   float ert_threshold = 0.99f;  // >= 1: no early termination
   bool opacity_correction = true;
+  bool ert_mean_fill = true;  // see RenderSettings::ert_mean_fill
   const EmptySpaceView* ess = nullptr;  // null: no empty-space skipping
   // Shading (off unless `shading`): volume normals from the gradient, meshes from face normals.
   bool shading = false;
@@ -108,7 +111,14 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
     else
       acc.add(glm::vec3(c), c.a);
   };
-  auto done = [&] { return acc.alpha >= p.ert_threshold; };
+  auto done = [&] {
+    if (acc.alpha < p.ert_threshold) return false;
+    if (p.ert_mean_fill && acc.alpha < 1.f) {
+      acc.color /= acc.alpha;
+      acc.alpha = 1.f;
+    }
+    return true;
+  };
 
   if (model && span.t1 > span.t0) {
     while (h < n && hits.hits[h].t < span.t0) {

@@ -36,7 +36,9 @@ TEST(LabelClassifier, BoundaryBlendsMasksLinearlyAcrossTheVoxel) {
     const glm::vec4 c = lookup.classify(g.cells, cell, 0.f);
     // Label 1's mask falls from 1 at voxel 1 to 0 at voxel 2; label 0 is not in the table (hidden).
     EXPECT_NEAR(c.a, (1.f - f) * step_alpha, 1e-6) << f;
-    if (c.a > 0.f) EXPECT_NEAR(c.r, 1.f, 1e-6);
+    if (c.a > 0.f) {
+      EXPECT_NEAR(c.r, 1.f, 1e-6);
+    }
   }
   // Inside the label: its colour unchanged.
   const glm::vec4 inside = lookup.classify(g.cells, g.cells.locate({0.5f, 0.5f, 0.5f}), 0.f);
