@@ -16,6 +16,38 @@ void voxel_range(int b, int n, int& first, int& last) {
   last = std::min(first + kBrickCells, n - 1);
 }
 
+// Multi-source breadth-first search over the 26-neighbourhood: chessboard distance to the
+// nearest occupied brick.
+void fill_distance(EmptySpaceMap& m) {
+  const std::size_t n = m.occupied.size();
+  m.distance.assign(n, 255);
+  std::vector<std::size_t> frontier, next;
+  for (std::size_t b = 0; b < n; ++b)
+    if (m.occupied[b]) {
+      m.distance[b] = 0;
+      frontier.push_back(b);
+    }
+  const glm::ivec3 c = m.count;
+  for (int dist = 1; dist < 255 && !frontier.empty(); ++dist) {
+    next.clear();
+    for (std::size_t b : frontier) {
+      const int x = int(b % std::size_t(c.x)), y = int((b / std::size_t(c.x)) % std::size_t(c.y)),
+                z = int(b / (std::size_t(c.x) * std::size_t(c.y)));
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int X = x + dx, Y = y + dy, Z = z + dz;
+            if (X < 0 || Y < 0 || Z < 0 || X >= c.x || Y >= c.y || Z >= c.z) continue;
+            const std::size_t nb = (std::size_t(Z) * std::size_t(c.y) + std::size_t(Y)) * std::size_t(c.x) + std::size_t(X);
+            if (m.distance[nb] != 255) continue;
+            m.distance[nb] = std::uint8_t(dist);
+            next.push_back(nb);
+          }
+    }
+    frontier.swap(next);
+  }
+}
+
 }  // namespace
 
 MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels) {
@@ -86,6 +118,7 @@ EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLu
     m.occupied[b] = !lut.transparent(bricks.lo[b], bricks.hi[b]);
     m.empty_bricks += !m.occupied[b];
   }
+  fill_distance(m);
   return m;
 }
 
@@ -100,6 +133,7 @@ EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassificat
     m.occupied[b] = visible;
     m.empty_bricks += !visible;
   }
+  fill_distance(m);
   return m;
 }
 

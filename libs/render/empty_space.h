@@ -40,6 +40,9 @@ MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels
 struct EmptySpaceMap {
   glm::ivec3 count{0};
   std::vector<std::uint8_t> occupied;  // 1: some sample may be visible
+  // Chessboard distance, in bricks, to the nearest occupied brick (0: occupied; capped at 255):
+  // every brick within distance - 1 is empty too, so a ray can jump that whole cube at once.
+  std::vector<std::uint8_t> distance;
   std::size_t empty_bricks = 0;
 };
 
@@ -65,35 +68,37 @@ class EmptySpaceCache {
 
 // What the per-sample loop reads.
 struct EmptySpaceView {
-  const std::uint8_t* occupied = nullptr;
+  const std::uint8_t* distance = nullptr;
   int cx = 0, cy = 0, cz = 0;
 
   std::size_t brick_of(const SampleCell& c) const {
     return (std::size_t(c.k >> kBrickShift) * std::size_t(cy) + std::size_t(c.j >> kBrickShift)) *
                std::size_t(cx) + std::size_t(c.i >> kBrickShift);
   }
-  bool empty(const SampleCell& c) const { return !occupied[brick_of(c)]; }
+  bool empty(const SampleCell& c) const { return distance[brick_of(c)] != 0; }
 
-  // A ray parameter before which p(t) = o + t d stays in the brick of cell `c` (from where it is
-  // now): the brick's exit, pulled in by 0.01 voxel so that float rounding of sample positions
-  // never carries a skipped sample into the next brick. Bricks at the volume's faces extend to
-  // infinity there, as the clamped sampling does.
-  // inv_d: 1 / d per axis (computed once per ray; infinite where d is 0).
+  // A ray parameter before which p(t) = o + t d stays in empty bricks (from where it is now, in
+  // the empty brick of cell `c`): the exit of the cube of bricks around it that its distance
+  // guarantees empty, pulled in by 0.01 voxel so that float rounding of sample positions never
+  // carries a skipped sample beyond it. Where the cube reaches a face of the volume it extends to
+  // infinity, as the clamped sampling does. inv_d: 1 / d (once per ray).
   double exit_t(const SampleCell& c, const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& inv_d) const {
     constexpr double margin = 0.01;
+    const int r = int(distance[brick_of(c)]) - 1;  // empty cube: bricks b - r .. b + r
     const int b[3] = {c.i >> kBrickShift, c.j >> kBrickShift, c.k >> kBrickShift};
     const int n[3] = {cx, cy, cz};
     double t = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a) {
-      if (d[a] > 0.0 && b[a] + 1 < n[a]) t = std::min(t, (double(b[a] + 1) * kBrickCells - margin - o[a]) * inv_d[a]);
-      if (d[a] < 0.0 && b[a] > 0) t = std::min(t, (double(b[a]) * kBrickCells + margin - o[a]) * inv_d[a]);
+      if (d[a] > 0.0 && b[a] + r + 1 < n[a])
+        t = std::min(t, (double(b[a] + r + 1) * kBrickCells - margin - o[a]) * inv_d[a]);
+      if (d[a] < 0.0 && b[a] - r > 0) t = std::min(t, (double(b[a] - r) * kBrickCells + margin - o[a]) * inv_d[a]);
     }
     return t;
   }
 };
 
 inline EmptySpaceView view_of(const EmptySpaceMap& m) {
-  return {m.occupied.data(), m.count.x, m.count.y, m.count.z};
+  return {m.distance.data(), m.count.x, m.count.y, m.count.z};
 }
 
 }  // namespace rvx

@@ -28,8 +28,8 @@ std::string Scene::validate() const {
   }
   if (labels) {
     if (!volume) return "a label volume needs an intensity volume";
-    if (labels->geometry.dims != volume->geometry.dims)
-      return "label volume is not on the intensity volume's grid";
+    if (!same_grid(labels->geometry, volume->geometry))
+      return "label volume is not on the intensity volume's grid (see resample_labels)";
     if (auto why = labels->validate(); !why.empty()) return why;
   }
   for (const auto& mesh : meshes)
