@@ -169,3 +169,25 @@ TEST(EarlyTermination, ErrorWithinThreshold) {
 
 }  // namespace
 }  // namespace rvx
+
+namespace rvx {
+namespace {
+
+TEST(EmptySpace, DistanceCountsBricksToTheNearestOccupiedOne) {
+  Volume v;
+  v.geometry.dims = {41, 9, 9};  // 5 x 1 x 1 bricks
+  std::vector<std::uint8_t> voxels(v.geometry.voxel_count(), 0);
+  voxels[v.geometry.linear_index(3, 3, 3)] = 200;  // only brick 0 holds visible values
+  v.voxels = voxels;
+  TransferFunction tf;
+  tf.points = {{100.0, {1.f, 1.f, 1.f, 0.f}}, {150.0, {1.f, 1.f, 1.f, 0.5f}}};
+  const EmptySpaceMap m = classify_bricks(build_minmax_bricks(v, nullptr), ClassificationLut(tf, 1.0));
+  EXPECT_EQ(m.distance, (std::vector<std::uint8_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(m.empty_bricks, 4u);
+  tf.points[1].rgba.a = 0.f;  // nothing visible: no occupied brick, distance saturates
+  const EmptySpaceMap none = classify_bricks(build_minmax_bricks(v, nullptr), ClassificationLut(tf, 1.0));
+  EXPECT_EQ(none.distance, (std::vector<std::uint8_t>(5, 255)));
+}
+
+}  // namespace
+}  // namespace rvx
