@@ -10,7 +10,9 @@
 // Empty-space skipping passes over samples in bricks the classification makes transparent
 // (they would add exactly nothing), jumping to the brick's exit when no surface lies between.
 // Early termination stops once the accumulated opacity reaches the threshold: what is left
-// could change the pixel by at most 1 - threshold per channel.
+// could change the pixel by at most 1 - threshold per channel. The stopped ray is closed with
+// its mean colour (colour / alpha, alpha 1), an estimate of what lies behind whose error has
+// the same bound and is much smaller behind homogeneous tissue (ert_mean_fill).
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -56,6 +58,7 @@ struct CompositeParams {
   float step_mm = 1.f;
   float ert_threshold = 0.99f;  // >= 1: no early termination
   bool opacity_correction = true;
+  bool ert_mean_fill = true;  // see RenderSettings::ert_mean_fill
   const EmptySpaceView* ess = nullptr;  // null: no empty-space skipping
   // Shading (off unless `shading`): volume normals from the gradient, meshes from face normals.
   bool shading = false;
@@ -108,7 +111,14 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
     else
       acc.add(glm::vec3(c), c.a);
   };
-  auto done = [&] { return acc.alpha >= p.ert_threshold; };
+  auto done = [&] {
+    if (acc.alpha < p.ert_threshold) return false;
+    if (p.ert_mean_fill && acc.alpha < 1.f) {
+      acc.color /= acc.alpha;
+      acc.alpha = 1.f;
+    }
+    return true;
+  };
 
   if (model && span.t1 > span.t0) {
     while (h < n && hits.hits[h].t < span.t0) {
@@ -118,6 +128,7 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
     const auto& sampler = *model->sampler;
     const float s = p.step_mm, inv_s = 1.f / s;
     const int segments = int(std::ceil((span.t1 - span.t0) * inv_s));
+    const glm::dvec3 o_idx(span.origin_idx), d_idx(span.dir_idx), inv_d = 1.0 / d_idx;
     for (int k = 0; k < segments; ++k) {
       const float seg_start = span.t0 + float(k) * s;
       const float seg_end = std::min(seg_start + s, span.t1);
@@ -132,7 +143,7 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
         if (!hit_here) {
           // Segments k+1..last lie in this brick (mid before its exit) and end before the next
           // hit; one segment of slack either way for rounding. They would add nothing.
-          const double exit = p.ess->exit_t(cell, span.origin_idx, span.dir_idx);
+          const double exit = p.ess->exit_t(cell, o_idx, d_idx, inv_d);
           const double next_hit = h < n ? double(hits.hits[h].t) : std::numeric_limits<double>::infinity();
           const double by_exit = std::floor((exit - span.t0) / s - 0.5) - 1.0;
           const double by_hit = std::floor((next_hit - span.t0) / s) - 2.0;
