@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 #include <unistd.h>
 
@@ -26,6 +27,16 @@ Status write_atomically(const std::string& path,
     return Error{path + ": cannot write file (" + ec.message() + ")"};
   }
   return Ok{};
+}
+
+Status write_text_atomically(const std::string& path, const std::string& text) {
+  return write_atomically(path, [&](const std::string& temp) -> Status {
+    std::ofstream out(temp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) return Error{path + ": cannot write (disk full?)"};
+    return Ok{};
+  });
 }
 
 std::string file_extension(const std::string& path) {

@@ -12,6 +12,9 @@ namespace rvx {
 Status write_atomically(const std::string& path,
                         const std::function<Status(const std::string& temp_path)>& write);
 
+// Writes `text` to `path` through write_atomically.
+Status write_text_atomically(const std::string& path, const std::string& text);
+
 // "file.ext" -> "ext" in lower case, with ".nii.gz" style double extensions kept whole ("nii.gz").
 std::string file_extension(const std::string& path);
 

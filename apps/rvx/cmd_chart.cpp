@@ -16,16 +16,6 @@
 namespace rvx::cmd {
 namespace {
 
-Status write_text(const std::string& path, const std::string& text) {
-  return write_atomically(path, [&](const std::string& temp) -> Status {
-    std::ofstream out(temp);
-    out << text;
-    out.close();
-    if (!out) return Error{path + ": cannot write"};
-    return Ok{};
-  });
-}
-
 const char* kUsage =
     "usage: rvx chart speed-accuracy -o FILE.svg [options]\n"
     "Renders each scene with steps 4, 2, 1, 1/2, 1/4 voxel, opacity correction on/off, empty-space\n"
@@ -132,8 +122,8 @@ int chart(const Args& args) {
                                     "for the extracted head mesh)."};
   for (const auto& line : speed_accuracy_summary(rows)) notes.push_back(line);
   const std::string svg = chart_to_svg(speed_accuracy_chart(rows, notes, opt.cpu_time));
-  if (auto st = write_text(out_csv, speed_accuracy_csv(rows)); !st) return fail(st.error());
-  if (auto st = write_text(out_svg, svg); !st) return fail(st.error());
+  if (auto st = write_text_atomically(out_csv, speed_accuracy_csv(rows)); !st) return fail(st.error());
+  if (auto st = write_text_atomically(out_svg, svg); !st) return fail(st.error());
   for (const auto& line : speed_accuracy_summary(rows)) std::cout << line << "\n";
   std::cout << "wrote " << fs::absolute(out_svg).string() << " and " << fs::absolute(out_csv).string() << "\n";
   return 0;

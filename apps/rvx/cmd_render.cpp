@@ -13,16 +13,6 @@
 namespace rvx::cmd {
 namespace {
 
-Status write_text_file(const std::string& path, const std::string& text) {
-  return write_atomically(path, [&](const std::string& temp) -> Status {
-    std::ofstream out(temp);
-    out << text;
-    out.close();
-    if (!out) return Error{path + ": cannot write"};
-    return Ok{};
-  });
-}
-
 // Checked before any work, so a bad output path fails fast and nothing is written.
 std::string check_output_path(const std::string& path, const char* option, const char* ext) {
   namespace fs = std::filesystem;
@@ -65,7 +55,7 @@ int render(const Args& args) {
   Rgb8Image out{image.width, image.height, image.to_rgb8()};
   if (auto st = write_png(job->output_path, out); !st) return fail(st.error());
   if (!job->stats_path.empty())
-    if (auto st = write_text_file(job->stats_path, stats->to_json()); !st) return fail(st.error());
+    if (auto st = write_text_atomically(job->stats_path, stats->to_json()); !st) return fail(st.error());
   std::cout << "wrote " << std::filesystem::absolute(job->output_path).string() << " (" << image.width
             << "x" << image.height << ", " << stats->method << ", " << stats->rays << " rays, "
             << stats->render_ms << " ms)\n";
