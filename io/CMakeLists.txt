@@ -1,5 +1,6 @@
 # Readers and writers. The only place that knows file formats and the libraries behind them.
-find_package(ITK REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta ITKIOGDCM)
+find_package(ITK REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta ITKIOGDCM
+  ITKThresholding ITKConnectedComponents ITKLabelMap ITKMesh ITKImageGrid ITKBinaryMathematicalMorphology)
 include(${ITK_USE_FILE})
 find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
@@ -12,7 +13,8 @@ add_library(rvx_io
   transfer_function_io.h transfer_function_io.cpp
   scene_loader.h scene_loader.cpp
   atomic_file.h atomic_file.cpp
+  head_mesh.h head_mesh.cpp
 )
 target_include_directories(rvx_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore PNG::PNG nlohmann_json::nlohmann_json)
+target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_definitions(rvx_io PRIVATE _USE_MATH_DEFINES)

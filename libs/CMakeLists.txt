@@ -27,6 +27,7 @@ add_library(rvx_render
   render/caster.h render/caster.cpp
   render/options.h render/options.cpp
   render/closed_mesh_rays.h render/closed_mesh_rays.cpp
+  render/surface_pass.h render/surface_pass.cpp
 )
 target_include_directories(rvx_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rvx_render PUBLIC rvx_scene TBB::tbb Threads::Threads)

@@ -8,6 +8,7 @@ namespace rvx::cmd {
 using Args = std::vector<std::string>;
 
 int render(const Args& args);
+int bench(const Args& args);
 
 // Prints "rvx: <message>" on stderr and returns 1: every failure is one clear line.
 int fail(const std::string& message);

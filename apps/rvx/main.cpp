@@ -16,6 +16,7 @@ struct Command {
 
 const Command kCommands[] = {
     {"render", "render a volume and meshes (or the embedded demo) to a PNG", rvx::cmd::render},
+    {"bench", "benchmarks: 'rvx bench paper' reproduces the seed paper's tables", rvx::cmd::bench},
 };
 
 void usage() {

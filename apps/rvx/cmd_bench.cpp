@@ -1,0 +1,53 @@
+#include <fstream>
+#include <iostream>
+
+#include "bench/paper_bench.h"
+#include "commands.h"
+#include "io/atomic_file.h"
+
+namespace rvx::cmd {
+
+int bench(const Args& args) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    std::cout << "usage: rvx bench paper [--json FILE.json] [--quick] [--threads N]\n"
+                 "  paper   the seed paper's Tables 1 and 2 on the Colin27 brain and head, and beyond\n";
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] != "paper") return fail("bench: unknown benchmark '" + args[0] + "' (see rvx bench --help)");
+  PaperBenchOptions opt;
+  std::string json_path;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--quick") {
+      opt.quick = true;
+    } else if (args[i] == "--json" && i + 1 < args.size()) {
+      json_path = args[++i];
+      if (file_extension(json_path) != "json") return fail("--json: '" + json_path + "' must end in .json");
+    } else if (args[i] == "--threads" && i + 1 < args.size()) {
+      try {
+        opt.threads = std::stoi(args[++i]);
+      } catch (...) {
+        return fail("--threads: expected a number");
+      }
+    } else if (args[i] == "--data" && i + 1 < args.size()) {
+      opt.data_dir = args[++i];
+    } else {
+      return fail("bench paper: unknown or incomplete option '" + args[i] + "'");
+    }
+  }
+  auto result = run_paper_bench(opt, std::cout, std::cerr);
+  if (!result) return fail(result.error());
+  if (!json_path.empty()) {
+    auto st = write_atomically(json_path, [&](const std::string& temp) -> Status {
+      std::ofstream out(temp);
+      out << *result << "\n";
+      out.close();
+      if (!out) return Error{json_path + ": cannot write"};
+      return Ok{};
+    });
+    if (!st) return fail(st.error());
+    std::cout << "wrote " << json_path << "\n";
+  }
+  return 0;
+}
+
+}  // namespace rvx::cmd
