@@ -201,19 +201,10 @@ Result<TriangleMesh> extract_head_surface(const std::string& mri_path, const Hea
     auto mesher = itk::BinaryMask3DMeshSource<MaskImage, ItkMesh>::New();
     mesher->SetInput(fill->GetOutput());
     mesher->SetObjectValue(1);
-    auto tt = std::chrono::steady_clock::now();
-    auto lap = [&](const char* what) {
-      if (std::getenv("RVX_DEBUG_HEAD")) {
-        std::fprintf(stderr, "%s %.2fs\n", what, std::chrono::duration<double>(std::chrono::steady_clock::now() - tt).count());
-        tt = std::chrono::steady_clock::now();
-      }
-    };
-    relabel->Update(); lap("relabel");
-    fill->Update(); lap("fill");
-    mesher->Update(); lap("mesh");
+    mesher->Update();
     ItkMesh::Pointer mesh = mesher->GetOutput();
-    // Padded image: index space starts at -1 (ITK keeps the padded region's index), and the
-    // mesh source reports physical points of the padded image (origin 0, unit spacing).
+    // The mesh source reports physical points; the image chain kept the original index space as
+    // physical space (origin 0, unit spacing; shrinking and padding keep it consistent).
     TriangleMesh out;
     out.name = "head";
     const glm::dmat4 to_world = geom.index_to_world_matrix();
@@ -241,15 +232,7 @@ Result<TriangleMesh> extract_head_surface(const std::string& mri_path, const Hea
 
 Result<TriangleMesh> resample_mesh_faces(const TriangleMesh& mesh, std::size_t target_faces) {
   std::size_t dropped = 0;
-  auto tt = std::chrono::steady_clock::now();
-  auto lap = [&](const char* what) {
-    if (std::getenv("RVX_DEBUG_HEAD")) {
-      std::fprintf(stderr, "%s %.2fs\n", what, std::chrono::duration<double>(std::chrono::steady_clock::now() - tt).count());
-      tt = std::chrono::steady_clock::now();
-    }
-  };
   OMesh om = to_openmesh(mesh, &dropped);
-  lap("to_openmesh");
   if (om.n_faces() == 0) return Error{"mesh '" + mesh.name + "' has no usable faces"};
   // Above the mesh's own count: decimate to target / 4^k, then k Loop subdivisions (each makes
   // exactly four faces of one).
@@ -265,9 +248,7 @@ Result<TriangleMesh> resample_mesh_faces(const TriangleMesh& mesh, std::size_t t
     decimater.add(quadric);
     decimater.module(quadric).unset_max_err();
     decimater.initialize();
-    lap("initialize");
     decimater.decimate_to_faces(0, decimate_to);
-    lap("decimate");
     om.garbage_collection();
   }
   if (subdivisions > 0) {
@@ -275,10 +256,8 @@ Result<TriangleMesh> resample_mesh_faces(const TriangleMesh& mesh, std::size_t t
     loop.attach(om);
     loop(subdivisions);
     loop.detach();
-    lap("subdivide");
   }
   TriangleMesh out = from_openmesh(om, mesh.name);
-  lap("from_openmesh");
   out.rgba = mesh.rgba;
   out.transform = mesh.transform;
   return out;

@@ -35,7 +35,8 @@ struct ThreadState {
 struct Frame {
   const Scene* scene = nullptr;
   View view;
-  PreparedFaces faces;
+  PreparedFaces owned_faces;
+  const PreparedFaces* faces = &owned_faces;  // settings.prepared_faces when given
   std::vector<glm::vec4> mesh_rgba;
   ClassificationLut lut;
   CompositeParams params;
@@ -73,7 +74,7 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
                 tbb::enumerable_thread_specific<ThreadState>& states, std::atomic<bool>& cancelled) {
   std::unique_ptr<VolumeSampler<Voxel>> sampler;
   if (frame.scene->volume) sampler = std::make_unique<VolumeSampler<Voxel>>(*frame.scene->volume);
-  const bool has_faces = frame.faces.size() > 0;
+  const bool has_faces = frame.faces->size() > 0;
   std::atomic<std::size_t> next{0};
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, tiles.size(), 1),
@@ -172,8 +173,15 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   frame.view = make_view(camera, bounds.center, bounds.radius_mm);
   image = Image(camera.width, camera.height, glm::vec4(scene.background, 0.f));
 
-  frame.faces = prepare_faces(scene.meshes);
-  stats.faces = frame.faces.size();
+  std::size_t scene_faces = 0;
+  for (const auto& m : scene.meshes) scene_faces += m.triangles.size();
+  if (settings.prepared_faces && settings.prepared_faces->size() == scene_faces &&
+      settings.prepared_faces->first_face.size() == scene.meshes.size() + 1) {
+    frame.faces = settings.prepared_faces;
+  } else {
+    frame.owned_faces = prepare_faces(scene.meshes);
+  }
+  stats.faces = frame.faces->size();
   for (const auto& m : scene.meshes) frame.mesh_rgba.push_back(m.rgba);
   const double step = effective_step_mm(scene, settings);
   stats.step_mm = step;
@@ -184,7 +192,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   }
   frame.params.lut = &frame.lut;
   frame.params.mesh_rgba = frame.mesh_rgba.data();
-  frame.params.mesh_of_face = frame.faces.mesh_of_face.data();
+  frame.params.mesh_of_face = frame.faces->mesh_of_face.data();
   frame.params.step_mm = float(step);
   frame.params.ert_threshold = float(settings.ert_threshold);
   frame.params.opacity_correction = settings.opacity_correction;
@@ -197,10 +205,10 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   BoundingRects rects;
   ViewportGrid grid;
   switch (settings.method) {
-    case SurfaceMethod::brute: brute.prepare(frame.faces); break;
-    case SurfaceMethod::rects: rects.prepare(frame.faces, frame.view); break;
+    case SurfaceMethod::brute: brute.prepare(*frame.faces); break;
+    case SurfaceMethod::rects: rects.prepare(*frame.faces, frame.view); break;
     case SurfaceMethod::grid:
-      grid.prepare(frame.faces, frame.view, settings.cells);
+      grid.prepare(*frame.faces, frame.view, settings.cells);
       stats.cells = grid.cell_count();
       break;
   }

@@ -18,6 +18,9 @@ struct RenderSettings {
   SurfaceMethod method = SurfaceMethod::grid;
   IntersectTest intersect = IntersectTest::badouel;
   int cells = 0;             // viewport cells for the grid method; 0: heuristic
+  // prepare_faces(scene.meshes) made once for a scene rendered many times (it does not depend on
+  // the view); nullptr, or a count that does not match the scene: prepared per frame.
+  const PreparedFaces* prepared_faces = nullptr;
   double step_mm = 0.0;      // volume sample step; 0: half the smallest voxel spacing
   double ert_threshold = 0.99;  // early ray termination; 1.0 switches it off
   bool opacity_correction = true;

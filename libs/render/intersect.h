@@ -63,13 +63,17 @@ struct BadouelFace {
 // [first_face[m], first_face[m+1]).
 struct PreparedFaces {
   std::vector<BadouelFace> faces;
-  std::vector<glm::vec3> world_positions;  // 3 per face, for projection and other tests
+  std::vector<glm::vec3> world_positions;  // 3 per face, for the watertight test
+  std::vector<glm::dvec3> world_vertices;   // all meshes' vertices in world mm, concatenated
+  std::vector<glm::uvec3> vertex_index;     // per face, into world_vertices (projected once each)
   std::vector<std::uint32_t> mesh_of_face;
   std::vector<std::uint32_t> first_face;
   std::size_t size() const { return faces.size(); }
 };
 
+// In parallel over faces; the result does not depend on the thread count.
 PreparedFaces prepare_faces(const std::vector<TriangleMesh>& meshes);
+BadouelFace prepare_badouel(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
 
 // True and t when the ray meets the face at t >= ray.t_min.
 inline bool intersect_badouel(const BadouelFace& f, const FloatRay& ray, float& t_out) {

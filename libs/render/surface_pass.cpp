@@ -66,13 +66,18 @@ FrameRays frame_rays(const Scene& scene, const Camera& camera, int stride) {
 }
 
 SurfacePassResult surface_pass(const Scene& scene, const FrameRays& fr, SurfaceMethod method,
-                               IntersectTest test, int cells, int threads) {
+                               IntersectTest test, int cells, int threads,
+                               const PreparedFaces* prepared) {
   SurfacePassResult res;
   tbb::task_arena arena(threads > 0 ? threads : tbb::this_task_arena::max_concurrency());
   arena.execute([&] {
     auto t0 = Clock::now();
-    const PreparedFaces faces = prepare_faces(scene.meshes);
-    res.faces_ms = ms_since(t0);
+    PreparedFaces owned;
+    if (!prepared) {
+      owned = prepare_faces(scene.meshes);
+      res.faces_ms = ms_since(t0);
+    }
+    const PreparedFaces& faces = prepared ? *prepared : owned;
     tbb::enumerable_thread_specific<PassState> states;
     BruteForce brute;
     BoundingRects rects;

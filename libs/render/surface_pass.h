@@ -27,7 +27,7 @@ struct FrameRays {
 FrameRays frame_rays(const Scene& scene, const Camera& camera, int stride = 1);
 
 struct SurfacePassResult {
-  double faces_ms = 0.0;       // prepare_faces (world positions, Badouel planes)
+  double faces_ms = 0.0;       // prepare_faces (world positions, Badouel planes), when done here
   double preprocess_ms = 0.0;  // method.prepare: projection, rectangles, cell lists
   double trace_ms = 0.0;       // wall time of collecting every ray's hits
   GeometryCounters counters;
@@ -39,7 +39,9 @@ struct SurfacePassResult {
 
 // `threads` 0: all cores. Hits are collected into a per-thread list and dropped (as the caster
 // does before compositing).
+// `prepared`: the scene's prepare_faces() made once (faces_ms is then 0); nullptr: made here.
 SurfacePassResult surface_pass(const Scene& scene, const FrameRays& rays, SurfaceMethod method,
-                               IntersectTest test, int cells, int threads = 0);
+                               IntersectTest test, int cells, int threads = 0,
+                               const PreparedFaces* prepared = nullptr);
 
 }  // namespace rvx

@@ -1,6 +1,10 @@
 #include "render/viewport_grid.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace rvx {
@@ -31,24 +35,36 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
   cols_ = (view.width + cell_px_ - 1) / cell_px_;
   rows_ = (view.height + cell_px_ - 1) / cell_px_;
   const std::size_t ncells = cell_count();
-  // Two passes (count, fill) so the lists are one flat array in face order.
+  // Count, prefix-sum, fill: in parallel over faces with atomic cursors, then each cell's list is
+  // put in face order so the lists do not depend on thread timing.
+  std::vector<std::atomic<std::uint32_t>> counts(ncells + 1);
+  for (auto& c : counts) c.store(0, std::memory_order_relaxed);
+  const int cp = cell_px_, cols = cols_;
+  auto for_cells = [&](const PixelRect& r, auto&& fn) {
+    for (int cy = r.y0 / cp; cy <= r.y1 / cp; ++cy)
+      for (int cx = r.x0 / cp; cx <= r.x1 / cp; ++cx) fn(std::size_t(cy) * cols + cx);
+  };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rects_.size(), 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t f = range.begin(); f != range.end(); ++f)
+      if (!rects_[f].empty()) for_cells(rects_[f], [&](std::size_t c) { counts[c + 1].fetch_add(1, std::memory_order_relaxed); });
+  });
   cell_start_.assign(ncells + 1, 0);
-  for (const auto& r : rects_) {
-    if (r.empty()) continue;
-    for (int cy = r.y0 / cell_px_; cy <= r.y1 / cell_px_; ++cy)
-      for (int cx = r.x0 / cell_px_; cx <= r.x1 / cell_px_; ++cx)
-        ++cell_start_[std::size_t(cy) * cols_ + cx + 1];
-  }
-  for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_faces_.resize(cell_start_[ncells]);
-  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::uint32_t f = 0; f < rects_.size(); ++f) {
-    const auto& r = rects_[f];
-    if (r.empty()) continue;
-    for (int cy = r.y0 / cell_px_; cy <= r.y1 / cell_px_; ++cy)
-      for (int cx = r.x0 / cell_px_; cx <= r.x1 / cell_px_; ++cx)
-        cell_faces_[fill[std::size_t(cy) * cols_ + cx]++] = f;
-  }
+  for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] = cell_start_[c] + counts[c + 1].load(std::memory_order_relaxed);
+  for (std::size_t c = 0; c < ncells; ++c) counts[c].store(cell_start_[c], std::memory_order_relaxed);
+  entries_.resize(cell_start_[ncells]);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rects_.size(), 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t f = range.begin(); f != range.end(); ++f) {
+      const PixelRect& r = rects_[f];
+      if (r.empty()) continue;
+      const Entry e{std::int16_t(r.x0), std::int16_t(r.y0), std::int16_t(r.x1), std::int16_t(r.y1), std::uint32_t(f)};
+      for_cells(r, [&](std::size_t c) { entries_[counts[c].fetch_add(1, std::memory_order_relaxed)] = e; });
+    }
+  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ncells, 256), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t c = range.begin(); c != range.end(); ++c)
+      std::sort(entries_.begin() + cell_start_[c], entries_.begin() + cell_start_[c + 1],
+                [](const Entry& a, const Entry& b) { return a.face < b.face; });
+  });
 }
 
 }  // namespace rvx

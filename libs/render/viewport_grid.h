@@ -1,6 +1,7 @@
 #pragma once
 // Viewport cells: the viewport is cut into square cells, each listing the bounding rectangles
 // that overlap it; a ray tests only its cell's list (the seed paper's second acceleration).
+#include <cstdint>
 #include <vector>
 
 #include "render/bounding_rects.h"
@@ -24,18 +25,25 @@ class ViewportGrid {
     counters.pixel_rect_tests += end - begin;
     if (begin == end) return;
     const RayTester<Test> tester(ray);
-    for (std::uint32_t i = begin; i < end; ++i) {
-      const std::uint32_t f = cell_faces_[i];
-      if (rects_[f].contains(x, y)) test_face<Test>(*faces_, f, tester, out, counters);
+    // The cell's rectangles are stored in its list (no indirection); the test is branch-free.
+    const Entry* e = entries_.data() + begin;
+    const Entry* last = entries_.data() + end;
+    for (; e != last; ++e) {
+      const bool inside = (x >= e->x0) & (x <= e->x1) & (y >= e->y0) & (y <= e->y1);
+      if (inside) test_face<Test>(*faces_, e->face, tester, out, counters);
     }
   }
 
  private:
+  struct Entry {
+    std::int16_t x0, y0, x1, y1;  // the face's pixel rectangle (viewports are at most 16384 wide)
+    std::uint32_t face;
+  };
   const PreparedFaces* faces_ = nullptr;
   std::vector<PixelRect> rects_;
   int cell_px_ = 1, cols_ = 1, rows_ = 1;
-  std::vector<std::uint32_t> cell_start_;  // CSR: cell c lists cell_faces_[start[c], start[c+1])
-  std::vector<std::uint32_t> cell_faces_;
+  std::vector<std::uint32_t> cell_start_;  // CSR: cell c lists entries_[start[c], start[c+1])
+  std::vector<Entry> entries_;             // per cell in face order
 };
 
 // Cell side in pixels from the rectangles: about the mean rectangle side, so that a rectangle
