@@ -12,7 +12,8 @@ namespace {
 constexpr double kMarginPx = 0.01;
 
 // Pixels whose centres lie in [lo, hi] (with the margin), clipped to the viewport.
-PixelRect pixel_range(const View& view, double lo_x, double lo_y, double hi_x, double hi_y) {
+[[gnu::always_inline]] inline PixelRect pixel_range(const View& view, double lo_x, double lo_y, double hi_x,
+                                                    double hi_y) {
   if (!std::isfinite(lo_x) || !std::isfinite(lo_y) || !std::isfinite(hi_x) || !std::isfinite(hi_y))
     return {0, 0, view.width - 1, view.height - 1};
   // Pixel x has its centre at x + 0.5.

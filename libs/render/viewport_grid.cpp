@@ -10,17 +10,40 @@
 namespace rvx {
 
 int cell_size_heuristic(const std::vector<PixelRect>& rects, int width, int height) {
-  double sum_side = 0.0;
+  // Mean rectangle size, summed rectangle area and the objects' projected area (the pixels
+  // inside the union bounding rectangle of all face rectangles: the rays that can meet a face).
+  double sum_w = 0.0, sum_h = 0.0, sum_area = 0.0;
   std::size_t n = 0;
+  PixelRect all;
   for (const auto& r : rects) {
     if (r.empty()) continue;
-    sum_side += 0.5 * double((r.x1 - r.x0 + 1) + (r.y1 - r.y0 + 1));
+    const double w = r.x1 - r.x0 + 1, h = r.y1 - r.y0 + 1;
+    sum_w += w;
+    sum_h += h;
+    sum_area += w * h;
+    if (n == 0) all = r;
+    all = {std::min(all.x0, r.x0), std::min(all.y0, r.y0), std::max(all.x1, r.x1), std::max(all.y1, r.y1)};
     ++n;
   }
   const int longest = std::max(width, height);
   if (n == 0) return longest;
-  const double mean_side = sum_side / double(n);
-  return std::clamp(int(std::lround(mean_side)), 1, longest);
+  const double w = sum_w / double(n), h = sum_h / double(n);
+  const double object_area = double(all.x1 - all.x0 + 1) * double(all.y1 - all.y0 + 1);
+  const double depth = sum_area / object_area;  // rectangles over a pixel, on average
+  // Frame cost of cell side c: every ray over the objects scans its cell's list, which holds the
+  // rectangles overlapping the cell, about depth * (w + c)(h + c) / (w h); building the lists
+  // inserts each rectangle into (1 + w / c)(1 + h / c) cells, each insertion costing
+  // kInsertPerTest pixel-rectangle tests (measured on this caster).
+  auto cost = [&](double c) {
+    return object_area * depth * (w + c) * (h + c) / (w * h) +
+           kInsertPerTest * double(n) * (1.0 + w / c) * (1.0 + h / c);
+  };
+  int best = 1;
+  for (int c = 2; c <= longest; ++c) {
+    if (cost(c) < cost(best)) best = c;
+    if (double(c) > 4.0 * std::max(w, h) + 8.0) break;  // the cost only grows beyond
+  }
+  return best;
 }
 
 void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cells_requested) {
@@ -35,8 +58,8 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
   cols_ = (view.width + cell_px_ - 1) / cell_px_;
   rows_ = (view.height + cell_px_ - 1) / cell_px_;
   const std::size_t ncells = cell_count();
-  // Count, prefix-sum, fill: in parallel over faces with atomic cursors, then each cell's list is
-  // put in face order so the lists do not depend on thread timing.
+  // Count, prefix-sum, fill: in parallel over faces with atomic cursors. The order inside a cell
+  // may vary from run to run; hits do not depend on it (the hit list orders by t, then face).
   std::vector<std::atomic<std::uint32_t>> counts(ncells + 1);
   for (auto& c : counts) c.store(0, std::memory_order_relaxed);
   const int cp = cell_px_, cols = cols_;
@@ -59,11 +82,6 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
       const Entry e{std::int16_t(r.x0), std::int16_t(r.y0), std::int16_t(r.x1), std::int16_t(r.y1), std::uint32_t(f)};
       for_cells(r, [&](std::size_t c) { entries_[counts[c].fetch_add(1, std::memory_order_relaxed)] = e; });
     }
-  });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ncells, 256), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t c = range.begin(); c != range.end(); ++c)
-      std::sort(entries_.begin() + cell_start_[c], entries_.begin() + cell_start_[c + 1],
-                [](const Entry& a, const Entry& b) { return a.face < b.face; });
   });
 }
 

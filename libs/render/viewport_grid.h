@@ -46,8 +46,18 @@ class ViewportGrid {
   std::vector<Entry> entries_;             // per cell in face order
 };
 
-// Cell side in pixels from the rectangles: about the mean rectangle side, so that a rectangle
-// overlaps few cells and a cell holds few rectangles that miss its pixels.
+// Cell side in pixels from the average bounding-rectangle size (w x h) and the total projected
+// size of the objects (A px^2, the union of the rectangles' bounding box; the face rectangles
+// cover each of its pixels k = sum(rect areas) / A times on average). It minimises the frame's
+// cost model over integer sides c:
+//   cost(c) = A k (w + c)(h + c) / (w h)             pixel-rectangle tests of the rays
+//           + kInsertPerTest n (1 + w / c)(1 + h / c)  list insertions of the n rectangles
+// With square rectangles of side s the optimum is c ~ (kInsertPerTest s)^(1/3): cells grow far
+// slower than rectangles, since small cells mean short lists but many insertions.
+// kInsertPerTest (one insertion costs as much as this many pixel-rectangle tests) was measured
+// by sweeping cell sizes over the head meshes (564 to 1M faces, 360 to 1440 px): the side this
+// gives stays within a few percent of the best one measured.
+inline constexpr double kInsertPerTest = 20.0;
 int cell_size_heuristic(const std::vector<PixelRect>& rects, int width, int height);
 
 }  // namespace rvx

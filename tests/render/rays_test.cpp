@@ -70,7 +70,13 @@ TEST(ViewportGrid, CellSizeHeuristicFormula) {
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 10; ++j) rects.push_back({4 * i, 4 * j, 4 * i + 3, 4 * j + 3});
   rects.push_back({});  // empty rectangles are ignored
+  // cost(c) = 1600 (1 + c/4)^2 + 20 * 100 (1 + 4/c)^2: 21600, 15789, 14400, 14580 for c = 2..5.
   EXPECT_EQ(cell_size_heuristic(rects, 360, 360), 4);
+  // 8 x 8 rectangles over 80 x 80 px: cost(5) = 16900 + 13520 = 30420 < cost(6) = 30489 < cost(4).
+  std::vector<PixelRect> big;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) big.push_back({8 * i, 8 * j, 8 * i + 7, 8 * j + 7});
+  EXPECT_EQ(cell_size_heuristic(big, 360, 360), 5);
   // No rectangles: one cell for the whole viewport.
   EXPECT_EQ(cell_size_heuristic({}, 360, 200), 360);
 }
