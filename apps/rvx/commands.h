@@ -12,6 +12,7 @@ int series(const Args& args);
 int info(const Args& args);
 int convert(const Args& args);
 int chart(const Args& args);
+int bench(const Args& args);
 
 // Prints "rvx: <message>" on stderr and returns 1: every failure is one clear line.
 int fail(const std::string& message);

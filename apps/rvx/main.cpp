@@ -20,6 +20,7 @@ const Command kCommands[] = {
     {"info", "geometry and value range of a volume (DICOM, NIfTI, MetaImage)", rvx::cmd::info},
     {"convert", "write a volume (e.g. a DICOM series) as NIfTI", rvx::cmd::convert},
     {"chart", "speed-accuracy chart (SVG + CSV) of the sampling settings", rvx::cmd::chart},
+    {"bench", "benchmarks: 'rvx bench paper' reproduces the seed paper's tables", rvx::cmd::bench},
 };
 
 void usage() {
