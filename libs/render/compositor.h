@@ -131,8 +131,11 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
     const glm::dvec3 o_idx(span.origin_idx), d_idx(span.dir_idx), inv_d = 1.0 / d_idx;
     for (int k = 0; k < segments; ++k) {
       const float seg_start = span.t0 + float(k) * s;
-      const float seg_end = std::min(seg_start + s, span.t1);
-      const float len = seg_end - seg_start;
+      // Only the last segment is short; deciding by index keeps rounding in seg_start + s from
+      // making every segment "partial" (and paying a pow for it).
+      const bool last_segment = k + 1 == segments;
+      const float seg_end = last_segment ? span.t1 : seg_start + s;
+      const float len = last_segment ? span.t1 - seg_start : s;
       const float mid = seg_start + 0.5f * len;
       const glm::vec3 pos = span.origin_idx + mid * span.dir_idx;
       const SampleCell cell = sampler.cells.locate(pos);
