@@ -99,6 +99,7 @@ struct MethodRun {
   std::string method;
   bool sampled = false;      // geometry timed on every stride-th ray and scaled
   int stride = 1;
+  int pass_stride = 1;       // geometry-only pass on every pass_stride-th ray, scaled
   double total_ms = 0.0;     // hybrid frame (median); estimated when sampled
   double frame_preprocess_ms = 0.0;
   double caster_geometry_cpu_ms = 0.0;  // the caster's in-loop geometry time, summed over threads
@@ -108,11 +109,13 @@ struct MethodRun {
   double trace_ms = 0.0;
   std::uint64_t rays = 0, pixel_rect_tests = 0, ray_face_tests = 0, intercepted = 0, cells = 0;
   std::uint64_t samples = 0;
+  int repetitions = 1;
 };
 
 json to_json(const MethodRun& r) {
   return {{"method", r.method},          {"sampled", r.sampled},
-          {"ray_stride", r.stride},      {"total_ms", r.total_ms},
+          {"ray_stride", r.stride},      {"geometry_pass_ray_stride", r.pass_stride},
+          {"total_ms", r.total_ms},
           {"frame_preprocess_ms", r.frame_preprocess_ms},
           {"caster_geometry_cpu_ms", r.caster_geometry_cpu_ms},
           {"geometry_ms", r.geometry_ms}, {"preprocess_ms", r.preprocess_ms},
@@ -120,7 +123,7 @@ json to_json(const MethodRun& r) {
           {"trace_ms", r.trace_ms},      {"rays", r.rays},
           {"pixel_rect_tests", r.pixel_rect_tests}, {"ray_face_tests", r.ray_face_tests},
           {"intercepted_faces", r.intercepted},     {"cells", r.cells},
-          {"samples", r.samples}};
+          {"samples", r.samples},        {"repetitions", r.repetitions}};
 }
 
 struct Bench {
@@ -134,7 +137,8 @@ struct Bench {
   // would exceed `budget_tests` pixel/face tests, it is timed on a sample of rays and scaled; the
   // total is then the grid frame's volume part plus the scaled geometry (labelled).
   MethodRun run(const Scene& scene, const Camera& cam, SurfaceMethod method, int cells,
-                const MethodRun* grid_ref, double budget_tests) {
+                const MethodRun* grid_ref, double budget_tests, int reps_override = 0,
+                double pass_budget = 0.0) {
     // The faces are prepared once per scene (world positions, planes: view-independent), as an
     // application rendering many frames of one scene does; the time is reported on its own.
     const auto tp = Clock::now();
@@ -153,7 +157,11 @@ struct Bench {
     if (work > budget_tests) stride = int(std::ceil(work / budget_tests));
     r.sampled = stride > 1;
     r.stride = stride;
-    const int reps = (method == SurfaceMethod::grid || work < 2e8) ? reps_fast : reps_slow;
+    const int reps = reps_override > 0 ? reps_override
+                     : (method == SurfaceMethod::grid || work < 2e8) ? reps_fast : reps_slow;
+    // The geometry-only pass may be sampled on its own (--quick) while the frame is whole.
+    int pass_stride = stride;
+    if (!r.sampled && pass_budget > 0.0 && work > pass_budget) pass_stride = int(std::ceil(work / pass_budget));
     RenderSettings s = settings;
     s.method = method;
     s.cells = cells;
@@ -178,7 +186,8 @@ struct Bench {
       r.frame_preprocess_ms = median(pre);
       r.caster_geometry_cpu_ms = median(cpu);
     }
-    const FrameRays sample = stride > 1 ? frame_rays(scene, cam, stride) : all;
+    const FrameRays sample = pass_stride > 1 ? frame_rays(scene, cam, pass_stride) : all;
+    r.pass_stride = pass_stride;
     std::vector<double> geo, pre, tr;
     SurfacePassResult last;
     for (int i = 0; i < reps; ++i) {
@@ -188,6 +197,7 @@ struct Bench {
       pre.push_back(last.faces_ms + last.preprocess_ms);
       tr.push_back(last.trace_ms * scale);
     }
+    r.repetitions = reps;
     r.geometry_ms = median(geo);
     r.preprocess_ms = median(pre);
     r.trace_ms = median(tr);
@@ -203,6 +213,25 @@ struct Bench {
     return r;
   }
 };
+
+// Per-field medians of single-repetition runs; counts are the same in every repetition.
+MethodRun median_run(const std::vector<MethodRun>& v) {
+  MethodRun r = v.front();
+  auto med = [&](double MethodRun::*field) {
+    std::vector<double> x;
+    for (const auto& e : v) x.push_back(e.*field);
+    r.*field = median(x);
+  };
+  med(&MethodRun::total_ms);
+  med(&MethodRun::frame_preprocess_ms);
+  med(&MethodRun::caster_geometry_cpu_ms);
+  med(&MethodRun::faces_prepare_ms);
+  med(&MethodRun::geometry_ms);
+  med(&MethodRun::preprocess_ms);
+  med(&MethodRun::trace_ms);
+  r.repetitions = int(v.size());
+  return r;
+}
 
 std::string fmt(double v, int prec = 1) {
   std::ostringstream o;
@@ -271,7 +300,7 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
     return s;
   };
 
-  Bench b{opt, out, log, opt.quick ? 3 : 5, opt.quick ? 1 : 3, {}};
+  Bench b{opt, out, log, opt.quick ? 3 : 5, opt.quick ? 1 : 2, {}};
   b.settings.threads = opt.threads;
   b.settings.intersect = IntersectTest::badouel;  // as the paper
   Camera cam;
@@ -292,13 +321,23 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
   // --- Tables 1 and 2 ------------------------------------------------------------------------
   std::map<std::size_t, std::map<std::string, MethodRun>> runs;
   const double budget = 1.2e9;  // paper sizes: brute force is timed whole (1e9 tests at 9,184)
+  // Repetitions interleave the methods (grid, rects, brute, grid, ...) so that a change in the
+  // machine's load during the bench does not favour one of them; medians per method.
   for (std::size_t i = 0; i < paper_faces.size(); ++i) {
     const Scene scene = make_scene((*heads)[i]);
     log << "360x360, " << paper_faces[i] << " faces ...\n" << std::flush;
-    MethodRun grid = b.run(scene, cam, SurfaceMethod::grid, paper_cells, nullptr, budget);
-    runs[paper_faces[i]]["grid"] = grid;
-    runs[paper_faces[i]]["rects"] = b.run(scene, cam, SurfaceMethod::rects, paper_cells, &grid, budget);
-    runs[paper_faces[i]]["brute"] = b.run(scene, cam, SurfaceMethod::brute, paper_cells, &grid, budget);
+    const double pass_budget = opt.quick ? 3e8 : 0.0;
+    const double faces = double(paper_faces[i]), rays = double(frame_rays(scene, cam, 1 << 30).total_rays);
+    std::map<std::string, std::vector<MethodRun>> reps;
+    for (int rep = 0; rep < b.reps_fast; ++rep) {
+      reps["grid"].push_back(b.run(scene, cam, SurfaceMethod::grid, paper_cells, nullptr, budget, 1));
+      const MethodRun& grid = reps["grid"].back();
+      if (rep < b.reps_slow || rays * faces < 2e8)
+        reps["rects"].push_back(b.run(scene, cam, SurfaceMethod::rects, paper_cells, &grid, budget, 1, pass_budget));
+      if (rep < b.reps_slow || rays * faces < 2e8)
+        reps["brute"].push_back(b.run(scene, cam, SurfaceMethod::brute, paper_cells, &grid, budget, 1, pass_budget));
+    }
+    for (auto& [m, v] : reps) runs[paper_faces[i]][m] = median_run(v);
   }
 
   const auto& t1 = runs[9184];
@@ -313,7 +352,7 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
   };
   row("total time", [](const MethodRun& r) { return fmt(r.total_ms, 1) + " ms"; },
       [](const PaperRow& p) { return fmt(p.total_s, 1) + " s"; });
-  row("geometry only", [](const MethodRun& r) { return fmt(r.geometry_ms, 2) + " ms"; },
+  row("geometry only", [](const MethodRun& r) { return fmt(r.geometry_ms, 2) + (r.pass_stride > 1 ? " ms*" : " ms"); },
       [](const PaperRow& p) { return fmt(p.geometry_s, 1) + " s"; });
   row("geometry share", [](const MethodRun& r) { return fmt(100.0 * r.geometry_ms / r.total_ms, 1) + " %"; },
       [](const PaperRow& p) { return fmt(100.0 * p.geometry_s / p.total_s, 1) + " %"; });
@@ -328,6 +367,7 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
       [&](const PaperRow& p) { return fmt(kPaperTable1.at("brute").total_s / p.total_s, 1) + "x"; });
   row("speed-up geometry", [&](const MethodRun& r) { return fmt(bt.geometry_ms / r.geometry_ms, 1) + "x"; },
       [&](const PaperRow& p) { return fmt(kPaperTable1.at("brute").geometry_s / p.geometry_s, 1) + "x"; });
+  out << "  (* geometry timed on every " << t1.at("brute").pass_stride << "th ray and scaled, --quick)\n";
   out << cell("faces prep (once/scene)", 26) << "  " << fmt(t1.at("grid").faces_prepare_ms, 2) << " ms, not in the frame\n";
   out << cell("rays cast / skipped", 26) << "  " << count(double(t1.at("grid").rays)) << " / "
       << count(double(360 * 360 - t1.at("grid").rays)) << " (the paper's brute count implies "
@@ -382,23 +422,65 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
 
   out << "\nEmbree 3 all hits (intersect filter records and rejects every hit) on the same rays, 360x360\n";
   out << cell("faces", 10) << cell("BVH build", 12) << cell("trace", 12) << cell("hits", 12) << cell("grid geometry", 16)
-      << cell("grid trace", 12) << cell("grid hits", 12) << "\n";
+      << cell("grid trace", 12) << cell("grid hits", 12) << cell("grid(heur) geom", 17) << cell("cell px", 9) << "\n";
   std::map<std::size_t, json> embree_by_faces;
+  std::map<std::size_t, MethodRun> heur_by_faces;
+  std::map<std::size_t, double> grid1024_geometry_beside_embree;
   for (std::size_t i = 0; i < paper_faces.size(); ++i) {
     const Scene scene = make_scene((*heads)[i]);
-    json e = embree_row(scene, cam);
-    embree_by_faces[paper_faces[i]] = e;
-    const MethodRun& g = runs[paper_faces[i]]["grid"];
-    if (e.is_null()) {
+    // Embree, grid with 1,024 cells and grid with heuristic cells (the default) on the same
+    // rays, repetitions interleaved.
+    const FrameRays fr = frame_rays(scene, cam, 1);
+    const PreparedFaces prepared = prepare_faces(scene.meshes);
+    std::vector<double> e_build, e_trace, g_geo, g_trace, h_geo;
+    EmbreeAllHitsResult elast;
+    SurfacePassResult glast, hlast;
+    for (int k = 0; k < b.reps_fast; ++k) {
+      if (embree_available()) {
+        elast = embree_all_hits(scene.meshes, fr.rays, opt.threads);
+        e_build.push_back(elast.build_ms);
+        e_trace.push_back(elast.trace_ms);
+      }
+      glast = surface_pass(scene, fr, SurfaceMethod::grid, b.settings.intersect, paper_cells, opt.threads, &prepared);
+      g_geo.push_back(glast.preprocess_ms + glast.trace_ms);
+      g_trace.push_back(glast.trace_ms);
+      hlast = surface_pass(scene, fr, SurfaceMethod::grid, b.settings.intersect, 0, opt.threads, &prepared);
+      h_geo.push_back(hlast.preprocess_ms + hlast.trace_ms);
+    }
+    MethodRun h;
+    h.method = "grid";
+    h.geometry_ms = median(h_geo);
+    h.cells = hlast.cells;
+    h.intercepted = hlast.counters.intercepted_faces;
+    h.pixel_rect_tests = hlast.counters.pixel_rect_tests;
+    h.ray_face_tests = hlast.counters.ray_face_tests;
+    h.rays = hlast.rays;
+    h.repetitions = b.reps_fast;
+    heur_by_faces[paper_faces[i]] = h;
+    {
+      json j = to_json(h);
+      j["faces"] = paper_faces[i];
+      j["viewport"] = 360;
+      j["heuristic_cells"] = true;
+      j["geometry_pass_only"] = true;
+      J["paper_runs_heuristic_cells"].push_back(j);
+    }
+    const double g_geometry = median(g_geo), g_tr = median(g_trace);
+    grid1024_geometry_beside_embree[paper_faces[i]] = g_geometry;
+    const double cell_px = std::sqrt(360.0 * 360.0 / double(std::max<std::uint64_t>(h.cells, 1)));
+    if (!embree_available()) {
       out << cell(count(double(paper_faces[i])), 10) << "  (Embree not built in)\n";
       continue;
     }
-    out << cell(count(double(paper_faces[i])), 10) << cell(fmt(e["build_ms"].get<double>(), 2) + " ms", 12)
-        << cell(fmt(e["trace_ms"].get<double>(), 2) + " ms", 12) << cell(count(e["hits"].get<double>()), 12)
-        << cell(fmt(g.geometry_ms, 2) + " ms", 16) << cell(fmt(g.trace_ms, 2) + " ms", 12)
-        << cell(count(double(g.intercepted)), 12) << "\n";
-    e["faces"] = paper_faces[i];
-    e["viewport"] = 360;
+    json e = {{"build_ms", median(e_build)}, {"trace_ms", median(e_trace)}, {"hits", elast.hits},
+              {"rays", fr.rays.size()}, {"faces", paper_faces[i]}, {"viewport", 360},
+              {"grid1024_geometry_ms", g_geometry}, {"grid_heuristic_geometry_ms", h.geometry_ms}};
+    embree_by_faces[paper_faces[i]] = e;
+    out << cell(count(double(paper_faces[i])), 10) << cell(fmt(median(e_build), 2) + " ms", 12)
+        << cell(fmt(median(e_trace), 2) + " ms", 12) << cell(count(double(elast.hits)), 12)
+        << cell(fmt(g_geometry, 2) + " ms", 16) << cell(fmt(g_tr, 2) + " ms", 12)
+        << cell(count(double(glast.counters.intercepted_faces)), 12) << cell(fmt(h.geometry_ms, 2) + " ms", 17)
+        << cell(fmt(cell_px, 1), 9) << "\n";
     J["embree"].push_back(e);
   }
 
@@ -427,11 +509,12 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
       log << c.px << "x" << c.px << ", " << f << " faces ...\n" << std::flush;
       // Keep the paper's cell size (360/32 px) on larger viewports: 1,024 cells per 360x360.
       const int cells = paper_cells * (c.px / 360) * (c.px / 360);
-      MethodRun grid = (c.px == 360 && runs.count(f)) ? runs[f]["grid"] : b.run(scene, cc, SurfaceMethod::grid, cells, nullptr, 0);
-      MethodRun heur = b.run(scene, cc, SurfaceMethod::grid, 0, nullptr, 0);
-      const double sample_budget = 2e8;
-      MethodRun rects = (c.px == 360 && runs.count(f)) ? runs[f]["rects"] : b.run(scene, cc, SurfaceMethod::rects, cells, &grid, sample_budget);
-      MethodRun brute = (c.px == 360 && runs.count(f)) ? runs[f]["brute"] : b.run(scene, cc, SurfaceMethod::brute, cells, &grid, sample_budget);
+      const int reps = c.px == 360 ? 3 : (c.px == 720 ? 2 : 1);
+      MethodRun grid = (c.px == 360 && runs.count(f)) ? runs[f]["grid"] : b.run(scene, cc, SurfaceMethod::grid, cells, nullptr, 0, reps);
+      MethodRun heur = b.run(scene, cc, SurfaceMethod::grid, 0, nullptr, 0, reps);
+      const double sample_budget = 5e7;
+      MethodRun rects = (c.px == 360 && runs.count(f)) ? runs[f]["rects"] : b.run(scene, cc, SurfaceMethod::rects, cells, &grid, sample_budget, 1);
+      MethodRun brute = (c.px == 360 && runs.count(f)) ? runs[f]["brute"] : b.run(scene, cc, SurfaceMethod::brute, cells, &grid, sample_budget, 1);
       json e = embree_row(scene, cc);
       out << cell(count(double(f)), 10) << cell(std::to_string(c.px), 10) << cell(fmt(grid.total_ms, 1), 12)
           << cell(fmt(grid.geometry_ms, 2), 11) << cell(count(double(grid.cells)), 8) << cell(fmt(heur.total_ms, 1), 12)
@@ -509,9 +592,13 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
         target("grid total growth 9,184 -> 1M faces", 100.0 * (r["total_ms"].get<double>() / g9.total_ms - 1.0), 50.0, true, " %");
   }
   target("9,184 faces: preprocessing share of the grid frame", 100.0 * g9.frame_preprocess_ms / g9.total_ms, 5.0, true, " %");
-  if (!embree_by_faces[9184].is_null())
-    target("9,184 faces: grid geometry (preprocess incl.) / Embree all-hits trace",
-           g9.geometry_ms / embree_by_faces[9184]["trace_ms"].get<double>(), 1.0, true, "x");
+  if (!embree_by_faces[9184].is_null()) {
+    const double et = embree_by_faces[9184]["trace_ms"].get<double>();
+    target("9,184 faces: grid, 1,024 cells, geometry (preprocess incl.) / Embree all-hits trace",
+           grid1024_geometry_beside_embree[9184] / et, 1.0, true, "x");
+    target("9,184 faces: grid, heuristic cells (the default), geometry (preprocess incl.) / Embree all-hits trace",
+           heur_by_faces[9184].geometry_ms / et, 1.0, true, "x");
+  }
   const double bench_s = ms_since(bench_start) / 1000.0;
   out << "\nbench finished in " << fmt(bench_s, 1) << " s\n";
   J["bench_seconds"] = bench_s;

@@ -16,8 +16,8 @@
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
-#include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>
 
 #include <algorithm>
 #include <chrono>
@@ -28,6 +28,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <unordered_map>
 
 #include "io/atomic_file.h"
 #include "io/volume_io.h"
@@ -42,7 +43,7 @@ using LabelImage = itk::Image<unsigned int, 3>;
 
 // Cache format: magic, counts, float xyz per vertex, uint32 triple per face.
 constexpr char kMagic[8] = {'R', 'V', 'X', 'M', 'E', 'S', 'H', '1'};
-constexpr int kExtractVersion = 4;
+constexpr int kExtractVersion = 6;
 constexpr unsigned kShrink = 2;  // bump when extraction or decimation changes
 
 OMesh to_openmesh(const TriangleMesh& m, std::size_t* dropped) {
@@ -230,12 +231,36 @@ Result<TriangleMesh> extract_head_surface(const std::string& mri_path, const Hea
   }
 }
 
+TriangleMesh split_at_edge_midpoints(const TriangleMesh& m) {
+  TriangleMesh out;
+  out.name = m.name;
+  out.vertices = m.vertices;
+  out.triangles.reserve(4 * m.triangles.size());
+  std::unordered_map<std::uint64_t, unsigned> midpoint;  // shared by the edge's two faces
+  midpoint.reserve(2 * m.triangles.size());
+  auto mid = [&](unsigned a, unsigned b) {
+    const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+    auto [it, inserted] = midpoint.try_emplace(key, unsigned(out.vertices.size()));
+    if (inserted) out.vertices.push_back(0.5f * (m.vertices[a] + m.vertices[b]));
+    return it->second;
+  };
+  for (const auto& t : m.triangles) {
+    const unsigned ab = mid(t.x, t.y), bc = mid(t.y, t.z), ca = mid(t.z, t.x);
+    out.triangles.push_back({t.x, ab, ca});
+    out.triangles.push_back({ab, t.y, bc});
+    out.triangles.push_back({ca, bc, t.z});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
 Result<TriangleMesh> resample_mesh_faces(const TriangleMesh& mesh, std::size_t target_faces) {
   std::size_t dropped = 0;
   OMesh om = to_openmesh(mesh, &dropped);
   if (om.n_faces() == 0) return Error{"mesh '" + mesh.name + "' has no usable faces"};
-  // Above the mesh's own count: decimate to target / 4^k, then k Loop subdivisions (each makes
-  // exactly four faces of one).
+  // Above the mesh's own count: decimate to target / 4^k, then k 1-to-4 splits at the edge
+  // midpoints (exactly four faces of one; the surface itself is unchanged, as a finer scan's
+  // mesh of the same head would be, where smoothing subdivision would add folds and area).
   int subdivisions = 0;
   std::size_t decimate_to = target_faces;
   while (decimate_to > om.n_faces()) {
@@ -243,21 +268,23 @@ Result<TriangleMesh> resample_mesh_faces(const TriangleMesh& mesh, std::size_t t
     ++subdivisions;
   }
   if (om.n_faces() > decimate_to) {
+    // Quadric error orders the collapses; the normal-flipping constraint refuses collapses that
+    // fold faces over (which would leave zero-area slivers and inner folds).
+    om.request_face_normals();
+    om.update_face_normals();
     OpenMesh::Decimater::DecimaterT<OMesh> decimater(om);
     OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
+    OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle no_flip;
     decimater.add(quadric);
+    decimater.add(no_flip);
     decimater.module(quadric).unset_max_err();
+    decimater.module(no_flip).set_max_normal_deviation(60.0);
     decimater.initialize();
     decimater.decimate_to_faces(0, decimate_to);
     om.garbage_collection();
   }
-  if (subdivisions > 0) {
-    OpenMesh::Subdivider::Uniform::LoopT<OMesh> loop;
-    loop.attach(om);
-    loop(subdivisions);
-    loop.detach();
-  }
   TriangleMesh out = from_openmesh(om, mesh.name);
+  for (int k = 0; k < subdivisions; ++k) out = split_at_edge_midpoints(out);
   out.rgba = mesh.rgba;
   out.transform = mesh.transform;
   return out;

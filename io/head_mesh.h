@@ -4,7 +4,8 @@
 // component, fill its internal holes (so ventricles and sinuses leave no inner surfaces), pad by a
 // voxel (a closed surface even where the head touches the image border), then ITK's
 // BinaryMask3DMeshSource. Decimation: OpenMesh's Decimater with the quadric error module; counts
-// above the extracted surface's are reached by one Loop subdivision and decimation back down.
+// above the extracted surface's are reached by decimating to a quarter and splitting every face
+// in four at its edge midpoints.
 // Generated meshes are cached (see head_mesh_cache_dir), since extraction and decimation take
 // seconds to tens of seconds.
 #include <string>
@@ -22,7 +23,10 @@ struct HeadMeshParams {
 // Full-resolution outer surface of `mri_path`, in patient LPS mm.
 Result<TriangleMesh> extract_head_surface(const std::string& mri_path, const HeadMeshParams& params);
 
-// `mesh` decimated (or subdivided, then decimated) to `target_faces` faces. Quadric decimation
+// Every face split in four at its edge midpoints (shared edges share their midpoint).
+TriangleMesh split_at_edge_midpoints(const TriangleMesh& mesh);
+
+// `mesh` decimated (or decimated, then split) to `target_faces` faces. Quadric decimation
 // removes two faces per collapse, so the count can end one off the target.
 Result<TriangleMesh> resample_mesh_faces(const TriangleMesh& mesh, std::size_t target_faces);
 

@@ -10,6 +10,7 @@
 // ray through a shared edge or vertex counts exactly one of the faces of each sheet.
 #include <glm/glm.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -76,21 +77,26 @@ PreparedFaces prepare_faces(const std::vector<TriangleMesh>& meshes);
 BadouelFace prepare_badouel(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
 
 // True and t when the ray meets the face at t >= ray.t_min.
+// The division by n.dir is deferred to accepted hits: the plane point's 2D coordinates and the
+// barycentrics are carried scaled by |n.dir|, so a miss (most tests) costs no division.
 inline bool intersect_badouel(const BadouelFace& f, const FloatRay& ray, float& t_out) {
   const float denom = glm::dot(f.normal, ray.dir);
   if (denom == 0.f) return false;  // parallel to the plane, or degenerate face
-  const float t = -(f.plane_d + glm::dot(f.normal, ray.origin)) / denom;
-  if (!(t >= ray.t_min)) return false;
-  const glm::vec3 p = ray.origin + t * ray.dir;
-  const float u0 = p[f.i1] - f.v0[f.i1], v0 = p[f.i2] - f.v0[f.i2];
+  const float num = -(f.plane_d + glm::dot(f.normal, ray.origin));
+  const float ad = std::abs(denom);
+  const float sn = denom > 0.f ? num : -num;  // t * |denom|
+  if (!(sn >= ray.t_min * ad)) return false;
+  // (p - v0) * |denom| in the two kept axes, p = origin + t dir.
+  const float u0 = (ray.origin[f.i1] - f.v0[f.i1]) * ad + sn * ray.dir[f.i1];
+  const float v0 = (ray.origin[f.i2] - f.v0[f.i2]) * ad + sn * ray.dir[f.i2];
   // Both barycentrics by Cramer's rule over one denominator. (Graphics Gems divides by u1 when
   // it is non-zero, which blows up rounding when u1 is merely tiny and accepts points far
   // outside sliver faces.)
-  const float beta = (v0 * f.u1 - u0 * f.v1) * f.inv_den;
-  if (!(beta >= 0.f && beta <= 1.f)) return false;
+  const float beta = (v0 * f.u1 - u0 * f.v1) * f.inv_den;  // beta * |denom|
+  if (!(beta >= 0.f && beta <= ad)) return false;
   const float alpha = (u0 * f.v2 - v0 * f.u2) * f.inv_den;
-  if (!(alpha >= 0.f && alpha + beta <= 1.f)) return false;
-  t_out = t;
+  if (!(alpha >= 0.f && alpha + beta <= ad)) return false;
+  t_out = num / denom;
   return true;
 }
 

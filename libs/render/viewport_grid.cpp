@@ -49,23 +49,27 @@ int cell_size_heuristic(const std::vector<PixelRect>& rects, int width, int heig
 void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cells_requested) {
   faces_ = &faces;
   rects_ = project_face_rects(view, faces);
+  width_ = std::max(view.width, 1);
+  height_ = std::max(view.height, 1);
   if (cells_requested > 0) {
-    const double side = std::sqrt(double(view.width) * double(view.height) / cells_requested);
-    cell_px_ = std::max(1, int(std::ceil(side - 1e-9)));
+    // cols x rows as near the requested count as square-ish cells allow (1024 on 360 x 360:
+    // 32 x 32 cells of 11.25 px, as the paper's).
+    cols_ = std::clamp(int(std::lround(std::sqrt(double(cells_requested) * width_ / height_))), 1, width_);
+    rows_ = std::clamp(int(std::lround(double(cells_requested) / cols_)), 1, height_);
   } else {
-    cell_px_ = cell_size_heuristic(rects_, view.width, view.height);
+    const int side = cell_size_heuristic(rects_, view.width, view.height);
+    cols_ = (width_ + side - 1) / side;
+    rows_ = (height_ + side - 1) / side;
   }
-  cols_ = (view.width + cell_px_ - 1) / cell_px_;
-  rows_ = (view.height + cell_px_ - 1) / cell_px_;
   const std::size_t ncells = cell_count();
   // Count, prefix-sum, fill: in parallel over faces with atomic cursors. The order inside a cell
   // may vary from run to run; hits do not depend on it (the hit list orders by t, then face).
   std::vector<std::atomic<std::uint32_t>> counts(ncells + 1);
   for (auto& c : counts) c.store(0, std::memory_order_relaxed);
-  const int cp = cell_px_, cols = cols_;
+  const int cols = cols_;
   auto for_cells = [&](const PixelRect& r, auto&& fn) {
-    for (int cy = r.y0 / cp; cy <= r.y1 / cp; ++cy)
-      for (int cx = r.x0 / cp; cx <= r.x1 / cp; ++cx) fn(std::size_t(cy) * cols + cx);
+    for (int cy = cell_row(r.y0); cy <= cell_row(r.y1); ++cy)
+      for (int cx = cell_col(r.x0); cx <= cell_col(r.x1); ++cx) fn(std::size_t(cy) * cols + cx);
   };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rects_.size(), 4096), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t f = range.begin(); f != range.end(); ++f)

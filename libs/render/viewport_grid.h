@@ -10,17 +10,21 @@ namespace rvx {
 
 class ViewportGrid {
  public:
-  // cells_requested: total number of cells (e.g. 1024 = 32 x 32 on a square viewport);
+  // cells_requested: total number of cells (1024 = 32 x 32 on a square viewport);
   // 0 chooses the cell size from the average rectangle size (see cell_size_heuristic).
   void prepare(const PreparedFaces& faces, const View& view, int cells_requested);
 
-  int cell_size_px() const { return cell_px_; }
+  // Pixel x lies in column x * cols / width (cells of width / cols pixels, not necessarily whole).
+  int cell_col(int x) const { return int(unsigned(x) * unsigned(cols_) / unsigned(width_)); }
+  int cell_row(int y) const { return int(unsigned(y) * unsigned(rows_) / unsigned(height_)); }
+  int columns() const { return cols_; }
+  int rows() const { return rows_; }
   std::size_t cell_count() const { return std::size_t(cols_) * std::size_t(rows_); }
   const std::vector<PixelRect>& rects() const { return rects_; }
 
   template <IntersectTest Test>
   void collect(int x, int y, const FloatRay& ray, HitList& out, GeometryCounters& counters) const {
-    const std::size_t cell = std::size_t(y / cell_px_) * std::size_t(cols_) + std::size_t(x / cell_px_);
+    const std::size_t cell = std::size_t(cell_row(y)) * std::size_t(cols_) + std::size_t(cell_col(x));
     const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
     counters.pixel_rect_tests += end - begin;
     if (begin == end) return;
@@ -41,7 +45,7 @@ class ViewportGrid {
   };
   const PreparedFaces* faces_ = nullptr;
   std::vector<PixelRect> rects_;
-  int cell_px_ = 1, cols_ = 1, rows_ = 1;
+  int width_ = 1, height_ = 1, cols_ = 1, rows_ = 1;
   std::vector<std::uint32_t> cell_start_;  // CSR: cell c lists entries_[start[c], start[c+1])
   std::vector<Entry> entries_;             // per cell in face order
 };
