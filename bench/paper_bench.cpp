@@ -321,23 +321,33 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
   // --- Tables 1 and 2 ------------------------------------------------------------------------
   std::map<std::size_t, std::map<std::string, MethodRun>> runs;
   const double budget = 1.2e9;  // paper sizes: brute force is timed whole (1e9 tests at 9,184)
-  // Repetitions interleave the methods (grid, rects, brute, grid, ...) so that a change in the
-  // machine's load during the bench does not favour one of them; medians per method.
-  for (std::size_t i = 0; i < paper_faces.size(); ++i) {
-    const Scene scene = make_scene((*heads)[i]);
-    log << "360x360, " << paper_faces[i] << " faces ...\n" << std::flush;
-    const double pass_budget = opt.quick ? 3e8 : 0.0;
-    const double faces = double(paper_faces[i]), rays = double(frame_rays(scene, cam, 1 << 30).total_rays);
-    std::map<std::string, std::vector<MethodRun>> reps;
-    for (int rep = 0; rep < b.reps_fast; ++rep) {
-      reps["grid"].push_back(b.run(scene, cam, SurfaceMethod::grid, paper_cells, nullptr, budget, 1));
-      const MethodRun& grid = reps["grid"].back();
-      if (rep < b.reps_slow || rays * faces < 2e8)
-        reps["rects"].push_back(b.run(scene, cam, SurfaceMethod::rects, paper_cells, &grid, budget, 1, pass_budget));
-      if (rep < b.reps_slow || rays * faces < 2e8)
-        reps["brute"].push_back(b.run(scene, cam, SurfaceMethod::brute, paper_cells, &grid, budget, 1, pass_budget));
+  // Repetitions interleave the face counts and the methods (grid, rects, brute for 564, then for
+  // 2,296, ...), so that a change in the machine's load during the bench favours none of them;
+  // medians per method and face count.
+  {
+    std::vector<Scene> scenes;
+    std::vector<double> frame_rays_n;
+    for (std::size_t i = 0; i < paper_faces.size(); ++i) {
+      scenes.push_back(make_scene((*heads)[i]));
+      frame_rays_n.push_back(double(frame_rays(scenes.back(), cam, 1 << 30).total_rays));
     }
-    for (auto& [m, v] : reps) runs[paper_faces[i]][m] = median_run(v);
+    const double pass_budget = opt.quick ? 3e8 : 0.0;
+    std::map<std::size_t, std::map<std::string, std::vector<MethodRun>>> reps;
+    for (int rep = 0; rep < b.reps_fast; ++rep) {
+      log << "360x360, paper sizes, repetition " << rep + 1 << " of " << b.reps_fast << " ...\n" << std::flush;
+      for (std::size_t i = 0; i < paper_faces.size(); ++i) {
+        auto& r = reps[paper_faces[i]];
+        r["grid"].push_back(b.run(scenes[i], cam, SurfaceMethod::grid, paper_cells, nullptr, budget, 1));
+        const MethodRun grid = r["grid"].back();
+        const bool slow = frame_rays_n[i] * double(paper_faces[i]) >= 2e8;
+        if (rep < b.reps_slow || !slow) {
+          r["rects"].push_back(b.run(scenes[i], cam, SurfaceMethod::rects, paper_cells, &grid, budget, 1, pass_budget));
+          r["brute"].push_back(b.run(scenes[i], cam, SurfaceMethod::brute, paper_cells, &grid, budget, 1, pass_budget));
+        }
+      }
+    }
+    for (auto& [f, ms] : reps)
+      for (auto& [m, v] : ms) runs[f][m] = median_run(v);
   }
 
   const auto& t1 = runs[9184];

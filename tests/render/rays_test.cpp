@@ -81,5 +81,21 @@ TEST(ViewportGrid, CellSizeHeuristicFormula) {
   EXPECT_EQ(cell_size_heuristic({}, 360, 200), 360);
 }
 
+TEST(ViewportGrid, RequestedCellCountIsExact) {
+  // The paper's 1,024 cells on 360 x 360: 32 x 32 cells of 11.25 px.
+  Scene scene;
+  scene.meshes.push_back(make_box({-10, -10, -10}, {10, 10, 10}));
+  const PreparedFaces faces = prepare_faces(scene.meshes);
+  const View view = make_view([] { Camera c; c.width = c.height = 360; return c; }(), {0, 0, 0}, 20.0);
+  ViewportGrid grid;
+  grid.prepare(faces, view, 1024);
+  EXPECT_EQ(grid.cell_count(), 1024u);
+  EXPECT_EQ(grid.columns(), 32);
+  EXPECT_EQ(grid.cell_col(0), 0);
+  EXPECT_EQ(grid.cell_col(11), 0);   // 11 * 32 / 360 = 0.98
+  EXPECT_EQ(grid.cell_col(12), 1);
+  EXPECT_EQ(grid.cell_col(359), 31);
+}
+
 }  // namespace
 }  // namespace rvx

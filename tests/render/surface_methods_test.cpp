@@ -257,3 +257,29 @@ TEST(SurfaceMethods, MeshWithoutVolumeAndEmptyScene) {
 
 }  // namespace
 }  // namespace rvx
+
+namespace rvx {
+namespace {
+
+// Faces prepared once and handed to render() give the very same frame as per-frame preparation.
+TEST(SurfaceMethods, PreparedFacesReusedAcrossFrames) {
+  const Scene scene = make_demo_scene();
+  const PreparedFaces prepared = prepare_faces(scene.meshes);
+  Camera cam;
+  cam.width = 64;
+  cam.height = 48;
+  for (double az : {0.0, 70.0}) {
+    cam.azimuth_deg = az;
+    RenderSettings s;
+    Image a, b;
+    auto sa = render(scene, cam, s, a);
+    s.prepared_faces = &prepared;
+    auto sb = render(scene, cam, s, b);
+    ASSERT_TRUE(sa.ok() && sb.ok());
+    EXPECT_TRUE(bitwise_equal(a, b));
+    EXPECT_EQ(sa->intercepted_faces, sb->intercepted_faces);
+  }
+}
+
+}  // namespace
+}  // namespace rvx
