@@ -377,7 +377,8 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
       [&](const PaperRow& p) { return fmt(kPaperTable1.at("brute").total_s / p.total_s, 1) + "x"; });
   row("speed-up geometry", [&](const MethodRun& r) { return fmt(bt.geometry_ms / r.geometry_ms, 1) + "x"; },
       [&](const PaperRow& p) { return fmt(kPaperTable1.at("brute").geometry_s / p.geometry_s, 1) + "x"; });
-  out << "  (* geometry timed on every " << t1.at("brute").pass_stride << "th ray and scaled, --quick)\n";
+  if (t1.at("brute").pass_stride > 1)
+    out << "  (* geometry timed on every " << t1.at("brute").pass_stride << "th ray and scaled, --quick)\n";
   out << cell("faces prep (once/scene)", 26) << "  " << fmt(t1.at("grid").faces_prepare_ms, 2) << " ms, not in the frame\n";
   out << cell("rays cast / skipped", 26) << "  " << count(double(t1.at("grid").rays)) << " / "
       << count(double(360 * 360 - t1.at("grid").rays)) << " (the paper's brute count implies "
@@ -599,7 +600,15 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
   if (!opt.quick) {
     for (const auto& r : J["beyond_runs"])
       if (r["faces"] == 1000000 && r["viewport"] == 360 && r["method"] == "grid" && !r["heuristic_cells"].get<bool>())
-        target("grid total growth 9,184 -> 1M faces", 100.0 * (r["total_ms"].get<double>() / g9.total_ms - 1.0), 50.0, true, " %");
+        target("grid (1,024 cells) total growth 9,184 -> 1M faces", 100.0 * (r["total_ms"].get<double>() / g9.total_ms - 1.0), 50.0, true, " %");
+    // The default grid (heuristic cells), both sizes measured in the same beyond-the-paper pass.
+    double h9 = 0, h1m = 0;
+    for (const auto& r : J["beyond_runs"])
+      if (r["viewport"] == 360 && r["method"] == "grid" && r["heuristic_cells"].get<bool>()) {
+        if (r["faces"] == 9184) h9 = r["total_ms"].get<double>();
+        if (r["faces"] == 1000000) h1m = r["total_ms"].get<double>();
+      }
+    if (h9 > 0 && h1m > 0) target("grid (heuristic cells, the default) total growth 9,184 -> 1M faces", 100.0 * (h1m / h9 - 1.0), 50.0, true, " %");
   }
   target("9,184 faces: preprocessing share of the grid frame", 100.0 * g9.frame_preprocess_ms / g9.total_ms, 5.0, true, " %");
   if (!embree_by_faces[9184].is_null()) {

@@ -23,3 +23,5 @@ rvx_test(io_tests SOURCES io/volume_io_test.cpp io/mesh_io_test.cpp io/png_test.
          LIBS rvx_io rvx_render)
 rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_io rvx_render)
 add_dependencies(cli_tests rvx)
+rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_render)
+add_dependencies(bench_cli_tests rvx)

@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
@@ -9,8 +10,12 @@ namespace rvx::cmd {
 
 int bench(const Args& args) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::cout << "usage: rvx bench paper [--json FILE.json] [--quick] [--threads N]\n"
-                 "  paper   the seed paper's Tables 1 and 2 on the Colin27 brain and head, and beyond\n";
+    std::cout << "usage: rvx bench paper [--json FILE.json] [--quick] [--threads N] [--data DIR]\n"
+                 "  paper   the seed paper's Tables 1 and 2 on the Colin27 brain and head, and beyond\n"
+                 "  --quick    paper sizes only, fewer repetitions (under a minute)\n"
+                 "  --data     folder with ch2.nii.gz and ch2bet.nii.gz (default /usr/share/mricron/templates)\n"
+                 "Generated head meshes are cached in $RVX_CACHE_DIR, $XDG_CACHE_HOME/rendervox or\n"
+                 "~/.cache/rendervox.\n";
     return args.empty() ? 2 : 0;
   }
   if (args[0] != "paper") return fail("bench: unknown benchmark '" + args[0] + "' (see rvx bench --help)");
@@ -22,6 +27,11 @@ int bench(const Args& args) {
     } else if (args[i] == "--json" && i + 1 < args.size()) {
       json_path = args[++i];
       if (file_extension(json_path) != "json") return fail("--json: '" + json_path + "' must end in .json");
+      // Checked before the minutes of work, not after.
+      const std::filesystem::path parent = std::filesystem::path(json_path).parent_path();
+      std::error_code ec;
+      if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+        return fail("--json: folder '" + parent.string() + "' does not exist");
     } else if (args[i] == "--threads" && i + 1 < args.size()) {
       try {
         opt.threads = std::stoi(args[++i]);

@@ -61,6 +61,10 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
     cols_ = (width_ + side - 1) / side;
     rows_ = (height_ + side - 1) / side;
   }
+  col_of_x_.resize(std::size_t(width_));
+  row_of_y_.resize(std::size_t(height_));
+  for (int x = 0; x < width_; ++x) col_of_x_[std::size_t(x)] = int(std::int64_t(x) * cols_ / width_);
+  for (int y = 0; y < height_; ++y) row_of_y_[std::size_t(y)] = int(std::int64_t(y) * rows_ / height_);
   const std::size_t ncells = cell_count();
   // Count, prefix-sum, fill: in parallel over faces with atomic cursors. The order inside a cell
   // may vary from run to run; hits do not depend on it (the hit list orders by t, then face).

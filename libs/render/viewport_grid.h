@@ -14,9 +14,10 @@ class ViewportGrid {
   // 0 chooses the cell size from the average rectangle size (see cell_size_heuristic).
   void prepare(const PreparedFaces& faces, const View& view, int cells_requested);
 
-  // Pixel x lies in column x * cols / width (cells of width / cols pixels, not necessarily whole).
-  int cell_col(int x) const { return int(unsigned(x) * unsigned(cols_) / unsigned(width_)); }
-  int cell_row(int y) const { return int(unsigned(y) * unsigned(rows_) / unsigned(height_)); }
+  // Pixel x lies in column x * cols / width (cells of width / cols pixels, not necessarily whole);
+  // tabulated per pixel column and row, so a ray pays two loads, not two divisions.
+  int cell_col(int x) const { return col_of_x_[std::size_t(x)]; }
+  int cell_row(int y) const { return row_of_y_[std::size_t(y)]; }
   int columns() const { return cols_; }
   int rows() const { return rows_; }
   std::size_t cell_count() const { return std::size_t(cols_) * std::size_t(rows_); }
@@ -24,7 +25,8 @@ class ViewportGrid {
 
   template <IntersectTest Test>
   void collect(int x, int y, const FloatRay& ray, HitList& out, GeometryCounters& counters) const {
-    const std::size_t cell = std::size_t(cell_row(y)) * std::size_t(cols_) + std::size_t(cell_col(x));
+    const std::size_t cell = std::size_t(row_of_y_[std::size_t(y)]) * std::size_t(cols_) +
+                             std::size_t(col_of_x_[std::size_t(x)]);
     const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
     counters.pixel_rect_tests += end - begin;
     if (begin == end) return;
@@ -46,6 +48,7 @@ class ViewportGrid {
   const PreparedFaces* faces_ = nullptr;
   std::vector<PixelRect> rects_;
   int width_ = 1, height_ = 1, cols_ = 1, rows_ = 1;
+  std::vector<std::int32_t> col_of_x_, row_of_y_;
   std::vector<std::uint32_t> cell_start_;  // CSR: cell c lists entries_[start[c], start[c+1])
   std::vector<Entry> entries_;             // per cell in face order
 };
