@@ -36,8 +36,11 @@ class BoundingRects {
     const RayTester<Test> tester(ray);
     const std::uint32_t n = std::uint32_t(rects_.size());
     counters.pixel_rect_tests += n;
+    GeometryCounters local;
     for (std::uint32_t f = 0; f < n; ++f)
-      if (rects_[f].contains(x, y)) test_face<Test>(*faces_, f, tester, out, counters);
+      if (rects_[f].contains(x, y)) test_face<Test>(*faces_, f, tester, out, local);
+    counters.ray_face_tests += local.ray_face_tests;
+    counters.intercepted_faces += local.intercepted_faces;
   }
 
  private:

@@ -13,7 +13,10 @@ class BruteForce {
                GeometryCounters& counters) const {
     const RayTester<Test> tester(ray);
     const std::uint32_t n = std::uint32_t(faces_->size());
-    for (std::uint32_t f = 0; f < n; ++f) test_face<Test>(*faces_, f, tester, out, counters);
+    GeometryCounters local;
+    for (std::uint32_t f = 0; f < n; ++f) test_face<Test>(*faces_, f, tester, out, local);
+    counters.ray_face_tests += local.ray_face_tests;
+    counters.intercepted_faces += local.intercepted_faces;
   }
 
  private:

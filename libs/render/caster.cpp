@@ -5,6 +5,9 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#if defined(__x86_64__) || defined(__i386__)
+#include <x86intrin.h>
+#endif
 #include <cmath>
 #include <memory>
 
@@ -23,11 +26,22 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+// The per-ray geometry timer: the time-stamp counter where there is one (a few ns a read, where
+// two clock reads per ray would cost more than a grid ray's whole surface work), calibrated
+// against the steady clock over the frame.
+#if defined(__x86_64__) || defined(__i386__)
+inline std::uint64_t ticks() { return __rdtsc(); }
+#else
+inline std::uint64_t ticks() {
+  return std::uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count());
+}
+#endif
+
 struct ThreadState {
   HitList hits;
   GeometryCounters geometry;
   CompositeCounters composite;
-  double geometry_ns = 0.0;
+  std::uint64_t geometry_ticks = 0;
   std::uint64_t rays = 0;
 };
 
@@ -93,10 +107,10 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
               const Ray ray = frame.view.pixel_ray(x, y);
               st.hits.clear();
               if (has_faces) {
-                const auto g0 = Clock::now();
+                const std::uint64_t g0 = ticks();
                 const FloatRay fray{glm::vec3(ray.origin), glm::vec3(ray.dir), float(ray.t_min)};
                 method.template collect<Test>(x, y, fray, st.hits, st.geometry);
-                st.geometry_ns += std::chrono::duration<double, std::nano>(Clock::now() - g0).count();
+                st.geometry_ticks += ticks() - g0;
               }
               const VolumeSpan span = sampler ? volume_span(frame, ray) : VolumeSpan{};
               const RayAccumulator acc =
@@ -161,6 +175,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   if (auto why = scene.validate(); !why.empty()) return Error{why};
 
   const auto frame_start = Clock::now();
+  const std::uint64_t frame_start_ticks = ticks();
   RenderStats stats;
   stats.width = std::uint64_t(camera.width);
   stats.height = std::uint64_t(camera.height);
@@ -228,6 +243,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   });
   if (cancelled) return Error{"rendering was cancelled"};
 
+  std::uint64_t geometry_ticks = 0;
   for (const ThreadState& st : states) {
     stats.rays += st.rays;
     stats.samples += st.composite.samples;
@@ -237,10 +253,12 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
     stats.ray_face_tests += st.geometry.ray_face_tests;
     stats.intercepted_faces += st.geometry.intercepted_faces;
     stats.hits_dropped += st.hits.dropped;
-    stats.geometry_ms += st.geometry_ns * 1e-6;
+    geometry_ticks += st.geometry_ticks;
   }
   stats.rays_skipped = stats.width * stats.height - stats.rays;
   stats.render_ms = ms_since(frame_start);
+  const double frame_ticks = double(ticks() - frame_start_ticks);
+  if (frame_ticks > 0.0) stats.geometry_ms = double(geometry_ticks) * stats.render_ms / frame_ticks;
   return stats;
 }
 

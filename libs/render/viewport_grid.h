@@ -34,10 +34,13 @@ class ViewportGrid {
     // The cell's rectangles are stored in its list (no indirection); the test is branch-free.
     const Entry* e = entries_.data() + begin;
     const Entry* last = entries_.data() + end;
+    GeometryCounters local;  // in registers: the hit list's stores cannot alias it
     for (; e != last; ++e) {
       const bool inside = (x >= e->x0) & (x <= e->x1) & (y >= e->y0) & (y <= e->y1);
-      if (inside) test_face<Test>(*faces_, e->face, tester, out, counters);
+      if (inside) test_face<Test>(*faces_, e->face, tester, out, local);
     }
+    counters.ray_face_tests += local.ray_face_tests;
+    counters.intercepted_faces += local.intercepted_faces;
   }
 
  private:
