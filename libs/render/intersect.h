@@ -54,10 +54,11 @@ inline WatertightRay make_watertight_ray(const FloatRay& ray) {
 struct BadouelFace {
   glm::vec3 normal;  // not normalised; zero for a degenerate face (never hit)
   float plane_d;     // dot(normal, p) + plane_d = 0 on the plane
-  glm::vec3 v0;
-  std::uint8_t i1, i2;  // the two axes kept by the 2D projection
-  float u1, v1, u2, v2; // edges v0->v1 and v0->v2 in those axes
-  float inv_den;        // 1 / (u1 v2 - u2 v1); 0 for a degenerate face
+  float a1, a2;      // vertex 0 in the two axes kept by the 2D projection
+  // Edges v0->v1 (u1, v1) and v0->v2 (u2, v2) in those axes, each divided by u1 v2 - u2 v1, so
+  // the barycentrics are two products each (zero for a degenerate face).
+  float u1, v1, u2, v2;
+  std::uint8_t i1, i2;  // the kept axes
 };
 
 // All faces of all meshes of a scene in world mm, concatenated: mesh m's faces are
@@ -87,14 +88,14 @@ inline bool intersect_badouel(const BadouelFace& f, const FloatRay& ray, float& 
   const float sn = denom > 0.f ? num : -num;  // t * |denom|
   if (!(sn >= ray.t_min * ad)) return false;
   // (p - v0) * |denom| in the two kept axes, p = origin + t dir.
-  const float u0 = (ray.origin[f.i1] - f.v0[f.i1]) * ad + sn * ray.dir[f.i1];
-  const float v0 = (ray.origin[f.i2] - f.v0[f.i2]) * ad + sn * ray.dir[f.i2];
+  const float u0 = (ray.origin[f.i1] - f.a1) * ad + sn * ray.dir[f.i1];
+  const float v0 = (ray.origin[f.i2] - f.a2) * ad + sn * ray.dir[f.i2];
   // Both barycentrics by Cramer's rule over one denominator. (Graphics Gems divides by u1 when
   // it is non-zero, which blows up rounding when u1 is merely tiny and accepts points far
   // outside sliver faces.)
-  const float beta = (v0 * f.u1 - u0 * f.v1) * f.inv_den;  // beta * |denom|
+  const float beta = v0 * f.u1 - u0 * f.v1;  // beta * |denom|
   if (!(beta >= 0.f && beta <= ad)) return false;
-  const float alpha = (u0 * f.v2 - v0 * f.u2) * f.inv_den;
+  const float alpha = u0 * f.v2 - v0 * f.u2;
   if (!(alpha >= 0.f && alpha + beta <= ad)) return false;
   t_out = num / denom;
   return true;
