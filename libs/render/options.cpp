@@ -136,7 +136,7 @@ std::vector<OptionSpec> make_specs() {
                  else return "expected badouel or watertight, got '" + v + "'";
                  return std::string();
                }});
-  s.push_back({"--cells", "N", "viewport cells for --method grid (default: from rectangle sizes)",
+  s.push_back({"--cells", "N", "viewport cells for --method grid (default: a cost model over the mean rectangle size and the objects' projected area, viewport_grid.h)",
                [](RenderJob& j, const std::string& v) {
                  const auto n = parse_int(v);
                  if (!n || *n <= 0 || *n > 16777216) return "expected a positive cell count, got '" + v + "'";
