@@ -184,10 +184,6 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
 
   Frame frame;
   frame.scene = &scene;
-  const BoundingSphere bounds = scene.bounds();
-  frame.view = make_view(camera, bounds.center, bounds.radius_mm);
-  image = Image(camera.width, camera.height, glm::vec4(scene.background, 0.f));
-
   std::size_t scene_faces = 0;
   for (const auto& m : scene.meshes) scene_faces += m.triangles.size();
   if (settings.prepared_faces && settings.prepared_faces->size() == scene_faces &&
@@ -197,6 +193,10 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
     frame.owned_faces = prepare_faces(scene.meshes);
   }
   stats.faces = frame.faces->size();
+  // From the prepared mesh boxes: a million-vertex mesh is not walked again for its bounds.
+  const BoundingSphere bounds = scene_bounds(scene, frame.faces);
+  frame.view = make_view(camera, bounds.center, bounds.radius_mm);
+  image = Image(camera.width, camera.height, glm::vec4(scene.background, 0.f));
   for (const auto& m : scene.meshes) frame.mesh_rgba.push_back(m.rgba);
   const double step = effective_step_mm(scene, settings);
   stats.step_mm = step;
@@ -212,7 +212,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   frame.params.ert_threshold = float(settings.ert_threshold);
   frame.params.opacity_correction = settings.opacity_correction;
 
-  const PixelRect scene_rect = projected_scene_bounds(scene, frame.view);
+  const PixelRect scene_rect = projected_scene_bounds(scene, frame.view, frame.faces);
   const std::vector<Tile> tiles =
       centre_out_tiles(scene_rect, camera.width, camera.height, settings.tile_px);
 

@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <cmath>
 
@@ -63,6 +64,19 @@ PreparedFaces prepare_faces(const std::vector<TriangleMesh>& meshes) {
                           world[v] = identity ? glm::dvec3(mesh.vertices[v])
                                               : glm::dvec3(mesh.transform * glm::dvec4(glm::dvec3(mesh.vertices[v]), 1.0));
                       });
+    using Box = std::pair<glm::dvec3, glm::dvec3>;
+    const Box box = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, mesh.vertices.size(), 4096), Box{glm::dvec3(1e300), glm::dvec3(-1e300)},
+        [&](const tbb::blocked_range<std::size_t>& r, Box b) {
+          for (std::size_t v = r.begin(); v != r.end(); ++v) {
+            b.first = glm::min(b.first, world[v]);
+            b.second = glm::max(b.second, world[v]);
+          }
+          return b;
+        },
+        [](Box a, const Box& b) { return Box{glm::min(a.first, b.first), glm::max(a.second, b.second)}; });
+    out.mesh_lo.push_back(box.first);
+    out.mesh_hi.push_back(box.second);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangles.size(), 4096),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t t = r.begin(); t != r.end(); ++t) {

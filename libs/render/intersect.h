@@ -68,6 +68,7 @@ struct PreparedFaces {
   std::vector<glm::vec3> world_positions;  // 3 per face, for the watertight test
   std::vector<glm::dvec3> world_vertices;   // all meshes' vertices in world mm, concatenated
   std::vector<glm::uvec3> vertex_index;     // per face, into world_vertices (projected once each)
+  std::vector<glm::dvec3> mesh_lo, mesh_hi;  // per mesh: box of all its world vertices (lo > hi: none)
   std::vector<std::uint32_t> mesh_of_face;
   std::vector<std::uint32_t> first_face;
   std::size_t size() const { return faces.size(); }

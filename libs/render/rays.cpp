@@ -2,10 +2,29 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rvx {
 
-PixelRect projected_scene_bounds(const Scene& scene, const View& view) {
+BoundingSphere scene_bounds(const Scene& scene, const PreparedFaces* faces) {
+  if (!faces || faces->mesh_lo.size() != scene.meshes.size()) return scene.bounds();
+  // As Scene::bounds: the volume's corners and every mesh vertex.
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(std::numeric_limits<double>::lowest());
+  if (scene.volume)
+    for (const auto& c : scene.volume->geometry.world_corners()) {
+      lo = glm::min(lo, c);
+      hi = glm::max(hi, c);
+    }
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+    if (scene.meshes[m].vertices.empty()) continue;
+    lo = glm::min(lo, faces->mesh_lo[m]);
+    hi = glm::max(hi, faces->mesh_hi[m]);
+  }
+  if (lo.x > hi.x) return {glm::dvec3(0.0), 1.0};
+  return {0.5 * (lo + hi), std::max(0.5 * glm::length(hi - lo), 1e-3)};
+}
+
+PixelRect projected_scene_bounds(const Scene& scene, const View& view, const PreparedFaces* faces) {
   PixelRect total;
   bool any = false;
   auto add = [&](const PixelRect& r) {
@@ -28,12 +47,19 @@ PixelRect projected_scene_bounds(const Scene& scene, const View& view) {
     for (const auto& t : tris) add(project_triangle_rect(view, c[t[0]], c[t[1]], c[t[2]]));
   };
   if (scene.volume) add_box(scene.volume->geometry.world_corners());
-  for (const auto& mesh : scene.meshes) {
+  const bool boxes = faces && faces->mesh_lo.size() == scene.meshes.size();
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+    const TriangleMesh& mesh = scene.meshes[m];
     if (mesh.triangles.empty()) continue;
     glm::dvec3 lo(1e300), hi(-1e300);
-    for (const auto& v : mesh.world_vertices()) {
-      lo = glm::min(lo, v);
-      hi = glm::max(hi, v);
+    if (boxes) {
+      lo = faces->mesh_lo[m];
+      hi = faces->mesh_hi[m];
+    } else {
+      for (const auto& v : mesh.world_vertices()) {
+        lo = glm::min(lo, v);
+        hi = glm::max(hi, v);
+      }
     }
     std::array<glm::dvec3, 8> corners;
     for (int c = 0; c < 8; ++c)

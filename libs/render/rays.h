@@ -9,8 +9,12 @@
 
 namespace rvx {
 
-// Viewport rectangle covering the projection of the volume box and of every mesh vertex.
-PixelRect projected_scene_bounds(const Scene& scene, const View& view);
+// Viewport rectangle covering the projection of the volume box and of every mesh's box.
+// `faces`: the scene's prepared faces, whose mesh boxes then spare a pass over the vertices.
+PixelRect projected_scene_bounds(const Scene& scene, const View& view, const PreparedFaces* faces = nullptr);
+
+// Scene::bounds(), from the prepared faces' mesh boxes when given (the same values).
+BoundingSphere scene_bounds(const Scene& scene, const PreparedFaces* faces);
 
 struct Tile {
   int x0, y0, x1, y1;  // inclusive pixel range

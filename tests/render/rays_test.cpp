@@ -81,6 +81,27 @@ TEST(ViewportGrid, CellSizeHeuristicFormula) {
   EXPECT_EQ(cell_size_heuristic({}, 360, 200), 360);
 }
 
+// The bounds from prepared mesh boxes are exactly Scene::bounds(), so the view does not change.
+TEST(Rays, SceneBoundsFromPreparedFacesAreExact) {
+  Scene scene;
+  scene.meshes.push_back(make_sphere({3, -4, 5}, 17.3, 7, 9));
+  scene.meshes.back().transform = glm::dmat4(0.8, 0.6, 0, 0, -0.6, 0.8, 0, 0, 0, 0, 1, 0, 12.5, -3.25, 7, 1);
+  TriangleMesh points_only;  // vertices but no faces still count for Scene::bounds
+  points_only.vertices = {{90, 0, 0}, {-5, -70, 3}};
+  scene.meshes.push_back(points_only);
+  const PreparedFaces faces = prepare_faces(scene.meshes);
+  const BoundingSphere a = scene.bounds(), b = scene_bounds(scene, &faces);
+  EXPECT_EQ(a.center, b.center);
+  EXPECT_EQ(a.radius_mm, b.radius_mm);
+  Camera cam;
+  cam.width = 50;
+  cam.height = 40;
+  cam.azimuth_deg = 33;
+  const View view = make_view(cam, a.center, a.radius_mm);
+  const PixelRect r1 = projected_scene_bounds(scene, view), r2 = projected_scene_bounds(scene, view, &faces);
+  EXPECT_TRUE(r1.x0 == r2.x0 && r1.y0 == r2.y0 && r1.x1 == r2.x1 && r1.y1 == r2.y1);
+}
+
 TEST(ViewportGrid, RequestedCellCountIsExact) {
   // The paper's 1,024 cells on 360 x 360: 32 x 32 cells of 11.25 px.
   Scene scene;
