@@ -22,6 +22,7 @@ rvx_test(render_tests SOURCES render/compositor_test.cpp render/caster_test.cpp
          LIBS rvx_render)
 rvx_test(surface_tests SOURCES render/surface_methods_test.cpp render/intersect_test.cpp render/rays_test.cpp
          LIBS rvx_render)
+rvx_test(head_mesh_tests SOURCES io/head_mesh_test.cpp LIBS rvx_io)
 rvx_test(io_tests SOURCES io/volume_io_test.cpp io/mesh_io_test.cpp io/png_test.cpp
          LIBS rvx_io rvx_render)
 rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_io rvx_render)
@@ -65,3 +66,6 @@ rvx_test(classify_render_tests SOURCES render/accuracy_test.cpp render/empty_spa
 rvx_test(classify_io_tests SOURCES io/label_table_io_test.cpp LIBS rvx_io rvx_render)
 rvx_test(classify_cli_tests SOURCES apps/rvx_classify_cli_test.cpp LIBS rvx_io rvx_render)
 add_dependencies(classify_cli_tests rvx)
+
+rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_render)
+add_dependencies(bench_cli_tests rvx)

@@ -10,6 +10,7 @@
 // ray through a shared edge or vertex counts exactly one of the faces of each sheet.
 #include <glm/glm.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -53,10 +54,11 @@ inline WatertightRay make_watertight_ray(const FloatRay& ray) {
 struct BadouelFace {
   glm::vec3 normal;  // not normalised; zero for a degenerate face (never hit)
   float plane_d;     // dot(normal, p) + plane_d = 0 on the plane
-  glm::vec3 v0;
-  std::uint8_t i1, i2;  // the two axes kept by the 2D projection
-  float u1, v1, u2, v2; // edges v0->v1 and v0->v2 in those axes
-  float inv_den;        // 1 / (u1 v2 - u2 v1); 0 for a degenerate face
+  float a1, a2;      // vertex 0 in the two axes kept by the 2D projection
+  // Edges v0->v1 (u1, v1) and v0->v2 (u2, v2) in those axes, each divided by u1 v2 - u2 v1, so
+  // the barycentrics are two products each (zero for a degenerate face).
+  float u1, v1, u2, v2;
+  std::uint8_t i1, i2;  // the kept axes
 };
 
 // All faces of all meshes of a scene in world mm, concatenated: mesh m's faces are
@@ -66,6 +68,7 @@ struct PreparedFaces {
   std::vector<glm::vec3> world_positions;  // 3 per face, for the watertight test
   std::vector<glm::dvec3> world_vertices;   // all meshes' vertices in world mm, concatenated
   std::vector<glm::uvec3> vertex_index;     // per face, into world_vertices (projected once each)
+  std::vector<glm::dvec3> mesh_lo, mesh_hi;  // per mesh: box of all its world vertices (lo > hi: none)
   std::vector<std::uint32_t> mesh_of_face;
   std::vector<std::uint32_t> first_face;
   std::size_t size() const { return faces.size(); }
@@ -76,21 +79,26 @@ PreparedFaces prepare_faces(const std::vector<TriangleMesh>& meshes);
 BadouelFace prepare_badouel(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
 
 // True and t when the ray meets the face at t >= ray.t_min.
+// The division by n.dir is deferred to accepted hits: the plane point's 2D coordinates and the
+// barycentrics are carried scaled by |n.dir|, so a miss (most tests) costs no division.
 inline bool intersect_badouel(const BadouelFace& f, const FloatRay& ray, float& t_out) {
   const float denom = glm::dot(f.normal, ray.dir);
   if (denom == 0.f) return false;  // parallel to the plane, or degenerate face
-  const float t = -(f.plane_d + glm::dot(f.normal, ray.origin)) / denom;
-  if (!(t >= ray.t_min)) return false;
-  const glm::vec3 p = ray.origin + t * ray.dir;
-  const float u0 = p[f.i1] - f.v0[f.i1], v0 = p[f.i2] - f.v0[f.i2];
+  const float num = -(f.plane_d + glm::dot(f.normal, ray.origin));
+  const float ad = std::abs(denom);
+  const float sn = denom > 0.f ? num : -num;  // t * |denom|
+  if (!(sn >= ray.t_min * ad)) return false;
+  // (p - v0) * |denom| in the two kept axes, p = origin + t dir.
+  const float u0 = (ray.origin[f.i1] - f.a1) * ad + sn * ray.dir[f.i1];
+  const float v0 = (ray.origin[f.i2] - f.a2) * ad + sn * ray.dir[f.i2];
   // Both barycentrics by Cramer's rule over one denominator. (Graphics Gems divides by u1 when
   // it is non-zero, which blows up rounding when u1 is merely tiny and accepts points far
   // outside sliver faces.)
-  const float beta = (v0 * f.u1 - u0 * f.v1) * f.inv_den;
-  if (!(beta >= 0.f && beta <= 1.f)) return false;
-  const float alpha = (u0 * f.v2 - v0 * f.u2) * f.inv_den;
-  if (!(alpha >= 0.f && alpha + beta <= 1.f)) return false;
-  t_out = t;
+  const float beta = v0 * f.u1 - u0 * f.v1;  // beta * |denom|
+  if (!(beta >= 0.f && beta <= ad)) return false;
+  const float alpha = u0 * f.v2 - v0 * f.u2;
+  if (!(alpha >= 0.f && alpha + beta <= ad)) return false;
+  t_out = num / denom;
   return true;
 }
 

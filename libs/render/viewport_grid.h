@@ -10,17 +10,23 @@ namespace rvx {
 
 class ViewportGrid {
  public:
-  // cells_requested: total number of cells (e.g. 1024 = 32 x 32 on a square viewport);
+  // cells_requested: total number of cells (1024 = 32 x 32 on a square viewport);
   // 0 chooses the cell size from the average rectangle size (see cell_size_heuristic).
   void prepare(const PreparedFaces& faces, const View& view, int cells_requested);
 
-  int cell_size_px() const { return cell_px_; }
+  // Pixel x lies in column x * cols / width (cells of width / cols pixels, not necessarily whole);
+  // tabulated per pixel column and row, so a ray pays two loads, not two divisions.
+  int cell_col(int x) const { return col_of_x_[std::size_t(x)]; }
+  int cell_row(int y) const { return row_of_y_[std::size_t(y)]; }
+  int columns() const { return cols_; }
+  int rows() const { return rows_; }
   std::size_t cell_count() const { return std::size_t(cols_) * std::size_t(rows_); }
   const std::vector<PixelRect>& rects() const { return rects_; }
 
   template <IntersectTest Test>
   void collect(int x, int y, const FloatRay& ray, HitList& out, GeometryCounters& counters) const {
-    const std::size_t cell = std::size_t(y / cell_px_) * std::size_t(cols_) + std::size_t(x / cell_px_);
+    const std::size_t cell = std::size_t(row_of_y_[std::size_t(y)]) * std::size_t(cols_) +
+                             std::size_t(col_of_x_[std::size_t(x)]);
     const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
     counters.pixel_rect_tests += end - begin;
     if (begin == end) return;
@@ -28,10 +34,13 @@ class ViewportGrid {
     // The cell's rectangles are stored in its list (no indirection); the test is branch-free.
     const Entry* e = entries_.data() + begin;
     const Entry* last = entries_.data() + end;
+    GeometryCounters local;  // in registers: the hit list's stores cannot alias it
     for (; e != last; ++e) {
       const bool inside = (x >= e->x0) & (x <= e->x1) & (y >= e->y0) & (y <= e->y1);
-      if (inside) test_face<Test>(*faces_, e->face, tester, out, counters);
+      if (inside) test_face<Test>(*faces_, e->face, tester, out, local);
     }
+    counters.ray_face_tests += local.ray_face_tests;
+    counters.intercepted_faces += local.intercepted_faces;
   }
 
  private:
@@ -41,7 +50,8 @@ class ViewportGrid {
   };
   const PreparedFaces* faces_ = nullptr;
   std::vector<PixelRect> rects_;
-  int cell_px_ = 1, cols_ = 1, rows_ = 1;
+  int width_ = 1, height_ = 1, cols_ = 1, rows_ = 1;
+  std::vector<std::int32_t> col_of_x_, row_of_y_;
   std::vector<std::uint32_t> cell_start_;  // CSR: cell c lists entries_[start[c], start[c+1])
   std::vector<Entry> entries_;             // per cell in face order
 };
