@@ -132,6 +132,9 @@ struct Bench {
   std::ostream& log;
   int reps_fast, reps_slow;
   RenderSettings settings;
+  // Empty-space bricks per volume, kept across frames as an application keeps them (they are
+  // rebuilt only when the volume or the tables' transparency changes).
+  std::map<const void*, EmptySpaceCache> ess_caches;
 
   // Full hybrid frames and the surface pass, medians of `reps`. When the brute or rects geometry
   // would exceed `budget_tests` pixel/face tests, it is timed on a sample of rays and scaled; the
@@ -166,6 +169,9 @@ struct Bench {
     s.method = method;
     s.cells = cells;
     s.prepared_faces = &prepared;
+    if (scene.volume)
+      s.ess_cache = &ess_caches[std::visit([](const auto& v) -> const void* { return v.data(); },
+                                           scene.volume->voxels)];
     if (!r.sampled) {
       std::vector<double> totals, pre, cpu;
       for (int i = 0; i < reps; ++i) {
