@@ -29,7 +29,6 @@ add_compile_options(-Wall -Wextra)
 
 add_subdirectory(libs)
 add_subdirectory(io)
-add_subdirectory(bench)
 if(RVX_BUILD_GUI)
   add_subdirectory(gui)
 endif()

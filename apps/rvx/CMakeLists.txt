@@ -1,3 +1,4 @@
+add_subdirectory(bench)
 add_executable(rvx main.cpp commands.h cmd_render.cpp cmd_chart.cpp cmd_bench.cpp
   cmd_series.cpp cmd_info.cpp cmd_convert.cpp progress.h progress.cpp volume_json.h)
 find_package(nlohmann_json REQUIRED)

@@ -1,4 +1,4 @@
-# Benchmarks: `rvx bench` library code (reads real data through io/, optionally times Embree) and
+# Benchmarks behind `rvx bench`: library code (reads real data through io/, optionally times Embree) and
 # Google Benchmark programs. Nothing here runs under ctest.
 find_package(embree 3 QUIET)
 find_package(nlohmann_json REQUIRED)
@@ -7,7 +7,7 @@ add_library(rvx_bench
   paper_bench.h paper_bench.cpp
   embree_all_hits.h embree_all_hits.cpp
 )
-target_include_directories(rvx_bench PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(rvx_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_bench PUBLIC rvx_render rvx_io PRIVATE nlohmann_json::nlohmann_json)
 if(embree_FOUND)
   target_link_libraries(rvx_bench PRIVATE embree)
