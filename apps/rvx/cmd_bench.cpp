@@ -47,14 +47,7 @@ int bench(const Args& args) {
   auto result = run_paper_bench(opt, std::cout, std::cerr);
   if (!result) return fail(result.error());
   if (!json_path.empty()) {
-    auto st = write_atomically(json_path, [&](const std::string& temp) -> Status {
-      std::ofstream out(temp);
-      out << *result << "\n";
-      out.close();
-      if (!out) return Error{json_path + ": cannot write"};
-      return Ok{};
-    });
-    if (!st) return fail(st.error());
+    if (auto st = write_text_atomically(json_path, *result + "\n"); !st) return fail(st.error());
     std::cout << "wrote " << json_path << "\n";
   }
   return 0;
