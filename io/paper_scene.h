@@ -2,9 +2,8 @@
 // The seed paper's kind of scene: an MR brain (Colin27, mricron-data) with a translucent head
 // surface around it.
 //
-// The head surface here is an ellipsoid fitted to the head in `head_path` (second moments of the
-// voxels above 15 % of the maximum: a solid ellipsoid has variance a^2/5 along each semi-axis
-// a), a stand-in until the extracted, decimated head mesh (io/head_mesh) is used.
+// The head surface is the outer surface of `head_path` extracted and decimated to the paper's
+// 9,184 faces by io/head_mesh (cached after the first run).
 #include <string>
 
 #include "scene/result.h"
@@ -14,6 +13,7 @@ namespace rvx {
 
 inline constexpr const char* kColinBrain = "/usr/share/mricron/templates/ch2bet.nii.gz";
 inline constexpr const char* kColinHead = "/usr/share/mricron/templates/ch2.nii.gz";
+inline constexpr std::size_t kPaperHeadFaces = 9184;
 
 Result<Scene> load_paper_scene(const std::string& brain_path = kColinBrain,
                                const std::string& head_path = kColinHead);

@@ -94,7 +94,7 @@ int chart(const Args& args) {
     if (name == "paper") {
       auto s = load_paper_scene(brain, head);
       if (!s) return fail(s.error());
-      todo.emplace_back("paper (Colin27 + head ellipsoid)", std::move(s.value()));
+      todo.emplace_back("paper (Colin27 + head mesh)", std::move(s.value()));
     } else if (name == "demo") {
       todo.emplace_back("demo (CT phantom + instrument)", make_demo_scene());
     } else {
@@ -118,8 +118,7 @@ int chart(const Args& args) {
           << "; time = median " << (opt.cpu_time ? "CPU" : "wall") << " time of " << opt.repeats << " frames (empty-space bricks built once per volume, kept between frames).";
   std::vector<std::string> notes = {machine.str(),
                                     "Error over pixels covered by the reference or the image, RGB in 0..1. "
-                                    "Paper-scene head surface: ellipsoid fitted to Colin27's head (stand-in "
-                                    "for the extracted head mesh)."};
+                                    "Paper-scene head surface: extracted from ch2.nii.gz, decimated to 9,184 faces."};
   for (const auto& line : speed_accuracy_summary(rows)) notes.push_back(line);
   const std::string svg = chart_to_svg(speed_accuracy_chart(rows, notes, opt.cpu_time));
   if (auto st = write_text_atomically(out_csv, speed_accuracy_csv(rows)); !st) return fail(st.error());
