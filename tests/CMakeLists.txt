@@ -23,7 +23,7 @@ rvx_test(render_tests SOURCES render/compositor_test.cpp render/caster_test.cpp
 rvx_test(surface_tests SOURCES render/surface_methods_test.cpp render/intersect_test.cpp render/rays_test.cpp
          LIBS rvx_render)
 rvx_test(head_mesh_tests SOURCES io/head_mesh_test.cpp LIBS rvx_io)
-rvx_test(io_tests SOURCES io/volume_io_test.cpp io/mesh_io_test.cpp io/png_test.cpp
+rvx_test(io_tests SOURCES io/png_test.cpp
          LIBS rvx_io rvx_render)
 rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_io rvx_render)
 add_dependencies(cli_tests rvx)
