@@ -126,43 +126,57 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
       if (done()) return ++counters.rays_terminated_early, acc;
     }
     const auto& sampler = *model->sampler;
+    // The per-sample loop works on locals: the counters are 64-bit stores through a reference,
+    // which the compiler must assume may alias the 64-bit strides of the sampler and the
+    // parameters, so with them in memory every sample reloaded the frame constants.
+    const glm::vec3 o = span.origin_idx, d = span.dir_idx;
+    const float t0 = span.t0, t1 = span.t1;
     const float s = p.step_mm, inv_s = 1.f / s;
-    const int segments = int(std::ceil((span.t1 - span.t0) * inv_s));
-    const glm::dvec3 o_idx(span.origin_idx), d_idx(span.dir_idx), inv_d = 1.0 / d_idx;
+    const EmptySpaceView* const ess = p.ess;
+    const bool shading = p.shading;
+    std::uint64_t samples = 0, skipped = 0;
+    auto flush = [&] {
+      counters.samples += samples;
+      counters.samples_skipped += skipped;
+    };
+    const int segments = int(std::ceil((t1 - t0) * inv_s));
+    const glm::dvec3 o_idx(o), d_idx(d), inv_d = 1.0 / d_idx;
+    const double inv_s_d = 1.0 / double(s);
     for (int k = 0; k < segments; ++k) {
-      const float seg_start = span.t0 + float(k) * s;
+      const float seg_start = t0 + float(k) * s;
       // Only the last segment is short; deciding by index keeps rounding in seg_start + s from
       // making every segment "partial" (and paying a pow for it).
       const bool last_segment = k + 1 == segments;
-      const float seg_end = last_segment ? span.t1 : seg_start + s;
-      const float len = last_segment ? span.t1 - seg_start : s;
+      const float seg_end = last_segment ? t1 : seg_start + s;
+      const float len = last_segment ? t1 - seg_start : s;
       const float mid = seg_start + 0.5f * len;
-      const glm::vec3 pos = span.origin_idx + mid * span.dir_idx;
+      const glm::vec3 pos = o + mid * d;
       const SampleCell cell = sampler.cells.locate(pos);
       const bool hit_here = h < n && hits.hits[h].t < seg_end;
       glm::vec4 c(0.f);
-      if (p.ess && p.ess->empty(cell)) {
-        ++counters.samples_skipped;
+      if (ess && ess->empty(cell)) {
+        ++skipped;
         if (!hit_here) {
           // Segments k+1..last lie in this brick (mid before its exit) and end before the next
-          // hit; one segment of slack either way for rounding. They would add nothing.
-          const double exit = p.ess->exit_t(cell, o_idx, d_idx, inv_d);
+          // hit; one segment of slack either way for rounding (also of the products by 1 / s).
+          // They would add nothing.
+          const double exit = ess->exit_t(cell, o_idx, d_idx, inv_d);
           const double next_hit = h < n ? double(hits.hits[h].t) : std::numeric_limits<double>::infinity();
-          const double by_exit = std::floor((exit - span.t0) / s - 0.5) - 1.0;
-          const double by_hit = std::floor((next_hit - span.t0) / s) - 2.0;
+          const double by_exit = std::floor((exit - t0) * inv_s_d - 0.5) - 1.0;
+          const double by_hit = std::floor((next_hit - t0) * inv_s_d) - 2.0;
           const double last = std::min({by_exit, by_hit, double(segments - 1)});
           if (last > double(k)) {
-            counters.samples_skipped += std::uint64_t(last) - std::uint64_t(k);
+            skipped += std::uint64_t(last) - std::uint64_t(k);
             k = int(last);
           }
           continue;  // no hit, no opacity: the accumulator and the termination test are unchanged
         }
       } else {
         c = model->classify(cell);
-        ++counters.samples;
+        ++samples;
       }
       glm::vec3 rgb(c);
-      if (p.shading && c.a > 0.f) {
+      if (shading && c.a > 0.f) {
         const glm::vec3 g = p.gradient_to_world * sampler.gradient(pos);
         const float g_len = glm::length(g);
         if (g_len > 1e-6f) rgb = p.phong.shade(rgb, glm::dot(g, span.dir_world) / g_len);
@@ -184,14 +198,18 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
           acc.add(rgb, len < s ? corrected_opacity(c.a, len * inv_s) : c.a);
           while (h < n && hits.hits[h].t < seg_end) surface(h++);
         }
-      } else if (c.a > 0.f) {
+      } else {
+        // No branch on the sample's opacity: it flips at every tissue boundary, so it was
+        // mispredicted often, and adding opacity 0 changes neither colour nor alpha (w = 0).
         acc.add(rgb, len < s ? corrected_opacity(c.a, len * inv_s) : c.a);
       }
       if (done()) {
+        flush();
         if (k + 1 < segments || h < n) ++counters.rays_terminated_early;
         return acc;
       }
     }
+    flush();
   }
   while (h < n) {
     surface(h++);

@@ -28,20 +28,27 @@ struct CellLocator {
   int nx = 0, ny = 0, nz = 0;
   std::size_t stride_y = 0, stride_z = 0;
   std::size_t di = 0, dj = 0, dk = 0;  // offsets to the other corners (0 along a 1-voxel axis)
+  // The clamp bounds, kept rather than derived per sample: locate() runs for every sample and
+  // the conversions and selects were a good part of its instructions.
+  float x_max = 0.f, y_max = 0.f, z_max = 0.f;  // n - 1: the last voxel's index
+  int i_max = 0, j_max = 0, k_max = 0;          // max(n - 2, 0): the last cell's lowest voxel
 
   CellLocator() = default;
   explicit CellLocator(const glm::ivec3& dims)
       : nx(dims.x), ny(dims.y), nz(dims.z), stride_y(std::size_t(nx)),
         stride_z(std::size_t(nx) * std::size_t(ny)), di(nx > 1 ? 1 : 0),
-        dj(ny > 1 ? stride_y : 0), dk(nz > 1 ? stride_z : 0) {}
+        dj(ny > 1 ? stride_y : 0), dk(nz > 1 ? stride_z : 0), x_max(float(nx - 1)),
+        y_max(float(ny - 1)), z_max(float(nz - 1)), i_max(std::max(nx - 2, 0)),
+        j_max(std::max(ny - 2, 0)), k_max(std::max(nz - 2, 0)) {}
 
+  // min(max(.)) is std::clamp for every non-NaN value and compiles to two select instructions.
   [[gnu::always_inline]] SampleCell locate(const glm::vec3& p) const {
-    const float x = std::clamp(p.x, 0.f, float(nx - 1));
-    const float y = std::clamp(p.y, 0.f, float(ny - 1));
-    const float z = std::clamp(p.z, 0.f, float(nz - 1));
-    const int i = std::min(int(x), std::max(nx - 2, 0));
-    const int j = std::min(int(y), std::max(ny - 2, 0));
-    const int k = std::min(int(z), std::max(nz - 2, 0));
+    const float x = std::min(std::max(p.x, 0.f), x_max);
+    const float y = std::min(std::max(p.y, 0.f), y_max);
+    const float z = std::min(std::max(p.z, 0.f), z_max);
+    const int i = std::min(int(x), i_max);
+    const int j = std::min(int(y), j_max);
+    const int k = std::min(int(z), k_max);
     return {std::size_t(k) * stride_z + std::size_t(j) * stride_y + std::size_t(i), i, j, k,
             x - float(i), y - float(j), z - float(k)};
   }
@@ -86,6 +93,7 @@ struct ClassificationLut {
   // opaque_before[i]: entries before i with opacity > 0; answers "transparent over a value range"
   // in O(1) for empty-space skipping.
   std::vector<std::uint32_t> opaque_before;
+  float last_index = 0.f;  // size - 1, the clamp bound of index()
 
   ClassificationLut() = default;
   ClassificationLut(const TransferFunction& tf, double step_mm, int size = 4096) {
@@ -95,6 +103,7 @@ struct ClassificationLut {
     lo = float(first);
     scale = float((size - 1) / span);
     rgba_step.resize(std::size_t(size));
+    last_index = float(size - 1);
     const double exponent = step_mm / tf.opacity_unit_distance_mm;
     for (int i = 0; i < size; ++i) {
       glm::vec4 c = tf.evaluate(first + span * i / (size - 1));
@@ -106,8 +115,9 @@ struct ClassificationLut {
       opaque_before[std::size_t(i) + 1] = opaque_before[std::size_t(i)] + (rgba_step[std::size_t(i)].a > 0.f);
   }
 
+  // min(max(.)) as in CellLocator::locate; the bound is kept since this runs per sample.
   std::size_t index(float value) const {
-    const float f = std::clamp((value - lo) * scale + 0.5f, 0.f, float(rgba_step.size() - 1));
+    const float f = std::min(std::max((value - lo) * scale + 0.5f, 0.f), last_index);
     return std::size_t(f);
   }
   const glm::vec4& lookup(float value) const { return rgba_step[index(value)]; }
