@@ -142,7 +142,48 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
     const int segments = int(std::ceil((t1 - t0) * inv_s));
     const glm::dvec3 o_idx(o), d_idx(d), inv_d = 1.0 / d_idx;
     const double inv_s_d = 1.0 / double(s);
+    // Passes over the empty bricks from segment k (whose sample lies in one) to as far as they
+    // and the next hit allow; returns the last segment passed.
+    auto skip_empty = [&](int k, const SampleCell& cell) {
+      // Segments k+1..last lie in this brick (mid before its exit) and end before the next
+      // hit; one segment of slack either way for rounding (also of the products by 1 / s).
+      // They would add nothing.
+      ++skipped;
+      const double exit = ess->exit_t(cell, o_idx, d_idx, inv_d);
+      const double next_hit = h < n ? double(hits.hits[h].t) : std::numeric_limits<double>::infinity();
+      const double by_exit = std::floor((exit - t0) * inv_s_d - 0.5) - 1.0;
+      const double by_hit = std::floor((next_hit - t0) * inv_s_d) - 2.0;
+      const double last = std::min({by_exit, by_hit, double(segments - 1)});
+      if (last <= double(k)) return k;
+      skipped += std::uint64_t(last) - std::uint64_t(k);
+      return int(last);
+    };
     for (int k = 0; k < segments; ++k) {
+      if (!shading) {
+        // The common case in a loop of its own: full-length segments holding no surface hit,
+        // unshaded. It computes exactly what the general body below does for them, without
+        // that body's per-segment tests for hits, partial length and shading.
+        const float next_hit_t = h < n ? hits.hits[h].t : std::numeric_limits<float>::infinity();
+        for (; k + 1 < segments; ++k) {
+          const float seg_start = t0 + float(k) * s;
+          if (!(next_hit_t >= seg_start + s)) break;  // a hit in this segment (or a NaN t)
+          const float mid = seg_start + 0.5f * s;
+          const SampleCell cell = sampler.cells.locate(o + mid * d);
+          if (ess && ess->empty(cell)) {
+            k = skip_empty(k, cell);
+            continue;
+          }
+          const glm::vec4 c = model->classify(cell);
+          ++samples;
+          acc.add(glm::vec3(c), c.a);  // opacity 0 adds exactly nothing, see below
+          if (done()) {
+            flush();
+            ++counters.rays_terminated_early;  // k + 1 < segments: samples were left
+            return acc;
+          }
+        }
+        if (k == segments) break;
+      }
       const float seg_start = t0 + float(k) * s;
       // Only the last segment is short; deciding by index keeps rounding in seg_start + s from
       // making every segment "partial" (and paying a pow for it).
@@ -155,22 +196,11 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
       const bool hit_here = h < n && hits.hits[h].t < seg_end;
       glm::vec4 c(0.f);
       if (ess && ess->empty(cell)) {
-        ++skipped;
         if (!hit_here) {
-          // Segments k+1..last lie in this brick (mid before its exit) and end before the next
-          // hit; one segment of slack either way for rounding (also of the products by 1 / s).
-          // They would add nothing.
-          const double exit = ess->exit_t(cell, o_idx, d_idx, inv_d);
-          const double next_hit = h < n ? double(hits.hits[h].t) : std::numeric_limits<double>::infinity();
-          const double by_exit = std::floor((exit - t0) * inv_s_d - 0.5) - 1.0;
-          const double by_hit = std::floor((next_hit - t0) * inv_s_d) - 2.0;
-          const double last = std::min({by_exit, by_hit, double(segments - 1)});
-          if (last > double(k)) {
-            skipped += std::uint64_t(last) - std::uint64_t(k);
-            k = int(last);
-          }
+          k = skip_empty(k, cell);
           continue;  // no hit, no opacity: the accumulator and the termination test are unchanged
         }
+        ++skipped;
       } else {
         c = model->classify(cell);
         ++samples;
