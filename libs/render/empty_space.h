@@ -1,5 +1,5 @@
 #pragma once
-// Empty-space skipping: bricks of 8x8x8 cells that the current classification makes fully
+// Empty-space skipping: bricks of 4x4x4 cells that the current classification makes fully
 // transparent are passed over without sampling. The image is bitwise the same as without:
 // a skipped sample is one whose opacity would have been exactly 0.
 //
@@ -20,7 +20,11 @@
 
 namespace rvx {
 
-constexpr int kBrickShift = 3;  // 8 cells per brick side
+// 4 cells per brick side. Measured on the paper bench's brain (0.5 mm steps through 1 mm voxels):
+// 8-cell bricks left 2.6M of its 4.4M classified samples at opacity 0 (brain edge, sulci);
+// 4-cell bricks classify 3.1M samples and the frame is ~9% faster; 2-cell bricks classify 2.5M
+// but pay it back in more brick visits (no faster).
+constexpr int kBrickShift = 2;
 constexpr int kBrickCells = 1 << kBrickShift;
 
 struct MinMaxBricks {

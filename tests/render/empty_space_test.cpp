@@ -128,10 +128,11 @@ TEST(EmptySpace, CacheRebuildsMapOnlyWhenTransparencyChanges) {
 
 TEST(EmptySpace, BricksHoldTheRangeOfTheVoxelsTheirCellsTouch) {
   Volume v;
-  v.geometry.dims = {17, 9, 3};  // 2 x 1 x 1 bricks of 8 cells
+  constexpr int B = kBrickCells;
+  v.geometry.dims = {2 * B + 1, B + 1, 3};  // 2 x 1 x 1 bricks of B cells
   std::vector<std::int16_t> voxels(v.geometry.voxel_count(), 0);
-  voxels[v.geometry.linear_index(8, 4, 1)] = 500;   // shared by both bricks (last voxel of brick 0)
-  voxels[v.geometry.linear_index(16, 0, 0)] = -7;   // only brick 1
+  voxels[v.geometry.linear_index(B, B / 2, 1)] = 500;  // shared by both bricks (last voxel of brick 0)
+  voxels[v.geometry.linear_index(2 * B, 0, 0)] = -7;   // only brick 1
   v.voxels = voxels;
   const MinMaxBricks b = build_minmax_bricks(v, nullptr);
   ASSERT_EQ(b.count, glm::ivec3(2, 1, 1));
@@ -175,9 +176,10 @@ namespace {
 
 TEST(EmptySpace, DistanceCountsBricksToTheNearestOccupiedOne) {
   Volume v;
-  v.geometry.dims = {41, 9, 9};  // 5 x 1 x 1 bricks
+  constexpr int B = kBrickCells;
+  v.geometry.dims = {5 * B + 1, B + 1, B + 1};  // 5 x 1 x 1 bricks
   std::vector<std::uint8_t> voxels(v.geometry.voxel_count(), 0);
-  voxels[v.geometry.linear_index(3, 3, 3)] = 200;  // only brick 0 holds visible values
+  voxels[v.geometry.linear_index(B - 1, B - 1, B - 1)] = 200;  // only brick 0 holds visible values
   v.voxels = voxels;
   TransferFunction tf;
   tf.points = {{100.0, {1.f, 1.f, 1.f, 0.f}}, {150.0, {1.f, 1.f, 1.f, 0.5f}}};
