@@ -18,7 +18,7 @@ target_compile_definitions(rvx_test_support PUBLIC RVX_TESTDATA_DIR="${PROJECT_S
 
 rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/camera_test.cpp scene/classification_test.cpp
          LIBS rvx_scene)
-rvx_test(render_tests SOURCES render/compositor_test.cpp render/caster_test.cpp
+rvx_test(render_tests SOURCES render/compositor_test.cpp render/caster_test.cpp render/volume_sampler_test.cpp
          LIBS rvx_render)
 rvx_test(surface_tests SOURCES render/surface_methods_test.cpp render/intersect_test.cpp render/rays_test.cpp
          LIBS rvx_render)

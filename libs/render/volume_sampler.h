@@ -7,6 +7,11 @@
 #include <cstring>
 #include <vector>
 
+#include <type_traits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <glm/glm.hpp>
 
 #include "scene/classification.h"
@@ -65,6 +70,10 @@ struct VolumeSampler {
   [[gnu::always_inline]] float interpolate(const SampleCell& c) const {
     const std::size_t di = cells.di, dj = cells.dj, dk = cells.dk;
     const Voxel* b = data + c.base;
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<Voxel, std::uint8_t>)
+      if (di == 1) return interpolate_u8_sse2(b, c, dj, dk);
+#endif
     const float c00 = float(b[0]) + (float(b[di]) - float(b[0])) * c.fx;
     const float c10 = float(b[dj]) + (float(b[dj + di]) - float(b[dj])) * c.fx;
     const float c01 = float(b[dk]) + (float(b[dk + di]) - float(b[dk])) * c.fx;
@@ -73,6 +82,37 @@ struct VolumeSampler {
     const float c1 = c01 + (c11 - c01) * c.fy;
     return c0 + (c1 - c0) * c.fz;
   }
+
+#if defined(__SSE2__)
+  // The same arithmetic as the scalar code (each lerp a - b, * f, + b, in the same order, so the
+  // same bits), four x-lerps at once. 8-bit voxels are the common MRI case; the scalar code
+  // spent 16 instructions converting the corners one by one. With di == 1 the x-neighbours are
+  // adjacent: four 16-bit loads fetch all 8 corners, widened and converted in one vector.
+  [[gnu::always_inline]] static float interpolate_u8_sse2(const std::uint8_t* b, const SampleCell& c,
+                                                          std::size_t dj, std::size_t dk) {
+    auto pair = [](const std::uint8_t* q) {
+      std::uint16_t v;
+      std::memcpy(&v, q, 2);
+      return int(v);
+    };
+    __m128i v = _mm_cvtsi32_si128(pair(b) | (pair(b + dj) << 16));
+    v = _mm_insert_epi16(v, pair(b + dk), 2);
+    v = _mm_insert_epi16(v, pair(b + dk + dj), 3);
+    const __m128i zero = _mm_setzero_si128();
+    v = _mm_unpacklo_epi8(v, zero);  // b0 b1 | bj bj1 | bk bk1 | bkj bkj1, 16-bit
+    const __m128 f0 = _mm_cvtepi32_ps(_mm_unpacklo_epi16(v, zero));  // b0 b1 bj bj1
+    const __m128 f1 = _mm_cvtepi32_ps(_mm_unpackhi_epi16(v, zero));  // bk bk1 bkj bkj1
+    const __m128 lo = _mm_shuffle_ps(f0, f1, _MM_SHUFFLE(2, 0, 2, 0));  // b0 bj bk bkj
+    const __m128 hi = _mm_shuffle_ps(f0, f1, _MM_SHUFFLE(3, 1, 3, 1));  // their +x neighbours
+    // c00 c10 c01 c11
+    const __m128 x = _mm_add_ps(lo, _mm_mul_ps(_mm_sub_ps(hi, lo), _mm_set1_ps(c.fx)));
+    const __m128 y0 = _mm_shuffle_ps(x, x, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c01
+    const __m128 y1 = _mm_shuffle_ps(x, x, _MM_SHUFFLE(3, 1, 3, 1));  // c10 c11
+    const __m128 y = _mm_add_ps(y0, _mm_mul_ps(_mm_sub_ps(y1, y0), _mm_set1_ps(c.fy)));  // c0 c1
+    const float c0 = _mm_cvtss_f32(y), c1 = _mm_cvtss_f32(_mm_shuffle_ps(y, y, _MM_SHUFFLE(1, 1, 1, 1)));
+    return c0 + (c1 - c0) * c.fz;
+  }
+#endif
 
   // Value at continuous index p; clamped to the edge voxels outside [0, n-1].
   float sample(const glm::vec3& p) const { return interpolate(cells.locate(p)); }
