@@ -148,15 +148,21 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
       // Segments k+1..last lie in this brick (mid before its exit) and end before the next
       // hit; one segment of slack either way for rounding (also of the products by 1 / s).
       // They would add nothing.
+      //   last = min(floor(x_exit) - 1, floor(x_hit) - 2, segments - 1)
+      //        = floor(min(x_exit, x_hit - 1, segments)) - 1   (floor is monotone),
+      // one truncation where x >= 0 (without SSE4.1 each std::floor is a branchy sequence, and
+      // this runs at every brick visit); x < 0 means no jump either way.
       ++skipped;
       const double exit = ess->exit_t(cell, o_idx, d_idx, inv_d);
       const double next_hit = h < n ? double(hits.hits[h].t) : std::numeric_limits<double>::infinity();
-      const double by_exit = std::floor((exit - t0) * inv_s_d - 0.5) - 1.0;
-      const double by_hit = std::floor((next_hit - t0) * inv_s_d) - 2.0;
-      const double last = std::min({by_exit, by_hit, double(segments - 1)});
-      if (last <= double(k)) return k;
-      skipped += std::uint64_t(last) - std::uint64_t(k);
-      return int(last);
+      const double x_exit = (exit - t0) * inv_s_d - 0.5;
+      const double x_hit = (next_hit - t0) * inv_s_d - 1.0;
+      const double x = std::min({x_exit, x_hit, double(segments)});
+      if (!(x >= 0.0)) return k;
+      const int last = int(x) - 1;
+      if (last <= k) return k;
+      skipped += std::uint64_t(last - k);
+      return last;
     };
     for (int k = 0; k < segments; ++k) {
       if (!shading) {

@@ -86,7 +86,7 @@ struct EmptySpaceView {
   // guarantees empty, pulled in by 0.01 voxel so that float rounding of sample positions never
   // carries a skipped sample beyond it. Where the cube reaches a face of the volume it extends to
   // infinity, as the clamped sampling does. inv_d: 1 / d (once per ray).
-  double exit_t(const SampleCell& c, const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& inv_d) const {
+  [[gnu::always_inline]] double exit_t(const SampleCell& c, const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& inv_d) const {
     constexpr double margin = 0.01;
     const int r = int(distance[brick_of(c)]) - 1;  // empty cube: bricks b - r .. b + r
     const int b[3] = {c.i >> kBrickShift, c.j >> kBrickShift, c.k >> kBrickShift};
