@@ -155,10 +155,12 @@ struct ClassificationLut {
       opaque_before[std::size_t(i) + 1] = opaque_before[std::size_t(i)] + (rgba_step[std::size_t(i)].a > 0.f);
   }
 
-  // min(max(.)) as in CellLocator::locate; the bound is kept since this runs per sample.
+  // min(max(.)) as in CellLocator::locate; the bound is kept since this runs per sample. f lies
+  // in [0, size - 1], so the 32-bit conversion is exact; float -> 64-bit unsigned needs a
+  // compare and branch per call on x86-64.
   std::size_t index(float value) const {
     const float f = std::min(std::max((value - lo) * scale + 0.5f, 0.f), last_index);
-    return std::size_t(f);
+    return std::size_t(std::uint32_t(std::int32_t(f)));
   }
   const glm::vec4& lookup(float value) const { return rgba_step[index(value)]; }
 
