@@ -7,6 +7,11 @@
 #include <cstring>
 #include <vector>
 
+#include <type_traits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <glm/glm.hpp>
 
 #include "scene/classification.h"
@@ -28,20 +33,27 @@ struct CellLocator {
   int nx = 0, ny = 0, nz = 0;
   std::size_t stride_y = 0, stride_z = 0;
   std::size_t di = 0, dj = 0, dk = 0;  // offsets to the other corners (0 along a 1-voxel axis)
+  // The clamp bounds, kept rather than derived per sample: locate() runs for every sample and
+  // the conversions and selects were a good part of its instructions.
+  float x_max = 0.f, y_max = 0.f, z_max = 0.f;  // n - 1: the last voxel's index
+  int i_max = 0, j_max = 0, k_max = 0;          // max(n - 2, 0): the last cell's lowest voxel
 
   CellLocator() = default;
   explicit CellLocator(const glm::ivec3& dims)
       : nx(dims.x), ny(dims.y), nz(dims.z), stride_y(std::size_t(nx)),
         stride_z(std::size_t(nx) * std::size_t(ny)), di(nx > 1 ? 1 : 0),
-        dj(ny > 1 ? stride_y : 0), dk(nz > 1 ? stride_z : 0) {}
+        dj(ny > 1 ? stride_y : 0), dk(nz > 1 ? stride_z : 0), x_max(float(nx - 1)),
+        y_max(float(ny - 1)), z_max(float(nz - 1)), i_max(std::max(nx - 2, 0)),
+        j_max(std::max(ny - 2, 0)), k_max(std::max(nz - 2, 0)) {}
 
+  // min(max(.)) is std::clamp for every non-NaN value and compiles to two select instructions.
   [[gnu::always_inline]] SampleCell locate(const glm::vec3& p) const {
-    const float x = std::clamp(p.x, 0.f, float(nx - 1));
-    const float y = std::clamp(p.y, 0.f, float(ny - 1));
-    const float z = std::clamp(p.z, 0.f, float(nz - 1));
-    const int i = std::min(int(x), std::max(nx - 2, 0));
-    const int j = std::min(int(y), std::max(ny - 2, 0));
-    const int k = std::min(int(z), std::max(nz - 2, 0));
+    const float x = std::min(std::max(p.x, 0.f), x_max);
+    const float y = std::min(std::max(p.y, 0.f), y_max);
+    const float z = std::min(std::max(p.z, 0.f), z_max);
+    const int i = std::min(int(x), i_max);
+    const int j = std::min(int(y), j_max);
+    const int k = std::min(int(z), k_max);
     return {std::size_t(k) * stride_z + std::size_t(j) * stride_y + std::size_t(i), i, j, k,
             x - float(i), y - float(j), z - float(k)};
   }
@@ -58,6 +70,10 @@ struct VolumeSampler {
   [[gnu::always_inline]] float interpolate(const SampleCell& c) const {
     const std::size_t di = cells.di, dj = cells.dj, dk = cells.dk;
     const Voxel* b = data + c.base;
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<Voxel, std::uint8_t>)
+      if (di == 1) return interpolate_u8_sse2(b, c, dj, dk);
+#endif
     const float c00 = float(b[0]) + (float(b[di]) - float(b[0])) * c.fx;
     const float c10 = float(b[dj]) + (float(b[dj + di]) - float(b[dj])) * c.fx;
     const float c01 = float(b[dk]) + (float(b[dk + di]) - float(b[dk])) * c.fx;
@@ -66,6 +82,37 @@ struct VolumeSampler {
     const float c1 = c01 + (c11 - c01) * c.fy;
     return c0 + (c1 - c0) * c.fz;
   }
+
+#if defined(__SSE2__)
+  // The same arithmetic as the scalar code (each lerp a - b, * f, + b, in the same order, so the
+  // same bits), four x-lerps at once. 8-bit voxels are the common MRI case; the scalar code
+  // spent 16 instructions converting the corners one by one. With di == 1 the x-neighbours are
+  // adjacent: four 16-bit loads fetch all 8 corners, widened and converted in one vector.
+  [[gnu::always_inline]] static float interpolate_u8_sse2(const std::uint8_t* b, const SampleCell& c,
+                                                          std::size_t dj, std::size_t dk) {
+    auto pair = [](const std::uint8_t* q) {
+      std::uint16_t v;
+      std::memcpy(&v, q, 2);
+      return int(v);
+    };
+    __m128i v = _mm_cvtsi32_si128(pair(b) | (pair(b + dj) << 16));
+    v = _mm_insert_epi16(v, pair(b + dk), 2);
+    v = _mm_insert_epi16(v, pair(b + dk + dj), 3);
+    const __m128i zero = _mm_setzero_si128();
+    v = _mm_unpacklo_epi8(v, zero);  // b0 b1 | bj bj1 | bk bk1 | bkj bkj1, 16-bit
+    const __m128 f0 = _mm_cvtepi32_ps(_mm_unpacklo_epi16(v, zero));  // b0 b1 bj bj1
+    const __m128 f1 = _mm_cvtepi32_ps(_mm_unpackhi_epi16(v, zero));  // bk bk1 bkj bkj1
+    const __m128 lo = _mm_shuffle_ps(f0, f1, _MM_SHUFFLE(2, 0, 2, 0));  // b0 bj bk bkj
+    const __m128 hi = _mm_shuffle_ps(f0, f1, _MM_SHUFFLE(3, 1, 3, 1));  // their +x neighbours
+    // c00 c10 c01 c11
+    const __m128 x = _mm_add_ps(lo, _mm_mul_ps(_mm_sub_ps(hi, lo), _mm_set1_ps(c.fx)));
+    const __m128 y0 = _mm_shuffle_ps(x, x, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c01
+    const __m128 y1 = _mm_shuffle_ps(x, x, _MM_SHUFFLE(3, 1, 3, 1));  // c10 c11
+    const __m128 y = _mm_add_ps(y0, _mm_mul_ps(_mm_sub_ps(y1, y0), _mm_set1_ps(c.fy)));  // c0 c1
+    const float c0 = _mm_cvtss_f32(y), c1 = _mm_cvtss_f32(_mm_shuffle_ps(y, y, _MM_SHUFFLE(1, 1, 1, 1)));
+    return c0 + (c1 - c0) * c.fz;
+  }
+#endif
 
   // Value at continuous index p; clamped to the edge voxels outside [0, n-1].
   float sample(const glm::vec3& p) const { return interpolate(cells.locate(p)); }
@@ -86,6 +133,7 @@ struct ClassificationLut {
   // opaque_before[i]: entries before i with opacity > 0; answers "transparent over a value range"
   // in O(1) for empty-space skipping.
   std::vector<std::uint32_t> opaque_before;
+  float last_index = 0.f;  // size - 1, the clamp bound of index()
 
   ClassificationLut() = default;
   ClassificationLut(const TransferFunction& tf, double step_mm, int size = 4096) {
@@ -95,6 +143,7 @@ struct ClassificationLut {
     lo = float(first);
     scale = float((size - 1) / span);
     rgba_step.resize(std::size_t(size));
+    last_index = float(size - 1);
     const double exponent = step_mm / tf.opacity_unit_distance_mm;
     for (int i = 0; i < size; ++i) {
       glm::vec4 c = tf.evaluate(first + span * i / (size - 1));
@@ -106,9 +155,12 @@ struct ClassificationLut {
       opaque_before[std::size_t(i) + 1] = opaque_before[std::size_t(i)] + (rgba_step[std::size_t(i)].a > 0.f);
   }
 
+  // min(max(.)) as in CellLocator::locate; the bound is kept since this runs per sample. f lies
+  // in [0, size - 1], so the 32-bit conversion is exact; float -> 64-bit unsigned needs a
+  // compare and branch per call on x86-64.
   std::size_t index(float value) const {
-    const float f = std::clamp((value - lo) * scale + 0.5f, 0.f, float(rgba_step.size() - 1));
-    return std::size_t(f);
+    const float f = std::min(std::max((value - lo) * scale + 0.5f, 0.f), last_index);
+    return std::size_t(std::uint32_t(std::int32_t(f)));
   }
   const glm::vec4& lookup(float value) const { return rgba_step[index(value)]; }
 
