@@ -31,7 +31,9 @@ std::string slurp(const std::string& path) {
 
 RunResult run_rvx(const std::string& args) {
   const std::string dir = ::testing::TempDir();
-  const std::string out = dir + "/rvx_stdout.txt", err = dir + "/rvx_stderr.txt";
+  // Per-process names: ctest -j runs several of these tests at once.
+  const std::string tag = std::to_string(::getpid());
+  const std::string out = dir + "/rvx_stdout_" + tag + ".txt", err = dir + "/rvx_stderr_" + tag + ".txt";
   const std::string cmd = std::string(RVX_RVX_EXE) + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   RunResult r;
