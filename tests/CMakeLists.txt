@@ -16,7 +16,7 @@ target_link_libraries(rvx_test_support PUBLIC rvx_io rvx_render GTest::gtest)
 target_include_directories(rvx_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rvx_test_support PUBLIC RVX_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/testdata")
 
-rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/camera_test.cpp scene/classification_test.cpp
+rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/camera_test.cpp scene/classification_test.cpp
          LIBS rvx_scene)
 rvx_test(render_tests SOURCES render/compositor_test.cpp render/caster_test.cpp render/volume_sampler_test.cpp
          LIBS rvx_render)

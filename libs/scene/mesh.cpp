@@ -1,6 +1,8 @@
 #include "scene/mesh.h"
 
 #include <cmath>
+#include <map>
+#include <utility>
 #include <numbers>
 #include <sstream>
 
@@ -35,6 +37,19 @@ std::vector<glm::dvec3> TriangleMesh::world_vertices() const {
   out.reserve(vertices.size());
   for (const auto& v : vertices) out.push_back(glm::dvec3(transform * glm::dvec4(glm::dvec3(v), 1.0)));
   return out;
+}
+
+std::size_t open_edge_count(const TriangleMesh& mesh) {
+  std::map<std::pair<unsigned, unsigned>, int> uses;
+  for (const auto& t : mesh.triangles)
+    for (int e = 0; e < 3; ++e) {
+      unsigned a = t[e], b = t[(e + 1) % 3];
+      if (a > b) std::swap(a, b);
+      ++uses[{a, b}];
+    }
+  std::size_t n = 0;
+  for (const auto& [edge, count] : uses) n += count != 2;
+  return n;
 }
 
 TriangleMesh make_cylinder(double radius_mm, double length_mm, int segments) {

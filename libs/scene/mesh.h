@@ -22,6 +22,9 @@ struct TriangleMesh {
   std::vector<glm::dvec3> world_vertices() const;
 };
 
+// Edges not shared by exactly two faces (boundary or non-manifold): 0 for a closed mesh.
+std::size_t open_edge_count(const TriangleMesh& mesh);
+
 // Axis-aligned cylinder along +z of the given radius and length, closed with caps, centred on
 // the origin; used by the demo scene and tests.
 TriangleMesh make_cylinder(double radius_mm, double length_mm, int segments);

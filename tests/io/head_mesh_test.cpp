@@ -15,19 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::size_t boundary_edges(const TriangleMesh& m) {
-  std::map<std::pair<unsigned, unsigned>, int> uses;
-  for (const auto& t : m.triangles)
-    for (int e = 0; e < 3; ++e) {
-      unsigned a = t[e], b = t[(e + 1) % 3];
-      if (a > b) std::swap(a, b);
-      ++uses[{a, b}];
-    }
-  std::size_t n = 0;
-  for (const auto& [k, c] : uses) n += c != 2;
-  return n;
-}
-
 class HeadMesh : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -62,7 +49,7 @@ TEST_F(HeadMesh, ExtractsOnlyTheClosedOuterSurface) {
   auto mesh = extract_head_surface(path_, {});
   ASSERT_TRUE(mesh.ok()) << mesh.error();
   EXPECT_GT(mesh->triangles.size(), 500u);
-  EXPECT_EQ(boundary_edges(*mesh), 0u);
+  EXPECT_EQ(open_edge_count(*mesh), 0u);
   // Every vertex lies near the outer sphere (radius 16 mm; the mask is meshed at 2 mm).
   for (const auto& v : mesh->vertices) {
     const double r = glm::length(glm::dvec3(v));
@@ -78,7 +65,7 @@ TEST_F(HeadMesh, DecimatesAndSplitsToTheRequestedCount) {
     auto d = resample_mesh_faces(*mesh, target);
     ASSERT_TRUE(d.ok());
     EXPECT_NEAR(double(d->triangles.size()), double(target), 0.01 * target);
-    EXPECT_EQ(boundary_edges(*d), 0u);
+    EXPECT_EQ(open_edge_count(*d), 0u);
   }
   // Above the extracted count: decimate to a quarter, split each face in four (exact when the
   // quarter is below the extracted count, as 1M is for ch2).
@@ -89,7 +76,7 @@ TEST_F(HeadMesh, DecimatesAndSplitsToTheRequestedCount) {
   auto up16 = resample_mesh_faces(*mesh, 4 * (mesh->triangles.size() + 10));
   ASSERT_TRUE(up16.ok());
   EXPECT_NEAR(double(up16->triangles.size()), 4.0 * (mesh->triangles.size() + 10), 0.01 * 4.0 * mesh->triangles.size());
-  EXPECT_EQ(boundary_edges(*up), 0u);
+  EXPECT_EQ(open_edge_count(*up), 0u);
   const TriangleMesh split = split_at_edge_midpoints(*mesh);
   EXPECT_EQ(split.triangles.size(), 4 * mesh->triangles.size());
   auto area = [](const TriangleMesh& m) {

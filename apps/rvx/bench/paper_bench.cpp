@@ -81,20 +81,6 @@ Volume crop_to_nonzero(const Volume& v) {
   return out;
 }
 
-// Edges used by one face only: zero for a closed mesh.
-std::size_t boundary_edges(const TriangleMesh& m) {
-  std::map<std::pair<unsigned, unsigned>, int> uses;
-  for (const auto& t : m.triangles)
-    for (int e = 0; e < 3; ++e) {
-      unsigned a = t[e], b = t[(e + 1) % 3];
-      if (a > b) std::swap(a, b);
-      ++uses[{a, b}];
-    }
-  std::size_t n = 0;
-  for (const auto& [k, c] : uses) n += c == 1;
-  return n;
-}
-
 struct MethodRun {
   std::string method;
   bool sampled = false;      // geometry timed on every stride-th ray and scaled
@@ -585,11 +571,11 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
     out << cell(oc.mesh, 26) << cell(oc.rays, 28) << cell(count(double(oc.r.size())), 9) << cell(count(double(bad.odd)), 10)
         << cell(count(double(wt.odd)), 12) << "\n";
     J["odd_rays"].push_back({{"mesh", oc.mesh}, {"rays", oc.rays}, {"count", oc.r.size()},
-                             {"boundary_edges", boundary_edges(*oc.m)},
+                             {"boundary_edges", open_edge_count(*oc.m)},
                              {"badouel_odd", bad.odd}, {"watertight_odd", wt.odd},
                              {"badouel_hits", bad.hits}, {"watertight_hits", wt.hits}});
   }
-  out << "(head mesh boundary edges: " << boundary_edges(head9184) << "; a closed mesh has none)\n";
+  out << "(head mesh boundary edges: " << open_edge_count(head9184) << "; a closed mesh has none)\n";
 
   // --- Targets -----------------------------------------------------------------------------------
   out << "\nTargets\n";
