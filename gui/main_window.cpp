@@ -86,6 +86,8 @@ void MainWindow::keyPressEvent(QKeyEvent* event) {
 int run_application(int argc, char** argv) {
   QApplication app(argc, argv);
   std::vector<std::string> args(argv + 1, argv + argc);
+  // `rendervox PATH` (as the desktop file opens a file): the path is the volume.
+  if (!args.empty() && !args[0].empty() && args[0][0] != '-') args.insert(args.begin(), "--volume");
   const bool grab = std::find(args.begin(), args.end(), "-o") != args.end();
   if (!grab) {
     args.push_back("-o");
