@@ -18,6 +18,7 @@ namespace rvx::gui {
 MainWindow::MainWindow(Scene scene, RenderJob job, std::string grab_path)
     : scene_(std::move(scene)), job_(std::move(job)), grab_path_(std::move(grab_path)) {
   setWindowTitle("RenderVox");
+  prepared_faces_ = prepare_faces(scene_.meshes);
   view_ = new QLabel(this);
   view_->setAlignment(Qt::AlignCenter);
   view_->setMinimumSize(64, 64);
@@ -47,6 +48,8 @@ void MainWindow::start_render() {
   job_.camera.height = std::max(16, view_->height());
   worker_ = std::thread([this, camera = job_.camera, settings = job_.settings]() mutable {
     settings.cancel = &cancel_;
+    settings.ess_cache = &ess_cache_;
+    settings.prepared_faces = &prepared_faces_;
     auto image = std::make_shared<Image>();
     auto stats = rvx::render(scene_, camera, settings, *image);
     if (!stats) return;  // cancelled by a newer frame, or an error already shown at load

@@ -8,6 +8,7 @@
 #include <memory>
 #include <thread>
 
+#include "render/caster.h"
 #include "render/image.h"
 #include "render/options.h"
 #include "scene/scene.h"
@@ -37,6 +38,10 @@ class MainWindow : public QMainWindow {
   std::thread worker_;
   std::atomic<bool> cancel_{false};
   std::string grab_path_;
+  // Empty-space bricks and prepared faces kept across frames: turning the view rebuilds neither.
+  // Only one frame renders at a time (start_render joins the previous worker first).
+  EmptySpaceCache ess_cache_;
+  PreparedFaces prepared_faces_;
 };
 
 // Parses the same options as `rvx render`, opens the window, runs the event loop. With -o the
