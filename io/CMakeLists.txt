@@ -18,6 +18,7 @@ add_library(rvx_io
   paper_scene.h paper_scene.cpp
   scene_loader.h scene_loader.cpp
   atomic_file.h atomic_file.cpp
+  json_document.h
   load_control.h
   dicom_series.h dicom_series.cpp
   head_mesh.h head_mesh.cpp

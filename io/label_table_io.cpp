@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/json_document.h"
 #include "io/transfer_function_io.h"
 
 namespace rvx {
@@ -27,13 +28,10 @@ Result<std::string> read_whole(const std::string& path, const char* what) {
 Result<LabelTable> parse_label_table_json(const std::string& text, const std::string& origin,
                                           double lo, double hi) {
   using nlohmann::json;
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    return Error{origin + ": not valid JSON (" + std::string(e.what()) + ")"};
-  }
-  if (!doc.is_object() || !doc.contains("labels") || !doc["labels"].is_array())
+  auto parsed = parse_json_object(text, origin);
+  if (!parsed) return Error{parsed.error()};
+  json& doc = parsed.value();
+  if (!doc.contains("labels") || !doc["labels"].is_array())
     return Error{origin + ": expected an object with a \"labels\" array"};
   LabelTable table;
   try {

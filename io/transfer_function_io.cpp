@@ -7,17 +7,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/json_document.h"
+
 namespace rvx {
 
 Result<TransferFunction> parse_transfer_function(const std::string& text, const std::string& origin) {
   using nlohmann::json;
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    return Error{origin + ": not valid JSON (" + std::string(e.what()) + ")"};
-  }
-  if (!doc.is_object()) return Error{origin + ": expected a JSON object"};
+  auto parsed = parse_json_object(text, origin);
+  if (!parsed) return Error{parsed.error()};
+  json& doc = parsed.value();
   TransferFunction tf;
   try {
     if (doc.contains("opacity_unit_distance_mm"))

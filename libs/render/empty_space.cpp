@@ -110,31 +110,34 @@ MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels
   return out;
 }
 
-EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut) {
+namespace {
+
+// Occupancy from a per-brick visibility rule, then the distances the ray jumps use.
+template <class Visible>
+EmptySpaceMap classify_bricks_by(const MinMaxBricks& bricks, Visible visible) {
   EmptySpaceMap m;
   m.count = bricks.count;
   m.occupied.resize(bricks.brick_count());
   for (std::size_t b = 0; b < bricks.brick_count(); ++b) {
-    m.occupied[b] = !lut.transparent(bricks.lo[b], bricks.hi[b]);
+    m.occupied[b] = visible(b);
     m.empty_bricks += !m.occupied[b];
   }
   fill_distance(m);
   return m;
 }
 
+}  // namespace
+
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut) {
+  return classify_bricks_by(bricks, [&](std::size_t b) { return !lut.transparent(bricks.lo[b], bricks.hi[b]); });
+}
+
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels) {
-  EmptySpaceMap m;
-  m.count = bricks.count;
-  m.occupied.resize(bricks.brick_count());
-  for (std::size_t b = 0; b < bricks.brick_count(); ++b) {
-    bool visible = false;
-    for (std::uint32_t i = bricks.label_begin[b]; i < bricks.label_begin[b + 1] && !visible; ++i)
-      visible = !labels.transparent(bricks.label_values[i], bricks.lo[b], bricks.hi[b]);
-    m.occupied[b] = visible;
-    m.empty_bricks += !visible;
-  }
-  fill_distance(m);
-  return m;
+  return classify_bricks_by(bricks, [&](std::size_t b) {
+    for (std::uint32_t i = bricks.label_begin[b]; i < bricks.label_begin[b + 1]; ++i)
+      if (!labels.transparent(bricks.label_values[i], bricks.lo[b], bricks.hi[b])) return true;
+    return false;
+  });
 }
 
 const EmptySpaceMap& EmptySpaceCache::get(const Volume& volume, const LabelVolume* labels,

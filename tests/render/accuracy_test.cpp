@@ -96,18 +96,14 @@ ErrorStats opacity_errors(const Scene& scene, const Camera& cam, double step, do
 
 const std::vector<double> kSteps = {4.0, 2.0, 1.0, 0.5, 0.25};
 
-TEST(Accuracy, SphereOpacityWithinBoundAndShrinksWithStep) {
-  const Scene scene = sphere_scene();
-  const Camera cam = test_camera(20.0, 10.0);
-  // Boundary error in the field: trilinear interpolation of the distance field (about h^2/(4R)
-  // = 0.014 mm for 1 mm voxels) plus the table's half-width 0.01 mm.
-  const double e = 0.03;
+// opacity_errors at every step of kSteps: each within its bound over enough pixels, and both the
+// largest and the mean error shrinking as the step shrinks.
+template <class Chord, class Incidence>
+std::vector<ErrorStats> errors_over_steps(const Scene& scene, const Camera& cam, double boundary_err,
+                                          Chord chord, Incidence incidence) {
   std::vector<ErrorStats> errs;
   for (double s : kSteps) {
-    errs.push_back(opacity_errors(scene, cam, s, e, [](const Ray& r) {
-      double t_in;
-      return sphere_chord(r, t_in);
-    }, [](const Ray&, double L) { return L / (2.0 * kRadius); }));
+    errs.push_back(opacity_errors(scene, cam, s, boundary_err, chord, incidence));
     SCOPED_TRACE("step " + std::to_string(s));
     std::cout << "  step " << s << " mm: max opacity error " << errs.back().max_err << ", mean "
               << errs.back().mean_err << " over " << errs.back().pixels << " pixels\n";
@@ -118,6 +114,19 @@ TEST(Accuracy, SphereOpacityWithinBoundAndShrinksWithStep) {
     EXPECT_LT(errs[i].max_err, errs[i - 1].max_err) << "step " << kSteps[i];
     EXPECT_LT(errs[i].mean_err, errs[i - 1].mean_err) << "step " << kSteps[i];
   }
+  return errs;
+}
+
+TEST(Accuracy, SphereOpacityWithinBoundAndShrinksWithStep) {
+  const Scene scene = sphere_scene();
+  const Camera cam = test_camera(20.0, 10.0);
+  // Boundary error in the field: trilinear interpolation of the distance field (about h^2/(4R)
+  // = 0.014 mm for 1 mm voxels) plus the table's half-width 0.01 mm.
+  const double e = 0.03;
+  const std::vector<ErrorStats> errs = errors_over_steps(scene, cam, e, [](const Ray& r) {
+    double t_in;
+    return sphere_chord(r, t_in);
+  }, [](const Ray&, double L) { return L / (2.0 * kRadius); });
   // Away from grazing chords, a quarter-voxel step is accurate to well under 1 %.
   EXPECT_LT(errs.back().mean_err, 0.005);
 }
@@ -142,19 +151,7 @@ TEST(Accuracy, SlabOpacityWithinBoundAndShrinksWithStep) {
     if (s0 > s1) std::swap(s0, s1);
     return std::max(0.0, std::min(t1, s1) - std::max(t0, s0));
   };
-  std::vector<ErrorStats> errs;
-  for (double s : kSteps) {
-    errs.push_back(opacity_errors(scene, cam, s, 0.015, chord, [](const Ray& r, double) { return std::abs(r.dir.z); }));
-    SCOPED_TRACE("step " + std::to_string(s));
-    std::cout << "  step " << s << " mm: max opacity error " << errs.back().max_err << ", mean "
-              << errs.back().mean_err << " over " << errs.back().pixels << " pixels\n";
-    EXPECT_GT(errs.back().pixels, 300);
-    EXPECT_LE(errs.back().max_excess, 0.0) << "max error " << errs.back().max_err;
-  }
-  for (std::size_t i = 1; i < errs.size(); ++i) {
-    EXPECT_LT(errs[i].max_err, errs[i - 1].max_err) << "step " << kSteps[i];
-    EXPECT_LT(errs[i].mean_err, errs[i - 1].mean_err) << "step " << kSteps[i];
-  }
+  errors_over_steps(scene, cam, 0.015, chord, [](const Ray& r, double) { return std::abs(r.dir.z); });
 }
 
 TEST(Accuracy, TranslucentMeshInsideSphereCompositesInOrder) {
