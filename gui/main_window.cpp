@@ -48,7 +48,7 @@ void MainWindow::start_render() {
   job_.camera.height = std::max(16, view_->height());
   worker_ = std::thread([this, camera = job_.camera, settings = job_.settings]() mutable {
     settings.cancel = &cancel_;
-    settings.ess_cache = &ess_cache_;
+    settings.cache = &frame_cache_;
     settings.prepared_faces = &prepared_faces_;
     auto image = std::make_shared<Image>();
     auto stats = rvx::render(scene_, camera, settings, *image);

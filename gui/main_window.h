@@ -38,9 +38,10 @@ class MainWindow : public QMainWindow {
   std::thread worker_;
   std::atomic<bool> cancel_{false};
   std::string grab_path_;
-  // Empty-space bricks and prepared faces kept across frames: turning the view rebuilds neither.
-  // Only one frame renders at a time (start_render joins the previous worker first).
-  EmptySpaceCache ess_cache_;
+  // Empty-space bricks, surface buffers and prepared faces kept across frames: turning the view
+  // rebuilds no bricks and allocates nothing new. Only one frame renders at a time (start_render
+  // joins the previous worker first).
+  FrameCache frame_cache_;
   PreparedFaces prepared_faces_;
 };
 

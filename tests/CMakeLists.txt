@@ -21,6 +21,7 @@ rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/cam
 rvx_test(render_tests SOURCES render/compositor_test.cpp render/caster_test.cpp render/volume_sampler_test.cpp
          LIBS rvx_render)
 rvx_test(surface_tests SOURCES render/surface_methods_test.cpp render/intersect_test.cpp render/rays_test.cpp
+         render/bounding_rects_test.cpp
          LIBS rvx_render)
 rvx_test(head_mesh_tests SOURCES io/head_mesh_test.cpp LIBS rvx_io)
 rvx_test(io_tests SOURCES io/png_test.cpp

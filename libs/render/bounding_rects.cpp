@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rvx {
 namespace {
@@ -12,8 +13,7 @@ namespace {
 constexpr double kMarginPx = 0.01;
 
 // Pixels whose centres lie in [lo, hi] (with the margin), clipped to the viewport.
-[[gnu::always_inline]] inline PixelRect pixel_range(const View& view, double lo_x, double lo_y, double hi_x,
-                                                    double hi_y) {
+PixelRect pixel_range(const View& view, double lo_x, double lo_y, double hi_x, double hi_y) {
   if (!std::isfinite(lo_x) || !std::isfinite(lo_y) || !std::isfinite(hi_x) || !std::isfinite(hi_y))
     return {0, 0, view.width - 1, view.height - 1};
   // Pixel x has its centre at x + 0.5.
@@ -69,32 +69,72 @@ PixelRect project_triangle_rect(const View& view, const glm::dvec3& a, const glm
   return pixel_range(view, lo_x, lo_y, hi_x, hi_y);
 }
 
-std::vector<PixelRect> project_face_rects(const View& view, const PreparedFaces& faces) {
-  // Each vertex is projected once; a face's rectangle is then the pixel-centre range of its three
-  // projected vertices, exactly as project_triangle_rect computes it. Faces reaching behind the
-  // clip plane (perspective only) take project_triangle_rect's clipping path.
+void FaceRectSums::merge(const FaceRectSums& o) {
+  n += o.n;
+  w += o.w;
+  h += o.h;
+  area += o.area;
+  all = {std::min(all.x0, o.all.x0), std::min(all.y0, o.all.y0), std::max(all.x1, o.all.x1),
+         std::max(all.y1, o.all.y1)};
+}
+
+FaceRectProjector::FaceRectProjector(const View& view, const PreparedFaces& faces, std::vector<glm::vec2>& projected)
+    : view_(&view), faces_(&faces) {
   const std::size_t nv = faces.world_vertices.size();
-  std::vector<glm::dvec3> projected(nv);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t v = r.begin(); v != r.end(); ++v) projected[v] = view.project(faces.world_vertices[v]);
-  });
+  projected.resize(nv);
   const bool perspective = view.projection == Projection::perspective;
   const double clip = 0.5 * view.near_mm;
-  std::vector<PixelRect> rects(faces.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, faces.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t f = r.begin(); f != r.end(); ++f) {
-      const glm::uvec3 t = faces.vertex_index[f];
-      const glm::dvec3 &a = projected[t.x], &b = projected[t.y], &c = projected[t.z];
-      if (perspective && !(a.z >= clip && b.z >= clip && c.z >= clip)) {
-        rects[f] = project_triangle_rect(view, faces.world_vertices[t.x], faces.world_vertices[t.y],
-                                         faces.world_vertices[t.z]);
-        continue;
-      }
-      rects[f] = pixel_range(view, std::min({a.x, b.x, c.x}), std::min({a.y, b.y, c.y}),
-                             std::max({a.x, b.x, c.x}), std::max({a.y, b.y, c.y}));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t v = r.begin(); v != r.end(); ++v) {
+      const glm::dvec3 p = view.project(faces.world_vertices[v]);
+      projected[v] = (perspective && !(p.z >= clip)) ? glm::vec2(nan) : glm::vec2(p);
     }
   });
-  return rects;
+  projected_ = projected.data();
+  // Lane constants of rect(): (x, y, -x, -y). Clamped to just beyond the viewport first (the
+  // clipped result is the same), so the integer conversions are exact; pixel x has its centre
+  // at x + 0.5, so x0 = ceil(lo - 0.5 - margin) and -x1 = ceil(-hi + 0.5 - margin).
+  const float w1 = float(view.width + 1), h1 = float(view.height + 1);
+  const float m = float(kMarginPx);
+#if defined(__SSE2__)
+  sign_hi_ = _mm_setr_ps(0.f, 0.f, -0.f, -0.f);
+  clamp_lo_ = _mm_setr_ps(-2.f, -2.f, -w1, -h1);
+  clamp_hi_ = _mm_setr_ps(w1, h1, 2.f, 2.f);
+  offset_ = _mm_setr_ps(-0.5f - m, -0.5f - m, 0.5f - m, 0.5f - m);
+  clip_lo_ = _mm_setr_epi16(0, 0, std::int16_t(1 - view.width), std::int16_t(1 - view.height), 0, 0, 0, 0);
+  negate_hi_ = _mm_setr_epi16(0, 0, -1, -1, 0, 0, 0, 0);
+#else
+  const float clo[4] = {-2.f, -2.f, -w1, -h1}, chi[4] = {w1, h1, 2.f, 2.f};
+  const float off[4] = {-0.5f - m, -0.5f - m, 0.5f - m, 0.5f - m};
+  const int cl[4] = {0, 0, 1 - view.width, 1 - view.height};
+  for (int k = 0; k < 4; ++k) {
+    clamp_lo_[k] = clo[k];
+    clamp_hi_[k] = chi[k];
+    offset_[k] = off[k];
+    clip_lo_[k] = cl[k];
+  }
+#endif
+}
+
+FaceRect FaceRectProjector::exact_rect(const glm::uvec3& t) const {
+  return project_triangle_rect(*view_, faces_->world_vertices[t.x], faces_->world_vertices[t.y],
+                               faces_->world_vertices[t.z]);
+}
+
+void BoundingRects::prepare(const PreparedFaces& faces, const View& view) {
+  faces_ = &faces;
+  const FaceRectProjector projector(view, faces, projected_);
+  rects_.resize(faces.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, faces.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t f = r.begin(); f != r.end(); ++f) rects_[f] = projector.rect(f);
+  });
+}
+
+std::vector<FaceRect> project_face_rects(const View& view, const PreparedFaces& faces) {
+  BoundingRects rects;
+  rects.prepare(faces, view);
+  return rects.rects();
 }
 
 }  // namespace rvx

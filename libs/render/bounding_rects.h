@@ -1,7 +1,13 @@
 #pragma once
 // Projected bounding rectangles: a ray tests a face only when its pixel lies inside the face's
 // 2D bounding rectangle in the viewport (the seed paper's first acceleration).
+#include <algorithm>
+#include <climits>
+#include <cstdint>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "render/surface_methods.h"
 #include "scene/camera.h"
@@ -15,21 +21,124 @@ struct PixelRect {
   bool contains(int x, int y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
 };
 
+// A face's rectangle as the methods store it, one per face per frame: 8 bytes (viewports are at
+// most 16384 px a side), half a PixelRect's memory traffic at a million faces.
+struct FaceRect {
+  std::int16_t x0 = 1, y0 = 1, x1 = 0, y1 = 0;
+  FaceRect() = default;
+  FaceRect(int x0_, int y0_, int x1_, int y1_)
+      : x0(std::int16_t(x0_)), y0(std::int16_t(y0_)), x1(std::int16_t(x1_)), y1(std::int16_t(y1_)) {}
+  FaceRect(const PixelRect& r) : FaceRect(r.x0, r.y0, r.x1, r.y1) {}  // NOLINT: same range
+  bool empty() const { return x0 > x1 || y0 > y1; }
+  bool contains(int x, int y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
+};
+
+// Exact integer sums over the non-empty face rectangles of a frame (for the cell-size heuristic):
+// being integers, partial sums merged in any grouping give the same totals.
+struct FaceRectSums {
+  std::uint64_t n = 0, w = 0, h = 0, area = 0;
+  PixelRect all{INT_MAX, INT_MAX, INT_MIN, INT_MIN};  // union of the rectangles
+  // Once per face per frame, without branches: at a million faces about half the rectangles are
+  // empty (no pixel centre inside), in no predictable order.
+  void add(const FaceRect& r) {
+    const int rw = r.x1 - r.x0 + 1, rh = r.y1 - r.y0 + 1;
+    const bool live = (rw > 0) & (rh > 0);
+    n += live;
+    w += live ? std::uint64_t(rw) : 0;
+    h += live ? std::uint64_t(rh) : 0;
+    area += live ? std::uint64_t(rw) * std::uint64_t(rh) : 0;
+    all.x0 = std::min(all.x0, live ? int(r.x0) : INT_MAX);
+    all.y0 = std::min(all.y0, live ? int(r.y0) : INT_MAX);
+    all.x1 = std::max(all.x1, live ? int(r.x1) : INT_MIN);
+    all.y1 = std::max(all.y1, live ? int(r.y1) : INT_MIN);
+  }
+  void merge(const FaceRectSums& o);
+};
+
 // Pixels whose centre rays may meet the triangle (a, b, c), clipped to the viewport.
 // Conservative: a small margin covers rounding in projection and in the hit test; under
 // perspective the part of the face behind the near plane is clipped away first.
 PixelRect project_triangle_rect(const View& view, const glm::dvec3& a, const glm::dvec3& b,
                                 const glm::dvec3& c);
 
-std::vector<PixelRect> project_face_rects(const View& view, const PreparedFaces& faces);
+// Face rectangles of one frame from vertices projected once each. The vertices are projected to
+// float (rounding under 1/2000 px on the largest viewport, far inside the rectangles' margin);
+// a vertex nearer than the clip plane (perspective) or off to infinity is marked NaN, and its
+// faces take project_triangle_rect's exact path.
+class FaceRectProjector {
+ public:
+  // Projects every vertex (in parallel) into `projected`, kept by the caller across frames so a
+  // million-vertex mesh does not fault in fresh memory every frame.
+  FaceRectProjector(const View& view, const PreparedFaces& faces, std::vector<glm::vec2>& projected);
+
+  // The rectangle of face f: the pixel-centre range of its projected vertices, widened by the
+  // margin and clipped to the viewport.
+  FaceRect rect(std::size_t f) const {
+    const glm::uvec3 t = faces_->vertex_index[f];
+#if defined(__SSE2__)
+    // Lanes (x, y, -x, -y): one min over the three vertices gives (lo x, lo y, -hi x, -hi y), and
+    // the same ceil gives x0, y0 and -x1, -y1 (floor(v) = -ceil(-v)).
+    auto load = [&](std::uint32_t v) {
+      const __m128 p = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(projected_ + v)));
+      return _mm_xor_ps(_mm_movelh_ps(p, p), sign_hi_);
+    };
+    const __m128 a = load(t.x), b = load(t.y), c = load(t.z);
+    // x - x is NaN exactly when x is NaN or infinite.
+    const __m128 bad = _mm_or_ps(_mm_cmpunord_ps(_mm_sub_ps(a, a), _mm_sub_ps(b, b)),
+                                 _mm_cmpunord_ps(_mm_sub_ps(c, c), _mm_sub_ps(c, c)));
+    if (_mm_movemask_ps(bad)) return exact_rect(t);
+    const __m128 lo = _mm_min_ps(_mm_min_ps(a, b), c);
+    const __m128 u = _mm_add_ps(_mm_min_ps(_mm_max_ps(lo, clamp_lo_), clamp_hi_), offset_);
+    __m128i i = _mm_cvttps_epi32(u);  // exact: |u| < 2^15
+    i = _mm_sub_epi32(i, _mm_castps_si128(_mm_cmplt_ps(_mm_cvtepi32_ps(i), u)));  // ceil
+    __m128i s = _mm_max_epi16(_mm_packs_epi32(i, i), clip_lo_);  // x0 >= 0, -x1 >= -(w - 1)
+    s = _mm_sub_epi16(_mm_xor_si128(s, negate_hi_), negate_hi_);   // -(-x1) = x1
+    FaceRect r;
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(&r), s);
+    return r;
+#else
+    const glm::vec2 a = projected_[t.x], b = projected_[t.y], c = projected_[t.z];
+    auto finite = [](float v) { return v - v == 0.f; };
+    if (!(finite(a.x) && finite(a.y) && finite(b.x) && finite(b.y) && finite(c.x) && finite(c.y)))
+      return exact_rect(t);
+    const float lo[4] = {std::min({a.x, b.x, c.x}), std::min({a.y, b.y, c.y}), std::min({-a.x, -b.x, -c.x}),
+                         std::min({-a.y, -b.y, -c.y})};
+    int r[4];
+    for (int k = 0; k < 4; ++k) {
+      const float u = std::min(std::max(lo[k], clamp_lo_[k]), clamp_hi_[k]) + offset_[k];
+      const int i = int(u);
+      r[k] = std::max(i + (float(i) < u), clip_lo_[k]);
+    }
+    return {r[0], r[1], -r[2], -r[3]};
+#endif
+  }
+
+ private:
+  FaceRect exact_rect(const glm::uvec3& t) const;
+
+  const View* view_;
+  const PreparedFaces* faces_;
+  const glm::vec2* projected_;
+#if defined(__SSE2__)
+  __m128 sign_hi_, clamp_lo_, clamp_hi_, offset_;
+  __m128i clip_lo_, negate_hi_;
+#else
+  float clamp_lo_[4], clamp_hi_[4], offset_[4];
+  int clip_lo_[4];
+#endif
+};
+
+std::vector<FaceRect> project_face_rects(const View& view, const PreparedFaces& faces);
 
 class BoundingRects {
  public:
-  void prepare(const PreparedFaces& faces, const View& view) {
-    faces_ = &faces;
-    rects_ = project_face_rects(view, faces);
+  void prepare(const PreparedFaces& faces, const View& view);
+  const std::vector<FaceRect>& rects() const { return rects_; }
+
+  template <IntersectTest Test>
+  void collect_row(int x0, int y, int n, const FloatRay* rays, HitList* out, GeometryCounters& counters) const {
+    collect_each<Test>(*this, x0, y, n, rays, out, counters);
   }
-  const std::vector<PixelRect>& rects() const { return rects_; }
 
   template <IntersectTest Test>
   void collect(int x, int y, const FloatRay& ray, HitList& out, GeometryCounters& counters) const {
@@ -45,7 +154,8 @@ class BoundingRects {
 
  private:
   const PreparedFaces* faces_ = nullptr;
-  std::vector<PixelRect> rects_;
+  std::vector<FaceRect> rects_;
+  std::vector<glm::vec2> projected_;  // reused across frames
 };
 
 }  // namespace rvx

@@ -9,6 +9,11 @@ class BruteForce {
   void prepare(const PreparedFaces& faces) { faces_ = &faces; }
 
   template <IntersectTest Test>
+  void collect_row(int x0, int y, int n, const FloatRay* rays, HitList* out, GeometryCounters& counters) const {
+    collect_each<Test>(*this, x0, y, n, rays, out, counters);
+  }
+
+  template <IntersectTest Test>
   void collect(int /*x*/, int /*y*/, const FloatRay& ray, HitList& out,
                GeometryCounters& counters) const {
     const RayTester<Test> tester(ray);

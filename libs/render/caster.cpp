@@ -39,8 +39,11 @@ inline std::uint64_t ticks() {
 }
 #endif
 
+// Rays of one tile row handed to the surface method at once (see ViewportGrid::collect_row).
+constexpr int kRowRays = 32;
+
 struct ThreadState {
-  HitList hits;
+  HitList hits[kRowRays];
   GeometryCounters geometry;
   CompositeCounters composite;
   std::uint64_t geometry_ticks = 0;
@@ -61,7 +64,8 @@ struct Frame {
   // Segmented volume: per-label classification (label_lookup.labels null when unsegmented).
   LabelClassification label_classes;
   LabelLookup label_lookup;
-  EmptySpaceCache own_ess;  // used when the caller keeps no cache
+  FrameCache* cache = nullptr;  // settings.cache, else own_cache
+  std::unique_ptr<FrameCache> own_cache;
   EmptySpaceView ess_view;
   std::vector<glm::vec3> face_normals;  // unit, world; only when shading
 };
@@ -118,25 +122,33 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
             cancelled = true;
             return;
           }
+          Ray rays[kRowRays];
+          FloatRay frays[kRowRays];
           for (int y = tile.y0; y <= tile.y1; ++y)
-            for (int x = tile.x0; x <= tile.x1; ++x) {
-              const Ray ray = frame.view.pixel_ray(x, y);
-              st.hits.clear();
+            for (int x0 = tile.x0; x0 <= tile.x1; x0 += kRowRays) {
+              // The surface hits of a run of the row first, then each ray's compositing.
+              const int n = std::min(kRowRays, tile.x1 - x0 + 1);
+              for (int i = 0; i < n; ++i) {
+                rays[i] = frame.view.pixel_ray(x0 + i, y);
+                frays[i] = {glm::vec3(rays[i].origin), glm::vec3(rays[i].dir), float(rays[i].t_min)};
+                st.hits[i].clear();
+              }
               if (has_faces) {
                 const std::uint64_t g0 = ticks();
-                const FloatRay fray{glm::vec3(ray.origin), glm::vec3(ray.dir), float(ray.t_min)};
-                method.template collect<Test>(x, y, fray, st.hits, st.geometry);
+                method.template collect_row<Test>(x0, y, n, frays, st.hits, st.geometry);
                 st.geometry_ticks += ticks() - g0;
               }
-              VolumeSpan span;
-              if (sampler) span = volume_span(frame, ray);
-              else span.dir_world = glm::vec3(ray.dir);
-              const RayAccumulator acc =
-                  label_model ? composite_volume(label_model.get(), span, st.hits, frame.params, st.composite)
-                              : composite_volume(table_model.get(), span, st.hits, frame.params, st.composite);
-              const glm::vec3 bg = frame.scene->background;
-              image.at(x, y) = glm::vec4(acc.color + (1.f - acc.alpha) * bg, acc.alpha);
-              ++st.rays;
+              for (int i = 0; i < n; ++i) {
+                VolumeSpan span;
+                if (sampler) span = volume_span(frame, rays[i]);
+                else span.dir_world = glm::vec3(rays[i].dir);
+                const RayAccumulator acc =
+                    label_model ? composite_volume(label_model.get(), span, st.hits[i], frame.params, st.composite)
+                                : composite_volume(table_model.get(), span, st.hits[i], frame.params, st.composite);
+                const glm::vec3 bg = frame.scene->background;
+                image.at(x0 + i, y) = glm::vec4(acc.color + (1.f - acc.alpha) * bg, acc.alpha);
+                ++st.rays;
+              }
             }
           if (settings.on_tile) settings.on_tile(tile);
         }
@@ -191,7 +203,13 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
                            Image& image) {
   if (auto why = camera.validate(); !why.empty()) return Error{why};
   if (auto why = settings.validate(); !why.empty()) return Error{why};
-  if (auto why = scene.validate(); !why.empty()) return Error{why};
+  std::size_t scene_faces = 0;
+  for (const auto& m : scene.meshes) scene_faces += m.triangles.size();
+  const bool use_prepared = settings.prepared_faces && settings.prepared_faces->size() == scene_faces &&
+                            settings.prepared_faces->first_face.size() == scene.meshes.size() + 1;
+  // With prepared faces the frame reads no mesh vertex (they were checked when the scene was
+  // loaded, before the faces were prepared): walking a million of them per frame guarded nothing.
+  if (auto why = scene.validate(/*mesh_geometry=*/!use_prepared); !why.empty()) return Error{why};
 
   const auto frame_start = Clock::now();
   const std::uint64_t frame_start_ticks = ticks();
@@ -203,10 +221,13 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
 
   Frame frame;
   frame.scene = &scene;
-  std::size_t scene_faces = 0;
-  for (const auto& m : scene.meshes) scene_faces += m.triangles.size();
-  if (settings.prepared_faces && settings.prepared_faces->size() == scene_faces &&
-      settings.prepared_faces->first_face.size() == scene.meshes.size() + 1) {
+  if (settings.cache) {
+    frame.cache = settings.cache;
+  } else {
+    frame.own_cache = std::make_unique<FrameCache>();
+    frame.cache = frame.own_cache.get();
+  }
+  if (use_prepared) {
     frame.faces = settings.prepared_faces;
   } else {
     frame.owned_faces = prepare_faces(scene.meshes);
@@ -229,9 +250,8 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
                             std::uint32_t(frame.label_classes.classes.size())};
     }
     if (settings.empty_space_skipping) {
-      EmptySpaceCache& cache = settings.ess_cache ? *settings.ess_cache : frame.own_ess;
       const EmptySpaceMap& map =
-          cache.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
+          frame.cache->empty_space.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
                     scene.labels ? &frame.label_classes : nullptr);
       frame.ess_view = view_of(map);
       frame.params.ess = &frame.ess_view;
@@ -262,8 +282,8 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
       centre_out_tiles(scene_rect, camera.width, camera.height, settings.tile_px);
 
   BruteForce brute;
-  BoundingRects rects;
-  ViewportGrid grid;
+  BoundingRects& rects = frame.cache->rects;
+  ViewportGrid& grid = frame.cache->grid;
   switch (settings.method) {
     case SurfaceMethod::brute: brute.prepare(*frame.faces); break;
     case SurfaceMethod::rects: rects.prepare(*frame.faces, frame.view); break;
@@ -297,7 +317,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
     stats.pixel_rect_tests += st.geometry.pixel_rect_tests;
     stats.ray_face_tests += st.geometry.ray_face_tests;
     stats.intercepted_faces += st.geometry.intercepted_faces;
-    stats.hits_dropped += st.hits.dropped;
+    for (const HitList& h : st.hits) stats.hits_dropped += h.dropped;
     geometry_ticks += st.geometry_ticks;
   }
   stats.rays_skipped = stats.width * stats.height - stats.rays;

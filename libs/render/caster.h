@@ -3,7 +3,7 @@
 #include <atomic>
 #include <functional>
 
-#include "render/empty_space.h"
+#include "render/frame_cache.h"
 #include "render/image.h"
 #include "render/intersect.h"
 #include "render/rays.h"
@@ -20,7 +20,8 @@ struct RenderSettings {
   IntersectTest intersect = IntersectTest::badouel;
   int cells = 0;             // viewport cells for the grid method; 0: heuristic
   // prepare_faces(scene.meshes) made once for a scene rendered many times (it does not depend on
-  // the view); nullptr, or a count that does not match the scene: prepared per frame.
+  // the view), after the scene was validated; nullptr, or a count that does not match the scene:
+  // prepared per frame.
   const PreparedFaces* prepared_faces = nullptr;
   double step_mm = 0.0;      // volume sample step; 0: half the smallest voxel spacing
   double ert_threshold = 0.99;  // early ray termination; 1.0 switches it off
@@ -31,9 +32,9 @@ struct RenderSettings {
   bool ert_mean_fill = true;
   bool empty_space_skipping = true;  // same image either way; off only to measure
   bool shading = false;              // gradient Phong for volume samples, face-normal Phong for meshes
-  // Keeps the empty-space bricks between frames (rebuilt when the volume or the classification
-  // changes); null: built for each frame.
-  EmptySpaceCache* ess_cache = nullptr;
+  // Keeps the empty-space bricks and the surface buffers between frames (see frame_cache.h);
+  // null: built afresh for each frame.
+  FrameCache* cache = nullptr;
   int threads = 0;           // 0: all cores
   int tile_px = 16;
   // Checked between tiles: set it to abandon the frame (render returns an error).

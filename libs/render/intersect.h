@@ -62,7 +62,8 @@ struct BadouelFace {
 };
 
 // All faces of all meshes of a scene in world mm, concatenated: mesh m's faces are
-// [first_face[m], first_face[m+1]).
+// [first_face[m], first_face[m+1]). Inside a mesh the faces are in Morton order of their
+// centroids (see prepare_faces); source_face gives each one's index in its mesh's triangles.
 struct PreparedFaces {
   std::vector<BadouelFace> faces;
   std::vector<glm::vec3> world_positions;  // 3 per face, for the watertight test
@@ -70,6 +71,7 @@ struct PreparedFaces {
   std::vector<glm::uvec3> vertex_index;     // per face, into world_vertices (projected once each)
   std::vector<glm::dvec3> mesh_lo, mesh_hi;  // per mesh: box of all its world vertices (lo > hi: none)
   std::vector<std::uint32_t> mesh_of_face;
+  std::vector<std::uint32_t> source_face;   // per face: index into its mesh's triangles
   std::vector<std::uint32_t> first_face;
   std::size_t size() const { return faces.size(); }
 };

@@ -114,14 +114,14 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
   }
   // The bricks are built once per volume, as an interactive session keeps them; their cost is
   // reported apart (ess_build_ms).
-  EmptySpaceCache cache;
+  FrameCache cache;
   double ess_build_ms = 0.0;
   {
     const auto t0 = std::chrono::steady_clock::now();
     const ClassificationLut lut(scene.transfer_function, 0.5 * voxel);
     LabelClassification labels;
     if (scene.labels) labels = make_label_classification(scene.labels->table, lut, 0.5 * voxel);
-    cache.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, lut, scene.labels ? &labels : nullptr);
+    cache.empty_space.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, lut, scene.labels ? &labels : nullptr);
     ess_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   std::vector<SpeedAccuracyRow> rows;
@@ -133,7 +133,7 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
     s.opacity_correction = cfg.opacity_correction;
     s.empty_space_skipping = cfg.ess;
     s.ert_threshold = cfg.ert;
-    s.ess_cache = &cache;
+    s.cache = &cache;
     std::vector<double> wall, cpu;
     Image img;
     RenderStats last;

@@ -21,7 +21,50 @@ class ViewportGrid {
   int columns() const { return cols_; }
   int rows() const { return rows_; }
   std::size_t cell_count() const { return std::size_t(cols_) * std::size_t(rows_); }
-  const std::vector<PixelRect>& rects() const { return rects_; }
+
+  // The rays of n neighbouring pixels (x0 + i, y), each one's hits into out[i]. The rectangle
+  // tests of as many rays as the candidate buffer surely holds go first, gathering each ray's
+  // candidate faces (branch-free); then all their face data is prefetched at once, then tested.
+  // At a million faces the face data is mostly not in cache (each face is met by a ray or two
+  // per frame), and these misses now overlap instead of each waiting on its own.
+  template <IntersectTest Test>
+  void collect_row(int x0, int y, int n, const FloatRay* rays, HitList* out, GeometryCounters& counters) const {
+    const std::size_t row = std::size_t(row_of_y_[std::size_t(y)]) * std::size_t(cols_);
+    std::uint32_t candidates[kRowCandidates];
+    int first[kMaxRow + 1];
+    GeometryCounters local;
+    for (int r0 = 0; r0 < n;) {
+      int m = 0, r = r0;
+      for (; r < n && r - r0 < kMaxRow; ++r) {
+        const int x = x0 + r;
+        const std::size_t cell = row + std::size_t(col_of_x_[std::size_t(x)]);
+        const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
+        if (m + int(end - begin) > kRowCandidates) break;
+        local.pixel_rect_tests += end - begin;
+        first[r - r0] = m;
+        for (const Entry *e = entries_.data() + begin, *last = entries_.data() + end; e != last; ++e) {
+          candidates[m] = e->face;
+          m += (x >= e->rect.x0) & (x <= e->rect.x1) & (y >= e->rect.y0) & (y <= e->rect.y1);
+        }
+      }
+      first[r - r0] = m;
+      if (r == r0) {  // this ray's list alone may overflow the buffer: on its own
+        collect<Test>(x0 + r, y, rays[r], out[r], local);
+        ++r0;
+        continue;
+      }
+      for (int i = 0; i < m; ++i) RayTester<Test>::prefetch(*faces_, candidates[i]);
+      for (int k = r0; k < r; ++k) {
+        const RayTester<Test> tester(rays[k]);
+        for (int i = first[k - r0], end = first[k - r0 + 1]; i < end; ++i)
+          test_face<Test>(*faces_, candidates[i], tester, out[k], local);
+      }
+      r0 = r;
+    }
+    counters.pixel_rect_tests += local.pixel_rect_tests;
+    counters.ray_face_tests += local.ray_face_tests;
+    counters.intercepted_faces += local.intercepted_faces;
+  }
 
   template <IntersectTest Test>
   void collect(int x, int y, const FloatRay& ray, HitList& out, GeometryCounters& counters) const {
@@ -31,25 +74,44 @@ class ViewportGrid {
     counters.pixel_rect_tests += end - begin;
     if (begin == end) return;
     const RayTester<Test> tester(ray);
-    // The cell's rectangles are stored in its list (no indirection); the test is branch-free.
+    // Two steps per batch: the rectangle tests (branch-free) gather the faces whose rectangle
+    // holds the pixel, and their data is prefetched; then those faces are tested. Neighbouring
+    // rays share little face data at a million faces, and tested one by one each face load
+    // waited for memory on its own.
     const Entry* e = entries_.data() + begin;
     const Entry* last = entries_.data() + end;
     GeometryCounters local;  // in registers: the hit list's stores cannot alias it
+    std::uint32_t batch[kBatch];
+    int n = 0;
+    auto test_batch = [&] {
+      for (int i = 0; i < n; ++i) tester.prefetch(*faces_, batch[i]);
+      for (int i = 0; i < n; ++i) test_face<Test>(*faces_, batch[i], tester, out, local);
+      n = 0;
+    };
     for (; e != last; ++e) {
-      const bool inside = (x >= e->x0) & (x <= e->x1) & (y >= e->y0) & (y <= e->y1);
-      if (inside) test_face<Test>(*faces_, e->face, tester, out, local);
+      batch[n] = e->face;
+      n += (x >= e->rect.x0) & (x <= e->rect.x1) & (y >= e->rect.y0) & (y <= e->rect.y1);
+      if (n == kBatch) test_batch();
     }
+    test_batch();
     counters.ray_face_tests += local.ray_face_tests;
     counters.intercepted_faces += local.intercepted_faces;
   }
 
  private:
+  static constexpr int kBatch = 32;
+  static constexpr int kMaxRow = 64;            // rays gathered at once by collect_row
+  static constexpr int kRowCandidates = 2048;  // their candidate faces
   struct Entry {
-    std::int16_t x0, y0, x1, y1;  // the face's pixel rectangle (viewports are at most 16384 wide)
+    FaceRect rect;
     std::uint32_t face;
   };
   const PreparedFaces* faces_ = nullptr;
-  std::vector<PixelRect> rects_;
+  // Per-frame buffers, kept so later frames reuse their memory.
+  std::vector<glm::vec2> projected_;         // the vertices, see FaceRectProjector
+  std::vector<Entry> live_;                  // per face chunk: its faces with a non-empty rectangle
+  std::vector<std::size_t> live_count_;      // per face chunk
+  std::vector<std::uint32_t> chunk_cursor_;  // per face chunk and cell: count, then write cursor
   int width_ = 1, height_ = 1, cols_ = 1, rows_ = 1;
   std::vector<std::int32_t> col_of_x_, row_of_y_;
   std::vector<std::uint32_t> cell_start_;  // CSR: cell c lists entries_[start[c], start[c+1])
@@ -68,6 +130,6 @@ class ViewportGrid {
 // by sweeping cell sizes over the head meshes (564 to 1M faces, 360 to 1440 px): the side this
 // gives stays within a few percent of the best one measured.
 inline constexpr double kInsertPerTest = 20.0;
-int cell_size_heuristic(const std::vector<PixelRect>& rects, int width, int height);
+int cell_size_heuristic(const std::vector<FaceRect>& rects, int width, int height);
 
 }  // namespace rvx

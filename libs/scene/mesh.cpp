@@ -8,15 +8,15 @@
 
 namespace rvx {
 
-std::string TriangleMesh::validate() const {
+std::string TriangleMesh::validate(bool geometry) const {
   std::ostringstream why;
-  for (std::size_t v = 0; v < vertices.size(); ++v)
+  for (std::size_t v = 0; geometry && v < vertices.size(); ++v)
     for (int a = 0; a < 3; ++a)
       if (!std::isfinite(vertices[v][a])) {
         why << "vertex " << v << " has a non-finite coordinate";
         return why.str();
       }
-  for (std::size_t t = 0; t < triangles.size(); ++t)
+  for (std::size_t t = 0; geometry && t < triangles.size(); ++t)
     for (int c = 0; c < 3; ++c)
       if (triangles[t][c] >= vertices.size()) {
         why << "triangle " << t << " refers to vertex " << triangles[t][c] << " but the mesh has "

@@ -17,7 +17,8 @@ struct TriangleMesh {
   glm::dmat4 transform{1.0};                 // mesh frame -> LPS mm
 
   // Empty string if usable; otherwise the problem (NaN coordinates, out-of-range indices...).
-  std::string validate() const;
+  // geometry false: colour and transform only, not every vertex and triangle.
+  std::string validate(bool geometry = true) const;
   // Vertices with `transform` applied.
   std::vector<glm::dvec3> world_vertices() const;
 };

@@ -18,7 +18,7 @@ BoundingSphere Scene::bounds() const {
   return {0.5 * (lo + hi), std::max(0.5 * glm::length(hi - lo), 1e-3)};
 }
 
-std::string Scene::validate() const {
+std::string Scene::validate(bool mesh_geometry) const {
   if (volume) {
     if (auto why = volume->geometry.validate(); !why.empty()) return why;
     if (volume->geometry.voxel_count() !=
@@ -33,7 +33,7 @@ std::string Scene::validate() const {
     if (auto why = labels->validate(); !why.empty()) return why;
   }
   for (const auto& mesh : meshes)
-    if (auto why = mesh.validate(); !why.empty()) return "mesh '" + mesh.name + "': " + why;
+    if (auto why = mesh.validate(mesh_geometry); !why.empty()) return "mesh '" + mesh.name + "': " + why;
   return {};
 }
 

@@ -27,8 +27,9 @@ struct Scene {
 
   // Box of the volume and all mesh vertices (world mm), as a sphere about the box centre.
   BoundingSphere bounds() const;
-  // Empty string if the scene can be rendered; otherwise the first problem.
-  std::string validate() const;
+  // Empty string if the scene can be rendered; otherwise the first problem. mesh_geometry false
+  // skips the walk over every mesh vertex and triangle (see TriangleMesh::validate).
+  std::string validate(bool mesh_geometry = true) const;
 };
 
 }  // namespace rvx

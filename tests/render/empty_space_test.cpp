@@ -92,9 +92,10 @@ TEST(EmptySpace, SegmentedSceneBitwiseIdentical) {
 
 TEST(EmptySpace, CacheRebuildsMapOnlyWhenTransparencyChanges) {
   const Scene scene = make_demo_scene();
-  EmptySpaceCache cache;
+  FrameCache frame_cache;
+  EmptySpaceCache& cache = frame_cache.empty_space;
   RenderSettings rs;
-  rs.ess_cache = &cache;
+  rs.cache = &frame_cache;
   Camera cam;
   cam.width = cam.height = 24;
   Image img;

@@ -66,14 +66,14 @@ TEST(Rays, RendererFinishesTilesInCentreOutOrderOnOneThread) {
 TEST(ViewportGrid, CellSizeHeuristicFormula) {
   // 100 rectangles of 4 x 4 px inside a 40 x 40 px object area: mean side 4 px;
   // objects' projected area 1600 px^2, summed rectangle area 1600 px^2 -> coverage 1.
-  std::vector<PixelRect> rects;
+  std::vector<FaceRect> rects;
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 10; ++j) rects.push_back({4 * i, 4 * j, 4 * i + 3, 4 * j + 3});
-  rects.push_back({});  // empty rectangles are ignored
+  rects.push_back(FaceRect{});  // empty rectangles are ignored
   // cost(c) = 1600 (1 + c/4)^2 + 20 * 100 (1 + 4/c)^2: 21600, 15789, 14400, 14580 for c = 2..5.
   EXPECT_EQ(cell_size_heuristic(rects, 360, 360), 4);
   // 8 x 8 rectangles over 80 x 80 px: cost(5) = 16900 + 13520 = 30420 < cost(6) = 30489 < cost(4).
-  std::vector<PixelRect> big;
+  std::vector<FaceRect> big;
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 10; ++j) big.push_back({8 * i, 8 * j, 8 * i + 7, 8 * j + 7});
   EXPECT_EQ(cell_size_heuristic(big, 360, 360), 5);

@@ -51,36 +51,6 @@ const std::map<std::string, std::map<std::size_t, double>> kPaperTable2 = {
     {"grid", {{564, 13.5}, {2296, 14.0}, {9184, 14.7}}},
 };
 
-Volume crop_to_nonzero(const Volume& v) {
-  const auto& g = v.geometry;
-  glm::ivec3 lo = g.dims, hi(-1);
-  for (int k = 0; k < g.dims.z; ++k)
-    for (int j = 0; j < g.dims.y; ++j)
-      for (int i = 0; i < g.dims.x; ++i)
-        if (v.value(i, j, k) != 0.0) {
-          lo = glm::min(lo, glm::ivec3(i, j, k));
-          hi = glm::max(hi, glm::ivec3(i, j, k));
-        }
-  if (hi.x < 0) return v;
-  Volume out;
-  out.modality = v.modality;
-  out.geometry = g;
-  out.geometry.dims = hi - lo + 1;
-  out.geometry.origin_mm = g.index_to_world(glm::dvec3(lo));
-  std::visit(
-      [&](const auto& src) {
-        using T = typename std::decay_t<decltype(src)>::value_type;
-        std::vector<T> dst(out.geometry.voxel_count());
-        for (int k = 0; k < out.geometry.dims.z; ++k)
-          for (int j = 0; j < out.geometry.dims.y; ++j)
-            for (int i = 0; i < out.geometry.dims.x; ++i)
-              dst[out.geometry.linear_index(i, j, k)] = src[g.linear_index(i + lo.x, j + lo.y, k + lo.z)];
-        out.voxels = std::move(dst);
-      },
-      v.voxels);
-  return out;
-}
-
 struct MethodRun {
   std::string method;
   bool sampled = false;      // geometry timed on every stride-th ray and scaled
@@ -118,9 +88,9 @@ struct Bench {
   std::ostream& log;
   int reps_fast, reps_slow;
   RenderSettings settings;
-  // Empty-space bricks per volume, kept across frames as an application keeps them (they are
-  // rebuilt only when the volume or the tables' transparency changes).
-  std::map<const void*, EmptySpaceCache> ess_caches;
+  // Per volume, kept across frames as an application keeps them: the empty-space bricks (rebuilt
+  // only when the volume or the tables' transparency changes) and the surface buffers.
+  std::map<const void*, FrameCache> caches;
 
   // Full hybrid frames and the surface pass, medians of `reps`. When the brute or rects geometry
   // would exceed `budget_tests` pixel/face tests, it is timed on a sample of rays and scaled; the
@@ -156,7 +126,7 @@ struct Bench {
     s.cells = cells;
     s.prepared_faces = &prepared;
     if (scene.volume)
-      s.ess_cache = &ess_caches[std::visit([](const auto& v) -> const void* { return v.data(); },
+      s.cache = &caches[std::visit([](const auto& v) -> const void* { return v.data(); },
                                            scene.volume->voxels)];
     if (!r.sampled) {
       std::vector<double> totals, pre, cpu;
@@ -246,6 +216,62 @@ std::string cell(const std::string& s, int w) {
 
 }  // namespace
 
+Volume crop_to_nonzero(const Volume& v) {
+  const auto& g = v.geometry;
+  glm::ivec3 lo = g.dims, hi(-1);
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int j = 0; j < g.dims.y; ++j)
+      for (int i = 0; i < g.dims.x; ++i)
+        if (v.value(i, j, k) != 0.0) {
+          lo = glm::min(lo, glm::ivec3(i, j, k));
+          hi = glm::max(hi, glm::ivec3(i, j, k));
+        }
+  if (hi.x < 0) return v;
+  Volume out;
+  out.modality = v.modality;
+  out.geometry = g;
+  out.geometry.dims = hi - lo + 1;
+  out.geometry.origin_mm = g.index_to_world(glm::dvec3(lo));
+  std::visit(
+      [&](const auto& src) {
+        using T = typename std::decay_t<decltype(src)>::value_type;
+        std::vector<T> dst(out.geometry.voxel_count());
+        for (int k = 0; k < out.geometry.dims.z; ++k)
+          for (int j = 0; j < out.geometry.dims.y; ++j)
+            for (int i = 0; i < out.geometry.dims.x; ++i)
+              dst[out.geometry.linear_index(i, j, k)] = src[g.linear_index(i + lo.x, j + lo.y, k + lo.z)];
+        out.voxels = std::move(dst);
+      },
+      v.voxels);
+  return out;
+}
+
+Scene paper_bench_scene(const Volume& brain, const TriangleMesh& head) {
+  Scene s;
+  s.volume = brain;
+  // T1 brain: grey matter faint, white matter dense; opacity per mm.
+  s.transfer_function.opacity_unit_distance_mm = 1.0;
+  s.transfer_function.points = {{0.0, {0, 0, 0, 0}},          {30.0, {0.8f, 0.55f, 0.45f, 0.0f}},
+                                {60.0, {0.85f, 0.6f, 0.5f, 0.05f}}, {90.0, {0.95f, 0.85f, 0.75f, 0.3f}},
+                                {120.0, {1, 0.97f, 0.9f, 0.6f}},     {255.0, {1, 1, 1, 0.8f}}};
+  TriangleMesh m = head;
+  m.rgba = {0.95f, 0.78f, 0.65f, 0.3f};
+  s.meshes.push_back(std::move(m));
+  return s;
+}
+
+Camera paper_bench_camera(const Scene& scene) {
+  Camera cam;
+  cam.width = cam.height = 360;
+  // Zoom so the frame casts about as many rays as the paper's (its brute-force count / faces).
+  const double paper_rays = 1043449344.0 / 9184.0;
+  for (int i = 0; i < 4; ++i) {
+    const double n = double(frame_rays(scene, cam, 1 << 30).total_rays);
+    cam.zoom *= std::sqrt(paper_rays / std::max(n, 1.0)) * (i == 3 ? 0.999 : 1.0);
+  }
+  return cam;
+}
+
 Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& out, std::ostream& log) {
   const auto bench_start = Clock::now();
   json J;
@@ -278,37 +304,15 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
   }
   out << " faces (loaded in " << fmt(data_ms / 1000.0, 1) << " s)\n";
 
-  auto make_scene = [&](const TriangleMesh& head) {
-    Scene s;
-    s.volume = brain;
-    // T1 brain: grey matter faint, white matter dense; opacity per mm.
-    s.transfer_function.opacity_unit_distance_mm = 1.0;
-    s.transfer_function.points = {{0.0, {0, 0, 0, 0}},          {30.0, {0.8f, 0.55f, 0.45f, 0.0f}},
-                                  {60.0, {0.85f, 0.6f, 0.5f, 0.05f}}, {90.0, {0.95f, 0.85f, 0.75f, 0.3f}},
-                                  {120.0, {1, 0.97f, 0.9f, 0.6f}},     {255.0, {1, 1, 1, 0.8f}}};
-    TriangleMesh m = head;
-    m.rgba = {0.95f, 0.78f, 0.65f, 0.3f};
-    s.meshes.push_back(std::move(m));
-    return s;
-  };
+  auto make_scene = [&](const TriangleMesh& head) { return paper_bench_scene(brain, head); };
 
   Bench b{opt, out, log, opt.quick ? 3 : 5, opt.quick ? 1 : 2, {}};
   b.settings.threads = opt.threads;
   b.settings.intersect = IntersectTest::badouel;  // as the paper
-  Camera cam;
-  cam.width = cam.height = 360;
+  const Camera cam = paper_bench_camera(make_scene((*heads)[0]));
   const int paper_cells = 1024;
-  {
-    // Zoom so the frame casts about as many rays as the paper's (its brute-force count / faces).
-    const Scene s = make_scene((*heads)[0]);
-    const double paper_rays = 1043449344.0 / 9184.0;
-    for (int i = 0; i < 4; ++i) {
-      const double n = double(frame_rays(s, cam, 1 << 30).total_rays);
-      cam.zoom *= std::sqrt(paper_rays / std::max(n, 1.0)) * (i == 3 ? 0.999 : 1.0);
-    }
-    J["camera"] = {{"zoom", cam.zoom}, {"azimuth_deg", cam.azimuth_deg}, {"elevation_deg", cam.elevation_deg},
-                   {"projection", "parallel"}};
-  }
+  J["camera"] = {{"zoom", cam.zoom}, {"azimuth_deg", cam.azimuth_deg}, {"elevation_deg", cam.elevation_deg},
+                 {"projection", "parallel"}};
 
   // --- Tables 1 and 2 ------------------------------------------------------------------------
   std::map<std::size_t, std::map<std::string, MethodRun>> runs;

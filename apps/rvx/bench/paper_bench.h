@@ -7,7 +7,9 @@
 #include <iosfwd>
 #include <string>
 
+#include "scene/camera.h"
 #include "scene/result.h"
+#include "scene/scene.h"
 
 namespace rvx {
 
@@ -16,6 +18,13 @@ struct PaperBenchOptions {
   std::string data_dir = "/usr/share/mricron/templates";
   int threads = 0;     // 0: all cores
 };
+
+// The bench's scene parts, shared with the Google Benchmark of the whole frame.
+Volume crop_to_nonzero(const Volume& volume);  // the smallest box holding every non-zero voxel
+// The cropped brain with `head` as a translucent surface and the bench's T1 table.
+Scene paper_bench_scene(const Volume& brain, const TriangleMesh& head);
+// 360x360, zoomed so a frame of `scene` casts about the paper's implied 113,616 rays.
+Camera paper_bench_camera(const Scene& scene);
 
 // Prints the tables to `out` (progress lines to `log`) and returns the results as JSON text.
 Result<std::string> run_paper_bench(const PaperBenchOptions& options, std::ostream& out, std::ostream& log);
