@@ -85,10 +85,26 @@ FaceRectProjector::FaceRectProjector(const View& view, const PreparedFaces& face
   const bool perspective = view.projection == Projection::perspective;
   const double clip = 0.5 * view.near_mm;
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  // View::project's arithmetic, inlined (a million vertices per frame): parallel, pixel position
+  // = centre + (q . right, -q . up) / pixel size; perspective, the same over depth / focal length.
+  const glm::dvec3 eye = view.eye, right = view.right, up = view.up, forward = view.forward;
+  const double cx = 0.5 * view.width, cy = 0.5 * view.height;
+  const double inv_px = 1.0 / view.pixel_size_mm, focal = view.focal_px;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t v = r.begin(); v != r.end(); ++v) {
-      const glm::dvec3 p = view.project(faces.world_vertices[v]);
-      projected[v] = (perspective && !(p.z >= clip)) ? glm::vec2(nan) : glm::vec2(p);
+      const glm::dvec3 q = faces.world_vertices[v] - eye;
+      const double x = glm::dot(q, right), y = glm::dot(q, up);
+      glm::vec2 p;
+      if (!perspective) {
+        p = glm::vec2(cx + x * inv_px, cy - y * inv_px);
+      } else {
+        const double depth = glm::dot(q, forward);
+        p = depth >= clip ? glm::vec2(cx + focal * x / depth, cy - focal * y / depth) : glm::vec2(nan);
+      }
+      // Non-finite (beyond float range, or behind the clip plane) as NaN: rect() then takes the
+      // exact path for its faces.
+      const bool finite = (p.x - p.x == 0.f) & (p.y - p.y == 0.f);
+      projected[v] = finite ? p : glm::vec2(nan);
     }
   });
   projected_ = projected.data();

@@ -3,6 +3,7 @@
 // 2D bounding rectangle in the viewport (the seed paper's first acceleration).
 #include <algorithm>
 #include <climits>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 #if defined(__SSE2__)
@@ -63,8 +64,8 @@ PixelRect project_triangle_rect(const View& view, const glm::dvec3& a, const glm
 
 // Face rectangles of one frame from vertices projected once each. The vertices are projected to
 // float (rounding under 1/2000 px on the largest viewport, far inside the rectangles' margin);
-// a vertex nearer than the clip plane (perspective) or off to infinity is marked NaN, and its
-// faces take project_triangle_rect's exact path.
+// a vertex nearer than the clip plane (perspective) or beyond float range is marked NaN (both
+// coordinates), and its faces take project_triangle_rect's exact path.
 class FaceRectProjector {
  public:
   // Projects every vertex (in parallel) into `projected`, kept by the caller across frames so a
@@ -83,10 +84,9 @@ class FaceRectProjector {
       return _mm_xor_ps(_mm_movelh_ps(p, p), sign_hi_);
     };
     const __m128 a = load(t.x), b = load(t.y), c = load(t.z);
-    // x - x is NaN exactly when x is NaN or infinite.
-    const __m128 bad = _mm_or_ps(_mm_cmpunord_ps(_mm_sub_ps(a, a), _mm_sub_ps(b, b)),
-                                 _mm_cmpunord_ps(_mm_sub_ps(c, c), _mm_sub_ps(c, c)));
-    if (_mm_movemask_ps(bad)) return exact_rect(t);
+    // Vertices that cannot be projected are NaN (see the constructor); a sum of NaN is NaN.
+    const __m128 sum = _mm_add_ps(_mm_add_ps(a, b), c);
+    if (_mm_movemask_ps(_mm_cmpunord_ps(sum, sum))) return exact_rect(t);
     const __m128 lo = _mm_min_ps(_mm_min_ps(a, b), c);
     const __m128 u = _mm_add_ps(_mm_min_ps(_mm_max_ps(lo, clamp_lo_), clamp_hi_), offset_);
     __m128i i = _mm_cvttps_epi32(u);  // exact: |u| < 2^15
@@ -98,9 +98,7 @@ class FaceRectProjector {
     return r;
 #else
     const glm::vec2 a = projected_[t.x], b = projected_[t.y], c = projected_[t.z];
-    auto finite = [](float v) { return v - v == 0.f; };
-    if (!(finite(a.x) && finite(a.y) && finite(b.x) && finite(b.y) && finite(c.x) && finite(c.y)))
-      return exact_rect(t);
+    if (std::isnan(a.x + b.x + c.x)) return exact_rect(t);  // a vertex that cannot be projected
     const float lo[4] = {std::min({a.x, b.x, c.x}), std::min({a.y, b.y, c.y}), std::min({-a.x, -b.x, -c.x}),
                          std::min({-a.y, -b.y, -c.y})};
     int r[4];

@@ -169,24 +169,71 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
         // The common case in a loop of its own: full-length segments holding no surface hit,
         // unshaded. It computes exactly what the general body below does for them, without
         // that body's per-segment tests for hits, partial length and shading.
+        // The accumulator, the counter and the frame constants live in locals here: through
+        // `acc` (captured by reference by the lambdas) every sample stored and reloaded the
+        // colour, and that store-to-load trip lay on the loop's dependency chain.
         const float next_hit_t = h < n ? hits.hits[h].t : std::numeric_limits<float>::infinity();
+        const CellLocator cells = sampler.cells;
+        const float ert = p.ert_threshold;
+#if defined(__SSE2__)
+        // Colour in one vector (lane 3 unused), alpha broadcast in another, the sample's opacity
+        // taken by a shuffle: glm's vec4 code moved every sample's colour through memory and
+        // general registers to reach its alpha.
+        __m128 color = _mm_setr_ps(acc.color.r, acc.color.g, acc.color.b, 0.f);
+        __m128 alpha_v = _mm_set1_ps(acc.alpha);
+        const __m128 one = _mm_set1_ps(1.f);
+#else
+        glm::vec3 color = acc.color;
+        float alpha = acc.alpha;
+#endif
+        std::uint64_t classified = 0;
+        bool stopped = false;
         for (; k + 1 < segments; ++k) {
           const float seg_start = t0 + float(k) * s;
           if (!(next_hit_t >= seg_start + s)) break;  // a hit in this segment (or a NaN t)
           const float mid = seg_start + 0.5f * s;
-          const SampleCell cell = sampler.cells.locate(o + mid * d);
+          const SampleCell cell = cells.locate(o + mid * d);
           if (ess && ess->empty(cell)) {
             k = skip_empty(k, cell);
             continue;
           }
           const glm::vec4 c = model->classify(cell);
-          ++samples;
-          acc.add(glm::vec3(c), c.a);  // opacity 0 adds exactly nothing, see below
-          if (done()) {
-            flush();
-            ++counters.rays_terminated_early;  // k + 1 < segments: samples were left
-            return acc;
+          ++classified;
+          // RayAccumulator::add, term for term; opacity 0 adds exactly nothing, see below.
+#if defined(__SSE2__)
+          const __m128 cv = _mm_loadu_ps(&c.r);
+          const __m128 w = _mm_mul_ps(_mm_sub_ps(one, alpha_v), _mm_shuffle_ps(cv, cv, _MM_SHUFFLE(3, 3, 3, 3)));
+          color = _mm_add_ps(color, _mm_mul_ps(w, cv));
+          alpha_v = _mm_add_ps(alpha_v, w);
+          if (!(_mm_cvtss_f32(alpha_v) < ert)) {
+            stopped = true;
+            break;
           }
+#else
+          const float w = (1.f - alpha) * c.a;
+          color += w * glm::vec3(c);
+          alpha += w;
+          if (!(alpha < ert)) {
+            stopped = true;
+            break;
+          }
+#endif
+        }
+#if defined(__SSE2__)
+        alignas(16) float lanes[4];
+        _mm_store_ps(lanes, color);
+        acc.color = {lanes[0], lanes[1], lanes[2]};
+        acc.alpha = _mm_cvtss_f32(alpha_v);
+#else
+        acc.color = color;
+        acc.alpha = alpha;
+#endif
+        samples += classified;
+        if (stopped) {
+          done();  // closes the ray (mean fill)
+          flush();
+          ++counters.rays_terminated_early;  // k + 1 < segments: samples were left
+          return acc;
         }
         if (k == segments) break;
       }

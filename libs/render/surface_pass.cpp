@@ -8,6 +8,7 @@
 #include <chrono>
 
 #include "render/brute.h"
+#include "render/frame_cache.h"
 #include "render/rays.h"
 #include "render/viewport_grid.h"
 
@@ -19,8 +20,10 @@ double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
+constexpr int kRunRays = 32;  // neighbouring rays of a row handed to collect_row at once, as the caster does
+
 struct PassState {
-  HitList hits;
+  HitList hits[kRunRays];
   GeometryCounters counters;
 };
 
@@ -29,10 +32,16 @@ void trace(const Method& method, const FrameRays& fr, tbb::enumerable_thread_spe
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, fr.rays.size(), 256),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       PassState& st = states.local();
-                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                        st.hits.clear();
-                        method.template collect<Test>(fr.pixels[i].x, fr.pixels[i].y, fr.rays[i], st.hits,
-                                                      st.counters);
+                      for (std::size_t i = r.begin(); i != r.end();) {
+                        // A run of neighbouring pixels of one row (a single ray when sampled).
+                        std::size_t n = 1;
+                        while (n < kRunRays && i + n != r.end() && fr.pixels[i + n].y == fr.pixels[i].y &&
+                               fr.pixels[i + n].x == fr.pixels[i].x + int(n))
+                          ++n;
+                        for (std::size_t k = 0; k < n; ++k) st.hits[k].clear();
+                        method.template collect_row<Test>(fr.pixels[i].x, fr.pixels[i].y, int(n), &fr.rays[i],
+                                                          st.hits, st.counters);
+                        i += n;
                       }
                     });
 }
@@ -67,7 +76,7 @@ FrameRays frame_rays(const Scene& scene, const Camera& camera, int stride) {
 
 SurfacePassResult surface_pass(const Scene& scene, const FrameRays& fr, SurfaceMethod method,
                                IntersectTest test, int cells, int threads,
-                               const PreparedFaces* prepared) {
+                               const PreparedFaces* prepared, FrameCache* cache) {
   SurfacePassResult res;
   tbb::task_arena arena(threads > 0 ? threads : tbb::this_task_arena::max_concurrency());
   arena.execute([&] {
@@ -80,8 +89,9 @@ SurfacePassResult surface_pass(const Scene& scene, const FrameRays& fr, SurfaceM
     const PreparedFaces& faces = prepared ? *prepared : owned;
     tbb::enumerable_thread_specific<PassState> states;
     BruteForce brute;
-    BoundingRects rects;
-    ViewportGrid grid;
+    FrameCache own;
+    BoundingRects& rects = cache ? cache->rects : own.rects;
+    ViewportGrid& grid = cache ? cache->grid : own.grid;
     t0 = Clock::now();
     switch (method) {
       case SurfaceMethod::brute: brute.prepare(faces); break;
@@ -103,7 +113,7 @@ SurfacePassResult surface_pass(const Scene& scene, const FrameRays& fr, SurfaceM
       res.counters.pixel_rect_tests += st.counters.pixel_rect_tests;
       res.counters.ray_face_tests += st.counters.ray_face_tests;
       res.counters.intercepted_faces += st.counters.intercepted_faces;
-      res.hits_dropped += st.hits.dropped;
+      for (const HitList& h : st.hits) res.hits_dropped += h.dropped;
     }
   });
   res.rays = fr.rays.size();

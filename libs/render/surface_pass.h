@@ -14,6 +14,8 @@
 
 namespace rvx {
 
+struct FrameCache;
+
 struct FrameRays {
   View view;
   PixelRect bounds;                 // projected scene bounds: the pixels that get rays
@@ -40,8 +42,9 @@ struct SurfacePassResult {
 // `threads` 0: all cores. Hits are collected into a per-thread list and dropped (as the caster
 // does before compositing).
 // `prepared`: the scene's prepare_faces() made once (faces_ms is then 0); nullptr: made here.
+// `cache`: the methods' buffers kept across passes, as render() keeps them (FrameCache).
 SurfacePassResult surface_pass(const Scene& scene, const FrameRays& rays, SurfaceMethod method,
                                IntersectTest test, int cells, int threads = 0,
-                               const PreparedFaces* prepared = nullptr);
+                               const PreparedFaces* prepared = nullptr, FrameCache* cache = nullptr);
 
 }  // namespace rvx

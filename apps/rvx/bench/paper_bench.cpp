@@ -125,9 +125,10 @@ struct Bench {
     s.method = method;
     s.cells = cells;
     s.prepared_faces = &prepared;
-    if (scene.volume)
-      s.cache = &caches[std::visit([](const auto& v) -> const void* { return v.data(); },
-                                           scene.volume->voxels)];
+    FrameCache& cache = caches[scene.volume ? std::visit([](const auto& v) -> const void* { return v.data(); },
+                                                         scene.volume->voxels)
+                                            : nullptr];
+    s.cache = &cache;
     if (!r.sampled) {
       std::vector<double> totals, pre, cpu;
       for (int i = 0; i < reps; ++i) {
@@ -153,7 +154,7 @@ struct Bench {
     std::vector<double> geo, pre, tr;
     SurfacePassResult last;
     for (int i = 0; i < reps; ++i) {
-      last = surface_pass(scene, sample, method, settings.intersect, cells, settings.threads, &prepared);
+      last = surface_pass(scene, sample, method, settings.intersect, cells, settings.threads, &prepared, &cache);
       const double scale = double(all.total_rays) / double(std::max<std::size_t>(sample.rays.size(), 1));
       geo.push_back(last.faces_ms + last.preprocess_ms + last.trace_ms * scale);
       pre.push_back(last.faces_ms + last.preprocess_ms);
@@ -439,6 +440,7 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
     // rays, repetitions interleaved.
     const FrameRays fr = frame_rays(scene, cam, 1);
     const PreparedFaces prepared = prepare_faces(scene.meshes);
+    FrameCache cache;
     std::vector<double> e_build, e_trace, g_geo, g_trace, h_geo;
     EmbreeAllHitsResult elast;
     SurfacePassResult glast, hlast;
@@ -448,10 +450,10 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
         e_build.push_back(elast.build_ms);
         e_trace.push_back(elast.trace_ms);
       }
-      glast = surface_pass(scene, fr, SurfaceMethod::grid, b.settings.intersect, paper_cells, opt.threads, &prepared);
+      glast = surface_pass(scene, fr, SurfaceMethod::grid, b.settings.intersect, paper_cells, opt.threads, &prepared, &cache);
       g_geo.push_back(glast.preprocess_ms + glast.trace_ms);
       g_trace.push_back(glast.trace_ms);
-      hlast = surface_pass(scene, fr, SurfaceMethod::grid, b.settings.intersect, 0, opt.threads, &prepared);
+      hlast = surface_pass(scene, fr, SurfaceMethod::grid, b.settings.intersect, 0, opt.threads, &prepared, &cache);
       h_geo.push_back(hlast.preprocess_ms + hlast.trace_ms);
     }
     MethodRun h;

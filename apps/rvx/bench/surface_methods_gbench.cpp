@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "render/frame_cache.h"
 #include "render/surface_pass.h"
 
 namespace {
@@ -26,8 +27,9 @@ void BM_SurfacePass(benchmark::State& state) {
   cam.elevation_deg = 10;
   const rvx::FrameRays rays = rvx::frame_rays(scene, cam, M == rvx::SurfaceMethod::brute ? 16 : 1);
   rvx::SurfacePassResult r;
+  rvx::FrameCache cache;  // the buffers an application keeps across frames
   for (auto _ : state) {
-    r = rvx::surface_pass(scene, rays, M, T, 0);
+    r = rvx::surface_pass(scene, rays, M, T, 0, 0, nullptr, &cache);
     benchmark::DoNotOptimize(r.counters.intercepted_faces);
   }
   state.counters["faces"] = double(scene.meshes[0].triangles.size());
