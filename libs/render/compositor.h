@@ -75,6 +75,10 @@ struct VolumeSpan {
   glm::vec3 dir_world{0.f, 1.f, 0.f};  // the ray's direction, for shading
 };
 
+// Samples after one in an occupied brick that skip the brick test (see composite_volume); about
+// half the samples a ray takes through a 4-cell brick at the default step.
+inline constexpr int kUncheckedAfterOccupied = 3;
+
 inline float corrected_opacity(float step_alpha, float fraction) {
   return 1.f - std::pow(1.f - step_alpha, fraction);
 }
@@ -188,14 +192,25 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
 #endif
         std::uint64_t classified = 0;
         bool stopped = false;
+        // After a sample in an occupied brick the next kUncheckedAfterOccupied samples are
+        // classified without looking at the bricks: a sample in an empty brick has opacity 0 and
+        // adds exactly nothing, so only the skipping is delayed (by at most that many samples
+        // where the ray leaves the tissue), while most samples save the brick lookup.
+        int unchecked = 0;
         for (; k + 1 < segments; ++k) {
           const float seg_start = t0 + float(k) * s;
           if (!(next_hit_t >= seg_start + s)) break;  // a hit in this segment (or a NaN t)
           const float mid = seg_start + 0.5f * s;
           const SampleCell cell = cells.locate(o + mid * d);
-          if (ess && ess->empty(cell)) {
-            k = skip_empty(k, cell);
-            continue;
+          if (ess) {
+            if (unchecked > 0) {
+              --unchecked;
+            } else if (ess->empty(cell)) {
+              k = skip_empty(k, cell);
+              continue;
+            } else {
+              unchecked = kUncheckedAfterOccupied;
+            }
           }
           const glm::vec4 c = model->classify(cell);
           ++classified;

@@ -6,9 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 
 namespace rvx {
 
@@ -51,10 +48,7 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
   faces_ = &faces;
   width_ = std::max(view.width, 1);
   height_ = std::max(view.height, 1);
-  auto T0 = std::chrono::steady_clock::now();
-  auto lap = [&](const char* what) { if (getenv("RVX_PROF")) { auto t = std::chrono::steady_clock::now(); fprintf(stderr, "%s %.2f ms\n", what, std::chrono::duration<double, std::milli>(t - T0).count()); T0 = t; } };
   const FaceRectProjector projector(view, faces, projected_);
-  lap("project");
 
   // The faces are cut into fixed chunks, one task each. A chunk keeps its faces with a non-empty
   // rectangle (written branch-free, compacted at the front of its slice of live_) and counts
@@ -84,7 +78,6 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
   });
   FaceRectSums all;
   for (const auto& s : sums) all.merge(s);
-  lap("rects");
 
   if (cells_requested > 0) {
     // cols x rows as near the requested count as square-ish cells allow (1024 on 360 x 360:
@@ -116,7 +109,6 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
     for (const Entry* last = e + live_count_[c]; e != last; ++e)
       for_cells(e->rect, [&](std::size_t cell) { ++counts[cell]; });
   });
-  lap("count");
   cell_start_.resize(ncells + 1);
   std::uint32_t total = 0;
   for (std::size_t cell = 0; cell < ncells; ++cell) {
@@ -136,7 +128,6 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
     for (const Entry* last = e + live_count_[c]; e != last; ++e)
       for_cells(e->rect, [&](std::size_t cell) { entries_[cursor[cell]++] = *e; });
   });
-  lap("fill");
 }
 
 }  // namespace rvx
