@@ -307,7 +307,9 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
 
   auto make_scene = [&](const TriangleMesh& head) { return paper_bench_scene(brain, head); };
 
-  Bench b{opt, out, log, opt.quick ? 3 : 5, opt.quick ? 1 : 2, {}};
+  // Repetitions: the grid frames (tens of ms) get many, so their medians hold on a shared,
+  // noisy machine; brute force at the larger sizes (seconds a frame) gets few.
+  Bench b{opt, out, log, opt.quick ? 5 : 9, opt.quick ? 1 : 2, {}, {}};
   b.settings.threads = opt.threads;
   b.settings.intersect = IntersectTest::badouel;  // as the paper
   const Camera cam = paper_bench_camera(make_scene((*heads)[0]));
