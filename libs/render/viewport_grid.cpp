@@ -64,7 +64,7 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
   live_count_.assign(chunks, 0);
   std::vector<FaceRectSums> sums(chunks);
   tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
-    Entry* out = live_.data() + chunk_begin(c);
+    LiveFace* out = live_.data() + chunk_begin(c);
     std::size_t n = 0;
     FaceRectSums s;
     for (std::size_t f = chunk_begin(c), end = chunk_begin(c + 1); f != end; ++f) {
@@ -105,8 +105,8 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
   chunk_cursor_.assign(chunks * ncells, 0);
   tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
     std::uint32_t* counts = chunk_cursor_.data() + c * ncells;
-    const Entry* e = live_.data() + chunk_begin(c);
-    for (const Entry* last = e + live_count_[c]; e != last; ++e)
+    const LiveFace* e = live_.data() + chunk_begin(c);
+    for (const LiveFace* last = e + live_count_[c]; e != last; ++e)
       for_cells(e->rect, [&](std::size_t cell) { ++counts[cell]; });
   });
   cell_start_.resize(ncells + 1);
@@ -124,9 +124,11 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
   entries_.resize(total);
   tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
     std::uint32_t* cursor = chunk_cursor_.data() + c * ncells;
-    const Entry* e = live_.data() + chunk_begin(c);
-    for (const Entry* last = e + live_count_[c]; e != last; ++e)
-      for_cells(e->rect, [&](std::size_t cell) { entries_[cursor[cell]++] = *e; });
+    const LiveFace* e = live_.data() + chunk_begin(c);
+    for (const LiveFace* last = e + live_count_[c]; e != last; ++e) {
+      const Entry entry(e->rect, e->face);
+      for_cells(e->rect, [&](std::size_t cell) { entries_[cursor[cell]++] = entry; });
+    }
   });
 }
 

@@ -42,9 +42,10 @@ class ViewportGrid {
         if (m + int(end - begin) > kRowCandidates) break;
         local.pixel_rect_tests += end - begin;
         first[r - r0] = m;
+        const PixelKey key(x, y);
         for (const Entry *e = entries_.data() + begin, *last = entries_.data() + end; e != last; ++e) {
           candidates[m] = e->face;
-          m += (x >= e->rect.x0) & (x <= e->rect.x1) & (y >= e->rect.y0) & (y <= e->rect.y1);
+          m += e->holds(key);
         }
       }
       first[r - r0] = m;
@@ -88,9 +89,10 @@ class ViewportGrid {
       for (int i = 0; i < n; ++i) test_face<Test>(*faces_, batch[i], tester, out, local);
       n = 0;
     };
+    const PixelKey key(x, y);
     for (; e != last; ++e) {
       batch[n] = e->face;
-      n += (x >= e->rect.x0) & (x <= e->rect.x1) & (y >= e->rect.y0) & (y <= e->rect.y1);
+      n += e->holds(key);
       if (n == kBatch) test_batch();
     }
     test_batch();
@@ -102,14 +104,42 @@ class ViewportGrid {
   static constexpr int kBatch = 32;
   static constexpr int kMaxRow = 64;            // rays gathered at once by collect_row
   static constexpr int kRowCandidates = 2048;  // their candidate faces
+  // A pixel as Entry::holds compares it: (x, y, -x, -y).
+  struct PixelKey {
+#if defined(__SSE2__)
+    __m128i v;
+    PixelKey(int x, int y) : v(_mm_setr_epi16(std::int16_t(x), std::int16_t(y), std::int16_t(-x), std::int16_t(-y), 0, 0, 0, 0)) {}
+#else
+    int x, y;
+    PixelKey(int x_, int y_) : x(x_), y(y_) {}
+#endif
+  };
+  // A cell's list entry: the face's rectangle stored as (x0, y0, -x1, -y1), so "the pixel lies
+  // inside" is one comparison of four lanes (rect <= key in every lane), branch-free; it is the
+  // innermost test of the grid, run for every rectangle in the ray's cell.
   struct Entry {
+    std::int16_t x0, y0, neg_x1, neg_y1;
+    std::uint32_t face;
+    Entry() = default;
+    Entry(const FaceRect& r, std::uint32_t f)
+        : x0(r.x0), y0(r.y0), neg_x1(std::int16_t(-r.x1)), neg_y1(std::int16_t(-r.y1)), face(f) {}
+    bool holds(const PixelKey& p) const {
+#if defined(__SSE2__)
+      const __m128i r = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(this));  // upper lanes 0
+      return _mm_movemask_epi8(_mm_cmpgt_epi16(r, p.v)) == 0;
+#else
+      return (x0 <= p.x) & (y0 <= p.y) & (neg_x1 <= -p.x) & (neg_y1 <= -p.y);
+#endif
+    }
+  };
+  struct LiveFace {
     FaceRect rect;
     std::uint32_t face;
   };
   const PreparedFaces* faces_ = nullptr;
   // Per-frame buffers, kept so later frames reuse their memory.
   std::vector<glm::vec2> projected_;         // the vertices, see FaceRectProjector
-  std::vector<Entry> live_;                  // per face chunk: its faces with a non-empty rectangle
+  std::vector<LiveFace> live_;               // per face chunk: its faces with a non-empty rectangle
   std::vector<std::size_t> live_count_;      // per face chunk
   std::vector<std::uint32_t> chunk_cursor_;  // per face chunk and cell: count, then write cursor
   int width_ = 1, height_ = 1, cols_ = 1, rows_ = 1;
