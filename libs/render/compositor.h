@@ -197,6 +197,25 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
         // adds exactly nothing, so only the skipping is delayed (by at most that many samples
         // where the ray leaves the tissue), while most samples save the brick lookup.
         int unchecked = 0;
+        // RayAccumulator::add, term for term; true when the ray is to stop. Opacity 0 adds
+        // exactly nothing, see below.
+        auto accumulate = [&](const glm::vec4& c) {
+#if defined(__SSE2__)
+          const __m128 cv = _mm_loadu_ps(&c.r);
+          const __m128 w = _mm_mul_ps(_mm_sub_ps(one, alpha_v), _mm_shuffle_ps(cv, cv, _MM_SHUFFLE(3, 3, 3, 3)));
+          color = _mm_add_ps(color, _mm_mul_ps(w, cv));
+          alpha_v = _mm_add_ps(alpha_v, w);
+          return !(_mm_cvtss_f32(alpha_v) < ert);
+#else
+          const float w = (1.f - alpha) * c.a;
+          color += w * glm::vec3(c);
+          alpha += w;
+          return !(alpha < ert);
+#endif
+        };
+#if defined(__SSE2__)
+        const bool batch4 = cells.di == 1;  // the pair loads of interpolate4
+#endif
         for (; k + 1 < segments; ++k) {
           const float seg_start = t0 + float(k) * s;
           if (!(next_hit_t >= seg_start + s)) break;  // a hit in this segment (or a NaN t)
@@ -212,27 +231,36 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
               unchecked = kUncheckedAfterOccupied;
             }
           }
-          const glm::vec4 c = model->classify(cell);
-          ++classified;
-          // RayAccumulator::add, term for term; opacity 0 adds exactly nothing, see below.
 #if defined(__SSE2__)
-          const __m128 cv = _mm_loadu_ps(&c.r);
-          const __m128 w = _mm_mul_ps(_mm_sub_ps(one, alpha_v), _mm_shuffle_ps(cv, cv, _MM_SHUFFLE(3, 3, 3, 3)));
-          color = _mm_add_ps(color, _mm_mul_ps(w, cv));
-          alpha_v = _mm_add_ps(alpha_v, w);
-          if (!(_mm_cvtss_f32(alpha_v) < ert)) {
-            stopped = true;
-            break;
-          }
-#else
-          const float w = (1.f - alpha) * c.a;
-          color += w * glm::vec3(c);
-          alpha += w;
-          if (!(alpha < ert)) {
-            stopped = true;
-            break;
+          if constexpr (std::is_same_v<Model, TableModel<std::uint8_t>>) {
+            // Four samples at once where this one and the next three are full, hit-free segments
+            // and sample k was just found in an occupied brick (the next three go unchecked
+            // anyway): located, interpolated and looked up in four lanes with the scalar path's
+            // arithmetic, then composited one by one, so the result is bitwise the same.
+            if ((!ess || unchecked == kUncheckedAfterOccupied) && batch4 && k + 4 < segments &&
+                next_hit_t >= (t0 + float(k + 3) * s) + s) {
+              const Cells4 c4 = locate4(cells, o, d, t0, s, k);
+              std::uint32_t index[4];
+              model->lut->index4(sampler.interpolate4(c4), index);
+              int l = 0;
+              while (l < 4 && !accumulate(model->lut->rgba_step[index[l]])) ++l;
+              classified += std::uint64_t(std::min(l + 1, 4));
+              if (l < 4) {
+                k += l;
+                stopped = true;
+                break;
+              }
+              k += 3;
+              unchecked = 0;
+              continue;
+            }
           }
 #endif
+          ++classified;
+          if (accumulate(model->classify(cell))) {
+            stopped = true;
+            break;
+          }
         }
 #if defined(__SSE2__)
         alignas(16) float lanes[4];

@@ -59,6 +59,44 @@ struct CellLocator {
   }
 };
 
+#if defined(__SSE2__)
+// Four samples located at once, one per lane: the positions o + mid_l d with
+// mid_l = t0 + float(k + l) s + 0.5 s. Each lane does exactly the arithmetic of the scalar
+// sample position and CellLocator::locate (same bits); the scalar loop spent a third of its
+// instructions there.
+struct Cells4 {
+  std::size_t base[4];
+  __m128 fx, fy, fz;
+};
+
+[[gnu::always_inline]] inline Cells4 locate4(const CellLocator& c, const glm::vec3& o, const glm::vec3& d,
+                                             float t0, float s, int k) {
+  const __m128 kf = _mm_cvtepi32_ps(_mm_setr_epi32(k, k + 1, k + 2, k + 3));
+  const __m128 mid = _mm_add_ps(_mm_add_ps(_mm_set1_ps(t0), _mm_mul_ps(kf, _mm_set1_ps(s))), _mm_set1_ps(0.5f * s));
+  const __m128 zero = _mm_setzero_ps();
+  auto axis = [&](float oa, float da, float max_index, int max_cell, __m128& frac) {
+    const __m128 p = _mm_add_ps(_mm_set1_ps(oa), _mm_mul_ps(mid, _mm_set1_ps(da)));
+    const __m128 x = _mm_min_ps(_mm_max_ps(p, zero), _mm_set1_ps(max_index));
+    // min(int(x), max_cell) = int(min(x, max_cell)) for x >= 0: one conversion, no integer min
+    // (SSE2 has none for 32-bit lanes).
+    const __m128i i = _mm_cvttps_epi32(_mm_min_ps(x, _mm_set1_ps(float(max_cell))));
+    frac = _mm_sub_ps(x, _mm_cvtepi32_ps(i));
+    return i;
+  };
+  Cells4 r;
+  const __m128i i = axis(o.x, d.x, c.x_max, c.i_max, r.fx);
+  const __m128i j = axis(o.y, d.y, c.y_max, c.j_max, r.fy);
+  const __m128i kk = axis(o.z, d.z, c.z_max, c.k_max, r.fz);
+  alignas(16) int iv[4], jv[4], kv[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(iv), i);
+  _mm_store_si128(reinterpret_cast<__m128i*>(jv), j);
+  _mm_store_si128(reinterpret_cast<__m128i*>(kv), kk);
+  for (int l = 0; l < 4; ++l)
+    r.base[l] = std::size_t(kv[l]) * c.stride_z + std::size_t(jv[l]) * c.stride_y + std::size_t(iv[l]);
+  return r;
+}
+#endif
+
 template <class Voxel>
 struct VolumeSampler {
   const Voxel* data = nullptr;
@@ -114,6 +152,31 @@ struct VolumeSampler {
   }
 #endif
 
+#if defined(__SSE2__)
+  // interpolate() of four located samples, lane by lane with the same arithmetic (8-bit voxels
+  // with di == 1, as interpolate_u8_sse2): per corner pair, the four samples' pairs in one vector.
+  [[gnu::always_inline]] __m128 interpolate4(const Cells4& c) const
+    requires std::is_same_v<Voxel, std::uint8_t>
+  {
+    const std::size_t dj = cells.dj, dk = cells.dk;
+    auto pair = [&](int l, std::size_t offset) {
+      std::uint16_t v;
+      std::memcpy(&v, data + c.base[l] + offset, 2);
+      return int(v);
+    };
+    auto lerp_x = [&](std::size_t offset) {
+      const __m128i v = _mm_setr_epi32(pair(0, offset), pair(1, offset), pair(2, offset), pair(3, offset));
+      const __m128 lo = _mm_cvtepi32_ps(_mm_and_si128(v, _mm_set1_epi32(0xff)));
+      const __m128 hi = _mm_cvtepi32_ps(_mm_srli_epi32(v, 8));
+      return _mm_add_ps(lo, _mm_mul_ps(_mm_sub_ps(hi, lo), c.fx));
+    };
+    const __m128 c00 = lerp_x(0), c10 = lerp_x(dj), c01 = lerp_x(dk), c11 = lerp_x(dk + dj);
+    const __m128 c0 = _mm_add_ps(c00, _mm_mul_ps(_mm_sub_ps(c10, c00), c.fy));
+    const __m128 c1 = _mm_add_ps(c01, _mm_mul_ps(_mm_sub_ps(c11, c01), c.fy));
+    return _mm_add_ps(c0, _mm_mul_ps(_mm_sub_ps(c1, c0), c.fz));
+  }
+#endif
+
   // Value at continuous index p; clamped to the edge voxels outside [0, n-1].
   float sample(const glm::vec3& p) const { return interpolate(cells.locate(p)); }
 
@@ -163,6 +226,16 @@ struct ClassificationLut {
     return std::size_t(std::uint32_t(std::int32_t(f)));
   }
   const glm::vec4& lookup(float value) const { return rgba_step[index(value)]; }
+#if defined(__SSE2__)
+  // index() of four values, lane by lane.
+  [[gnu::always_inline]] void index4(__m128 value, std::uint32_t out[4]) const {
+    const __m128 f = _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(_mm_sub_ps(value, _mm_set1_ps(lo)), _mm_set1_ps(scale)),
+                                                      _mm_set1_ps(0.5f)),
+                                           _mm_setzero_ps()),
+                                _mm_set1_ps(last_index));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_cvttps_epi32(f));
+  }
+#endif
 
   // True when every value in [vlo, vhi] classifies to opacity 0. index() is monotone in the
   // value, so the range maps onto the entries [index(vlo), index(vhi)]; the range is widened by

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <fstream>
@@ -38,6 +39,37 @@ TEST(Caster, ImageDoesNotDependOnThreadCount) {
   EXPECT_EQ(std::memcmp(one.pixels.data(), four.pixels.data(), one.pixels.size() * sizeof(glm::vec4)), 0);
   EXPECT_EQ(a->samples, c->samples);
   EXPECT_EQ(a->intercepted_faces, c->intercepted_faces);
+}
+
+// 8-bit volumes composite through a four-lane path (compositor.h); the same voxel values as
+// floats take the scalar one. The images must agree bit for bit, with and without empty-space
+// skipping, with a mesh splitting segments and early termination cutting rays short.
+TEST(Caster, EightBitVolumeRendersAsItsFloatCopy) {
+  Scene scene = make_demo_scene();
+  const auto& hu = std::get<std::vector<std::int16_t>>(scene.volume->voxels);
+  std::vector<std::uint8_t> u8(hu.size());
+  for (std::size_t i = 0; i < hu.size(); ++i) u8[i] = std::uint8_t(std::clamp((int(hu[i]) + 1024) / 12, 0, 255));
+  scene.volume->voxels = u8;
+  scene.transfer_function.points = {{80.0, {0, 0, 0, 0}}, {95.0, {0.9f, 0.6f, 0.5f, 0.05f}},
+                                    {110.0, {1, 0.8f, 0.7f, 0.3f}}, {200.0, {1, 1, 1, 0.9f}}};
+  Scene as_float = scene;
+  as_float.volume->voxels = std::vector<float>(u8.begin(), u8.end());
+  for (const bool ess : {true, false})
+    for (const double azimuth : {0.0, 37.0, 120.0}) {
+      Camera cam = demo_camera(72);
+      cam.azimuth_deg = azimuth;
+      RenderSettings s;
+      s.empty_space_skipping = ess;
+      Image a, b;
+      auto sa = render(scene, cam, s, a);
+      auto sb = render(as_float, cam, s, b);
+      ASSERT_TRUE(sa.ok() && sb.ok());
+      EXPECT_GT(sa->samples, 10000u);
+      EXPECT_GT(sa->intercepted_faces, 0u);
+      EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)), 0)
+          << "ess " << ess << " azimuth " << azimuth;
+      EXPECT_EQ(sa->samples + sa->samples_skipped, sb->samples + sb->samples_skipped);
+    }
 }
 
 TEST(Caster, EveryPixelIsARayOrSkipped) {

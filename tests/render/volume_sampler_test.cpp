@@ -79,6 +79,46 @@ TEST(VolumeSampler, EightBitAgreesBitwiseWithFloatAndWithTheDefinition) {
   }
 }
 
+#if defined(__SSE2__)
+// The four-lane path of the compositor (locate4, interpolate4, index4) against the scalar
+// sample position, locate(), interpolate() and index(), lane by lane, bit for bit.
+TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
+  std::mt19937 rng(5);
+  TransferFunction tf;
+  tf.points = {{20.0, {0, 0, 0, 0}}, {90.0, {1, 0.5f, 0.2f, 0.4f}}, {240.0, {1, 1, 1, 0.9f}}};
+  const ClassificationLut lut(tf, 0.5);
+  for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(9, 1, 4), glm::ivec3(30, 20, 25)}) {
+    const Volume u8 = u8_volume(dims, rng);
+    const VolumeSampler<std::uint8_t> sampler(u8);
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    for (int i = 0; i < 2000; ++i) {
+      // Rays starting around the volume (some samples fall outside and are clamped).
+      const glm::vec3 o(u(rng) * 1.5f * float(dims.x), u(rng) * 1.5f * float(dims.y), u(rng) * 1.5f * float(dims.z));
+      const glm::vec3 d(u(rng), u(rng), u(rng));
+      const float t0 = u(rng) * 3.f, s = 0.05f + std::abs(u(rng));
+      const int k = int(std::abs(u(rng)) * 40.f);
+      const Cells4 c4 = locate4(sampler.cells, o, d, t0, s, k);
+      alignas(16) float values[4];
+      _mm_store_ps(values, sampler.interpolate4(c4));
+      std::uint32_t index[4];
+      lut.index4(_mm_load_ps(values), index);
+      for (int l = 0; l < 4; ++l) {
+        const float seg_start = t0 + float(k + l) * s;
+        const float mid = seg_start + 0.5f * s;
+        const SampleCell cell = sampler.cells.locate(o + mid * d);
+        ASSERT_EQ(c4.base[l], cell.base) << "lane " << l;
+        const float v = sampler.interpolate(cell);
+        std::uint32_t a, b;
+        std::memcpy(&a, &values[l], 4);
+        std::memcpy(&b, &v, 4);
+        ASSERT_EQ(a, b) << "lane " << l << " value " << values[l] << " vs " << v;
+        ASSERT_EQ(index[l], lut.index(v)) << "lane " << l;
+      }
+    }
+  }
+}
+#endif
+
 TEST(ClassificationLut, IndexRoundsAndClampsToTheTable) {
   TransferFunction tf;
   tf.points = {{10.0, {0.f, 0.f, 0.f, 0.f}}, {20.0, {1.f, 1.f, 1.f, 1.f}}};
