@@ -217,6 +217,36 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
         const bool batch4 = cells.di == 1;  // the pair loads of interpolate4
 #endif
         for (; k + 1 < segments; ++k) {
+#if defined(__SSE2__)
+          if constexpr (std::is_same_v<Model, TableModel<std::uint8_t>>) {
+            // Four samples at once where segments k..k+3 are full and hit-free and sample k is
+            // due for its brick test (the next three go unchecked anyway): located, interpolated
+            // and looked up in four lanes with the scalar path's arithmetic, the brick tested on
+            // lane 0, then composited one by one, so the result is bitwise the scalar path's.
+            if (batch4 && unchecked == 0 && k + 4 < segments && next_hit_t >= (t0 + float(k + 3) * s) + s) {
+              const Cells4 c4 = locate4(cells, o, d, t0, s, k);
+              if (ess) {
+                const SampleCell cell0{c4.base[0], c4.i0, c4.j0, c4.k0, 0.f, 0.f, 0.f};  // brick only
+                if (ess->empty(cell0)) {
+                  k = skip_empty(k, cell0);
+                  continue;
+                }
+              }
+              std::uint32_t index[4];
+              model->lut->index4(sampler.interpolate4(c4), index);
+              int l = 0;
+              while (l < 4 && !accumulate(model->lut->rgba_step[index[l]])) ++l;
+              classified += std::uint64_t(std::min(l + 1, 4));
+              if (l < 4) {
+                k += l;
+                stopped = true;
+                break;
+              }
+              k += 3;
+              continue;
+            }
+          }
+#endif
           const float seg_start = t0 + float(k) * s;
           if (!(next_hit_t >= seg_start + s)) break;  // a hit in this segment (or a NaN t)
           const float mid = seg_start + 0.5f * s;
@@ -231,31 +261,6 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
               unchecked = kUncheckedAfterOccupied;
             }
           }
-#if defined(__SSE2__)
-          if constexpr (std::is_same_v<Model, TableModel<std::uint8_t>>) {
-            // Four samples at once where this one and the next three are full, hit-free segments
-            // and sample k was just found in an occupied brick (the next three go unchecked
-            // anyway): located, interpolated and looked up in four lanes with the scalar path's
-            // arithmetic, then composited one by one, so the result is bitwise the same.
-            if ((!ess || unchecked == kUncheckedAfterOccupied) && batch4 && k + 4 < segments &&
-                next_hit_t >= (t0 + float(k + 3) * s) + s) {
-              const Cells4 c4 = locate4(cells, o, d, t0, s, k);
-              std::uint32_t index[4];
-              model->lut->index4(sampler.interpolate4(c4), index);
-              int l = 0;
-              while (l < 4 && !accumulate(model->lut->rgba_step[index[l]])) ++l;
-              classified += std::uint64_t(std::min(l + 1, 4));
-              if (l < 4) {
-                k += l;
-                stopped = true;
-                break;
-              }
-              k += 3;
-              unchecked = 0;
-              continue;
-            }
-          }
-#endif
           ++classified;
           if (accumulate(model->classify(cell))) {
             stopped = true;

@@ -66,6 +66,7 @@ struct CellLocator {
 // instructions there.
 struct Cells4 {
   std::size_t base[4];
+  int i0, j0, k0;  // lane 0's cell (for its brick)
   __m128 fx, fy, fz;
 };
 
@@ -93,6 +94,9 @@ struct Cells4 {
   _mm_store_si128(reinterpret_cast<__m128i*>(kv), kk);
   for (int l = 0; l < 4; ++l)
     r.base[l] = std::size_t(kv[l]) * c.stride_z + std::size_t(jv[l]) * c.stride_y + std::size_t(iv[l]);
+  r.i0 = iv[0];
+  r.j0 = jv[0];
+  r.k0 = kv[0];
   return r;
 }
 #endif
