@@ -92,7 +92,7 @@ FaceRectProjector::FaceRectProjector(const View& view, const PreparedFaces& face
   const double inv_px = 1.0 / view.pixel_size_mm, focal = view.focal_px;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t v = r.begin(); v != r.end(); ++v) {
-      const glm::dvec3 q = faces.world_vertices[v] - eye;
+      const glm::dvec3 q = glm::dvec3(faces.world_vertices[v]) - eye;
       const double x = glm::dot(q, right), y = glm::dot(q, up);
       glm::vec2 p;
       if (!perspective) {
@@ -134,8 +134,8 @@ FaceRectProjector::FaceRectProjector(const View& view, const PreparedFaces& face
 }
 
 FaceRect FaceRectProjector::exact_rect(const glm::uvec3& t) const {
-  return project_triangle_rect(*view_, faces_->world_vertices[t.x], faces_->world_vertices[t.y],
-                               faces_->world_vertices[t.z]);
+  return project_triangle_rect(*view_, glm::dvec3(faces_->world_vertices[t.x]), glm::dvec3(faces_->world_vertices[t.y]),
+                               glm::dvec3(faces_->world_vertices[t.z]));
 }
 
 void BoundingRects::prepare(const PreparedFaces& faces, const View& view) {

@@ -127,7 +127,7 @@ PreparedFaces prepare_faces(const std::vector<TriangleMesh>& meshes) {
     }
     for (auto& r : renumbered)
       if (r == unset) r = next++;
-    for (std::size_t v = 0; v < nv; ++v) out.world_vertices[first_vertex + renumbered[v]] = world[v];
+    for (std::size_t v = 0; v < nv; ++v) out.world_vertices[first_vertex + renumbered[v]] = glm::vec3(world[v]);
 
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t k = r.begin(); k != r.end(); ++k) {

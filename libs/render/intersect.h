@@ -67,7 +67,9 @@ struct BadouelFace {
 struct PreparedFaces {
   std::vector<BadouelFace> faces;
   std::vector<glm::vec3> world_positions;  // 3 per face, for the watertight test
-  std::vector<glm::dvec3> world_vertices;   // all meshes' vertices in world mm, concatenated
+  // All meshes' vertices in world mm, concatenated; float like the hit tests' data (a frame
+  // reads all of them to project them, so half the bytes of double).
+  std::vector<glm::vec3> world_vertices;
   std::vector<glm::uvec3> vertex_index;     // per face, into world_vertices (projected once each)
   std::vector<glm::dvec3> mesh_lo, mesh_hi;  // per mesh: box of all its world vertices (lo > hi: none)
   std::vector<std::uint32_t> mesh_of_face;

@@ -67,8 +67,11 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
     LiveFace* out = live_.data() + chunk_begin(c);
     std::size_t n = 0;
     FaceRectSums s;
+    // A copy of its own: the stores through `out` could alias a shared projector, whose
+    // constants were then reloaded for every face (2.3x the time).
+    const FaceRectProjector proj = projector;
     for (std::size_t f = chunk_begin(c), end = chunk_begin(c + 1); f != end; ++f) {
-      const FaceRect r = projector.rect(f);
+      const FaceRect r = proj.rect(f);
       s.add(r);
       out[n] = {r, std::uint32_t(f)};
       n += !r.empty();

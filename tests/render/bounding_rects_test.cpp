@@ -49,7 +49,7 @@ TEST(BoundingRects, FastRectanglesEqualExactOnes) {
     int compared = 0, clipped = 0;
     for (std::size_t f = 0; f < faces.size(); ++f) {
       const glm::uvec3 t = faces.vertex_index[f];
-      const glm::dvec3 a = faces.world_vertices[t.x], b = faces.world_vertices[t.y], c = faces.world_vertices[t.z];
+      const glm::dvec3 a(faces.world_vertices[t.x]), b(faces.world_vertices[t.y]), c(faces.world_vertices[t.z]);
       bool near_threshold = false, behind = false;
       for (const glm::dvec3& p : {a, b, c}) {
         const glm::dvec3 s = view.project(p);
