@@ -79,7 +79,7 @@ void FaceRectSums::merge(const FaceRectSums& o) {
 }
 
 FaceRectProjector::FaceRectProjector(const View& view, const PreparedFaces& faces, std::vector<glm::vec2>& projected)
-    : view_(&view), faces_(&faces) {
+    : view_(&view), faces_(&faces), vertex_index_(faces.vertex_index.data()) {
   const std::size_t nv = faces.world_vertices.size();
   projected.resize(nv);
   const bool perspective = view.projection == Projection::perspective;

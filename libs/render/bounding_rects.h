@@ -39,19 +39,20 @@ struct FaceRect {
 struct FaceRectSums {
   std::uint64_t n = 0, w = 0, h = 0, area = 0;
   PixelRect all{INT_MAX, INT_MAX, INT_MIN, INT_MIN};  // union of the rectangles
-  // Once per face per frame, without branches: at a million faces about half the rectangles are
-  // empty (no pixel centre inside), in no predictable order.
+  // The grid adds only its compacted non-empty rectangles (at a million faces about half are
+  // empty, in no predictable order: a branch or selects per face cost more than the rest of the
+  // rectangle's work).
   void add(const FaceRect& r) {
-    const int rw = r.x1 - r.x0 + 1, rh = r.y1 - r.y0 + 1;
-    const bool live = (rw > 0) & (rh > 0);
-    n += live;
-    w += live ? std::uint64_t(rw) : 0;
-    h += live ? std::uint64_t(rh) : 0;
-    area += live ? std::uint64_t(rw) * std::uint64_t(rh) : 0;
-    all.x0 = std::min(all.x0, live ? int(r.x0) : INT_MAX);
-    all.y0 = std::min(all.y0, live ? int(r.y0) : INT_MAX);
-    all.x1 = std::max(all.x1, live ? int(r.x1) : INT_MIN);
-    all.y1 = std::max(all.y1, live ? int(r.y1) : INT_MIN);
+    if (r.empty()) return;
+    const std::uint64_t rw = std::uint64_t(r.x1 - r.x0 + 1), rh = std::uint64_t(r.y1 - r.y0 + 1);
+    w += rw;
+    h += rh;
+    area += rw * rh;
+    ++n;
+    all.x0 = std::min(all.x0, int(r.x0));
+    all.y0 = std::min(all.y0, int(r.y0));
+    all.x1 = std::max(all.x1, int(r.x1));
+    all.y1 = std::max(all.y1, int(r.y1));
   }
   void merge(const FaceRectSums& o);
 };
@@ -75,7 +76,9 @@ class FaceRectProjector {
   // The rectangle of face f: the pixel-centre range of its projected vertices, widened by the
   // margin and clipped to the viewport.
   FaceRect rect(std::size_t f) const {
-    const glm::uvec3 t = faces_->vertex_index[f];
+    // Three plain loads (a uvec3 copy went through the stack).
+    const std::uint32_t* vi = &vertex_index_[f].x;
+    const glm::uvec3 t(vi[0], vi[1], vi[2]);
 #if defined(__SSE2__)
     // Lanes (x, y, -x, -y): one min over the three vertices gives (lo x, lo y, -hi x, -hi y), and
     // the same ceil gives x0, y0 and -x1, -y1 (floor(v) = -ceil(-v)).
@@ -116,6 +119,7 @@ class FaceRectProjector {
 
   const View* view_;
   const PreparedFaces* faces_;
+  const glm::uvec3* vertex_index_;  // faces_->vertex_index, held directly (read once per face)
   const glm::vec2* projected_;
 #if defined(__SSE2__)
   __m128 sign_hi_, clamp_lo_, clamp_hi_, offset_;

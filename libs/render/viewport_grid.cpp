@@ -72,10 +72,10 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
     const FaceRectProjector proj = projector;
     for (std::size_t f = chunk_begin(c), end = chunk_begin(c + 1); f != end; ++f) {
       const FaceRect r = proj.rect(f);
-      s.add(r);
       out[n] = {r, std::uint32_t(f)};
       n += !r.empty();
     }
+    for (std::size_t i = 0; i < n; ++i) s.add(out[i].rect);
     live_count_[c] = n;
     sums[c] = s;
   });
