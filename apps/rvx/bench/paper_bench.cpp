@@ -334,9 +334,13 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
     std::map<std::size_t, std::map<std::string, std::vector<MethodRun>>> reps;
     for (int rep = 0; rep < b.reps_fast; ++rep) {
       log << "360x360, paper sizes, repetition " << rep + 1 << " of " << b.reps_fast << " ...\n" << std::flush;
+      // Grid frames (tens of ms) three times per repetition, round robin over the sizes: their
+      // differences (Table 2's growth) are a few ms, so they get the most samples.
+      for (int g = 0; g < 3; ++g)
+        for (std::size_t i = 0; i < paper_faces.size(); ++i)
+          reps[paper_faces[i]]["grid"].push_back(b.run(scenes[i], cam, SurfaceMethod::grid, paper_cells, nullptr, budget, 1));
       for (std::size_t i = 0; i < paper_faces.size(); ++i) {
         auto& r = reps[paper_faces[i]];
-        r["grid"].push_back(b.run(scenes[i], cam, SurfaceMethod::grid, paper_cells, nullptr, budget, 1));
         const MethodRun grid = r["grid"].back();
         const bool slow = frame_rays_n[i] * double(paper_faces[i]) >= 2e8;
         if (rep < b.reps_slow || !slow) {
@@ -552,12 +556,12 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
 
     // The 9,184 -> 1M growth from frames measured side by side: repetitions interleave the two
     // sizes and both cell choices, so a change in the machine's load favours neither size.
-    out << "\nGrowth 9,184 -> 1M faces, 360x360 (grid frames interleaved, medians of " << b.reps_fast << ")\n";
+    out << "\nGrowth 9,184 -> 1M faces, 360x360 (grid frames interleaved, medians of " << 2 * b.reps_fast << ")\n";
     out << cell("cells", 12) << cell("9,184 f", 12) << cell("1M f", 12) << cell("growth", 10) << "\n";
     const Scene s9 = make_scene((*heads)[2]), s1m = make_scene((*heads)[all_faces.size() - 1]);
     std::map<int, std::vector<MethodRun>> r9, r1m;
-    for (int rep = 0; rep < b.reps_fast; ++rep) {
-      log << "growth 9,184 -> 1M, repetition " << rep + 1 << " of " << b.reps_fast << " ...\n" << std::flush;
+    for (int rep = 0; rep < 2 * b.reps_fast; ++rep) {
+      log << "growth 9,184 -> 1M, repetition " << rep + 1 << " of " << 2 * b.reps_fast << " ...\n" << std::flush;
       for (int cells : {0, paper_cells}) {
         r9[cells].push_back(b.run(s9, cam, SurfaceMethod::grid, cells, nullptr, 0, 1));
         r1m[cells].push_back(b.run(s1m, cam, SurfaceMethod::grid, cells, nullptr, 0, 1));
