@@ -1,6 +1,8 @@
 // Ray-triangle tests: analytic hits, degenerate faces, and watertightness on closed meshes.
 #include <gtest/gtest.h>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -105,6 +107,36 @@ TEST(Intersect, WatertightGivesNoOddRaysThroughClosedMeshes) {
   EXPECT_EQ(features.size(), sphere.vertices.size() + 3 * sphere.triangles.size() / 2);
   EXPECT_EQ(count_odd_rays(sphere_faces, features, IntersectTest::watertight).odd, 0u);
   EXPECT_EQ(count_odd_rays(sphere_faces, random_rays_through(sphere, 2000, 6), IntersectTest::watertight).odd, 0u);
+}
+
+// prepare_faces stores each mesh's faces in Morton order of their centroids and renumbers the
+// vertices: the faces must be a permutation of the mesh's triangles (source_face), each with its
+// own placed vertices, inside its mesh's range.
+TEST(Intersect, PreparedFacesArePermutedTrianglesOfTheirMesh) {
+  TriangleMesh a = make_sphere({10, -5, 3}, 20.0, 12, 24);
+  TriangleMesh b = make_box({-30, -10, -5}, {-20, 10, 5});
+  b.transform = glm::translate(glm::dmat4(1.0), glm::dvec3(3, 4, 5));
+  const std::vector<TriangleMesh> meshes = {a, b};
+  const PreparedFaces faces = prepare_faces(meshes);
+  ASSERT_EQ(faces.size(), a.triangles.size() + b.triangles.size());
+  ASSERT_EQ(faces.first_face, (std::vector<std::uint32_t>{0, std::uint32_t(a.triangles.size()),
+                                                          std::uint32_t(faces.size())}));
+  for (std::uint32_t m = 0; m < meshes.size(); ++m) {
+    const auto world = meshes[m].world_vertices();
+    std::vector<int> seen(meshes[m].triangles.size(), 0);
+    for (std::uint32_t f = faces.first_face[m]; f < faces.first_face[m + 1]; ++f) {
+      EXPECT_EQ(faces.mesh_of_face[f], m);
+      const std::uint32_t t = faces.source_face[f];
+      ASSERT_LT(t, meshes[m].triangles.size());
+      ++seen[t];
+      for (int c = 0; c < 3; ++c) {
+        const glm::vec3 expected(world[meshes[m].triangles[t][c]]);
+        EXPECT_EQ(faces.world_positions[3 * f + c], expected);
+        EXPECT_EQ(faces.world_vertices[faces.vertex_index[f][c]], expected);
+      }
+    }
+    for (int n : seen) EXPECT_EQ(n, 1);
+  }
 }
 
 }  // namespace

@@ -283,3 +283,57 @@ TEST(SurfaceMethods, PreparedFacesReusedAcrossFrames) {
 
 }  // namespace
 }  // namespace rvx
+
+namespace rvx {
+namespace {
+
+// One FrameCache through frames of different scenes, sizes, projections and methods: its reused
+// buffers (rectangles, live faces, cell lists, bricks) must never leak one frame into the next.
+TEST(SurfaceMethods, FrameCacheReusedAcrossScenesGivesFreshFrames) {
+  Scene demo = make_demo_scene();
+  Scene sphere;
+  sphere.meshes.push_back(make_sphere({0, 0, 0}, 60.0, 90, 180));  // 31,860 faces
+  sphere.meshes[0].rgba = {0.8f, 0.3f, 0.2f, 0.4f};
+  Scene box;
+  box.meshes.push_back(make_box({-5, -5, -5}, {5, 8, 3}));
+  struct Step {
+    const Scene* scene;
+    int w, h;
+    Projection projection;
+    SurfaceMethod method;
+    int cells;
+  };
+  const Step steps[] = {
+      {&demo, 64, 48, Projection::parallel, SurfaceMethod::grid, 0},
+      {&sphere, 96, 96, Projection::parallel, SurfaceMethod::grid, 0},
+      {&box, 20, 23, Projection::perspective, SurfaceMethod::grid, 7},
+      {&sphere, 50, 70, Projection::perspective, SurfaceMethod::rects, 0},
+      {&demo, 64, 48, Projection::perspective, SurfaceMethod::grid, 1024},
+      {&box, 31, 17, Projection::parallel, SurfaceMethod::rects, 0},
+      {&demo, 40, 40, Projection::parallel, SurfaceMethod::grid, 0},
+  };
+  FrameCache cache;
+  for (const Step& st : steps) {
+    Camera cam;
+    cam.width = st.w;
+    cam.height = st.h;
+    cam.projection = st.projection;
+    cam.azimuth_deg = 25;
+    cam.elevation_deg = 10;
+    RenderSettings s;
+    s.method = st.method;
+    s.cells = st.cells;
+    Image fresh, reused;
+    auto a = render(*st.scene, cam, s, fresh);
+    s.cache = &cache;
+    auto b = render(*st.scene, cam, s, reused);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_TRUE(bitwise_equal(fresh, reused)) << st.w << "x" << st.h;
+    EXPECT_EQ(a->intercepted_faces, b->intercepted_faces);
+    EXPECT_EQ(a->pixel_rect_tests, b->pixel_rect_tests);
+    EXPECT_EQ(a->ray_face_tests, b->ray_face_tests);
+  }
+}
+
+}  // namespace
+}  // namespace rvx

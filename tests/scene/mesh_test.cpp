@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 
 #include "scene/mesh.h"
@@ -36,6 +38,21 @@ TEST(Mesh, TransformPlacesVertices) {
   EXPECT_DOUBLE_EQ(w[7].x, 11.0);
   EXPECT_DOUBLE_EQ(w[7].y, -4.0);
   EXPECT_DOUBLE_EQ(w[7].z, 3.0);
+}
+
+// Without the geometry walk (render() with prepared faces) a bad vertex or index goes
+// unnoticed, while colour and placement are still checked.
+TEST(Mesh, ValidateWithoutGeometryChecksOnlyColourAndPlacement) {
+  TriangleMesh m = make_box({0, 0, 0}, {1, 1, 1});
+  m.vertices[2].y = std::numeric_limits<float>::quiet_NaN();
+  m.triangles[3].z = 99;
+  EXPECT_FALSE(m.validate().empty());
+  EXPECT_TRUE(m.validate(false).empty());
+  m.rgba.a = 1.5f;
+  EXPECT_FALSE(m.validate(false).empty());
+  m.rgba.a = 0.5f;
+  m.transform[3][0] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(m.validate(false).empty());
 }
 
 }  // namespace
