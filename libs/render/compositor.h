@@ -173,16 +173,15 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
         // The common case in a loop of its own: full-length segments holding no surface hit,
         // unshaded. It computes exactly what the general body below does for them, without
         // that body's per-segment tests for hits, partial length and shading.
-        // The accumulator, the counter and the frame constants live in locals here: through
-        // `acc` (captured by reference by the lambdas) every sample stored and reloaded the
-        // colour, and that store-to-load trip lay on the loop's dependency chain.
+        // The accumulator, the counter and the frame constants live in locals here (not in
+        // `acc`, which the lambdas capture by reference and so keep in memory).
         const float next_hit_t = h < n ? hits.hits[h].t : std::numeric_limits<float>::infinity();
         const CellLocator cells = sampler.cells;
         const float ert = p.ert_threshold;
 #if defined(__SSE2__)
         // Colour in one vector (lane 3 unused), alpha broadcast in another, the sample's opacity
-        // taken by a shuffle: glm's vec4 code moved every sample's colour through memory and
-        // general registers to reach its alpha.
+        // taken by a shuffle (glm's vec4 code moved each sample's colour through memory and
+        // general registers to reach its alpha).
         __m128 color = _mm_setr_ps(acc.color.r, acc.color.g, acc.color.b, 0.f);
         __m128 alpha_v = _mm_set1_ps(acc.alpha);
         const __m128 one = _mm_set1_ps(1.f);
