@@ -76,6 +76,14 @@ class FaceRectProjector {
   // The rectangle of face f: the pixel-centre range of its projected vertices, widened by the
   // margin and clipped to the viewport.
   FaceRect rect(std::size_t f) const {
+    FaceRect r;
+    store_rect(f, &r);
+    return r;
+  }
+
+  // rect(f) written to *out; returns whether it is non-empty (decided in the vector registers:
+  // the grid keeps only non-empty ones, and reading the fields back cost more than the test).
+  bool store_rect(std::size_t f, FaceRect* out) const {
     // Three plain loads (a uvec3 copy went through the stack).
     const std::uint32_t* vi = &vertex_index_[f].x;
     const glm::uvec3 t(vi[0], vi[1], vi[2]);
@@ -89,19 +97,27 @@ class FaceRectProjector {
     const __m128 a = load(t.x), b = load(t.y), c = load(t.z);
     // Vertices that cannot be projected are NaN (see the constructor); a sum of NaN is NaN.
     const __m128 sum = _mm_add_ps(_mm_add_ps(a, b), c);
-    if (_mm_movemask_ps(_mm_cmpunord_ps(sum, sum))) return exact_rect(t);
+    if (_mm_movemask_ps(_mm_cmpunord_ps(sum, sum))) {
+      *out = exact_rect(t);
+      return !out->empty();
+    }
     const __m128 lo = _mm_min_ps(_mm_min_ps(a, b), c);
     const __m128 u = _mm_add_ps(_mm_min_ps(_mm_max_ps(lo, clamp_lo_), clamp_hi_), offset_);
     __m128i i = _mm_cvttps_epi32(u);  // exact: |u| < 2^15
     i = _mm_sub_epi32(i, _mm_castps_si128(_mm_cmplt_ps(_mm_cvtepi32_ps(i), u)));  // ceil
     __m128i s = _mm_max_epi16(_mm_packs_epi32(i, i), clip_lo_);  // x0 >= 0, -x1 >= -(w - 1)
-    s = _mm_sub_epi16(_mm_xor_si128(s, negate_hi_), negate_hi_);   // -(-x1) = x1
-    FaceRect r;
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(&r), s);
-    return r;
+    // Empty when x0 + (-x1) > 0 or y0 + (-y1) > 0 (sums within +-16388: no overflow).
+    const __m128i span = _mm_add_epi16(s, _mm_shufflelo_epi16(s, _MM_SHUFFLE(1, 0, 3, 2)));
+    const bool empty = (_mm_movemask_epi8(_mm_cmpgt_epi16(span, _mm_setzero_si128())) & 0xf) != 0;
+    s = _mm_sub_epi16(_mm_xor_si128(s, negate_hi_), negate_hi_);  // -(-x1) = x1
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out), s);
+    return !empty;
 #else
     const glm::vec2 a = projected_[t.x], b = projected_[t.y], c = projected_[t.z];
-    if (std::isnan(a.x + b.x + c.x)) return exact_rect(t);  // a vertex that cannot be projected
+    if (std::isnan(a.x + b.x + c.x)) {  // a vertex that cannot be projected
+      *out = exact_rect(t);
+      return !out->empty();
+    }
     const float lo[4] = {std::min({a.x, b.x, c.x}), std::min({a.y, b.y, c.y}), std::min({-a.x, -b.x, -c.x}),
                          std::min({-a.y, -b.y, -c.y})};
     int r[4];
@@ -110,7 +126,8 @@ class FaceRectProjector {
       const int i = int(u);
       r[k] = std::max(i + (float(i) < u), clip_lo_[k]);
     }
-    return {r[0], r[1], -r[2], -r[3]};
+    *out = FaceRect(r[0], r[1], -r[2], -r[3]);
+    return !out->empty();
 #endif
   }
 

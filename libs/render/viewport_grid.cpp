@@ -71,9 +71,8 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
     // constants were then reloaded for every face (2.3x the time).
     const FaceRectProjector proj = projector;
     for (std::size_t f = chunk_begin(c), end = chunk_begin(c + 1); f != end; ++f) {
-      const FaceRect r = proj.rect(f);
-      out[n] = {r, std::uint32_t(f)};
-      n += !r.empty();
+      out[n].face = std::uint32_t(f);
+      n += proj.store_rect(f, &out[n].rect);
     }
     for (std::size_t i = 0; i < n; ++i) s.add(out[i].rect);
     live_count_[c] = n;
