@@ -87,6 +87,7 @@ inline float corrected_opacity(float step_alpha, float fraction) {
 // instantiation of composite_volume, so the per-sample loop has no virtual call.
 template <class Voxel>
 struct TableModel {
+  using voxel_type = Voxel;
   const VolumeSampler<Voxel>* sampler;
   const ClassificationLut* lut;
   glm::vec4 classify(const SampleCell& c) const { return lut->lookup(sampler->interpolate(c)); }
@@ -94,6 +95,7 @@ struct TableModel {
 
 template <class Voxel>
 struct LabelModel {
+  using voxel_type = Voxel;
   const VolumeSampler<Voxel>* sampler;
   LabelLookup labels;
   glm::vec4 classify(const SampleCell& c) const {
@@ -217,7 +219,8 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
 #endif
         for (; k + 1 < segments; ++k) {
 #if defined(__SSE2__)
-          if constexpr (std::is_same_v<Model, TableModel<std::uint8_t>>) {
+          if constexpr (std::is_same_v<Model, TableModel<typename Model::voxel_type>> &&
+                        kFourLaneVoxel<typename Model::voxel_type>) {
             // Four samples at once where segments k..k+3 are full and hit-free and sample k is
             // due for its brick test (the next three go unchecked anyway): located, interpolated
             // and looked up in four lanes with the scalar path's arithmetic, the brick tested on

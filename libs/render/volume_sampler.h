@@ -101,6 +101,11 @@ struct Cells4 {
 }
 #endif
 
+// Voxel types with the four-lane sampling path (float volumes keep the scalar one).
+template <class Voxel>
+inline constexpr bool kFourLaneVoxel = std::is_same_v<Voxel, std::uint8_t> || std::is_same_v<Voxel, std::int16_t> ||
+                                       std::is_same_v<Voxel, std::uint16_t>;
+
 template <class Voxel>
 struct VolumeSampler {
   const Voxel* data = nullptr;
@@ -157,21 +162,33 @@ struct VolumeSampler {
 #endif
 
 #if defined(__SSE2__)
-  // interpolate() of four located samples, lane by lane with the same arithmetic (8-bit voxels
-  // with di == 1, as interpolate_u8_sse2): per corner pair, the four samples' pairs in one vector.
+  // interpolate() of four located samples, lane by lane with the same arithmetic (8- and 16-bit
+  // voxels with di == 1): per corner pair (a voxel and its +x neighbour, adjacent in memory),
+  // the four samples' pairs in one vector of 32-bit lanes, split into the two voxels.
   [[gnu::always_inline]] __m128 interpolate4(const Cells4& c) const
-    requires std::is_same_v<Voxel, std::uint8_t>
+    requires kFourLaneVoxel<Voxel>
   {
     const std::size_t dj = cells.dj, dk = cells.dk;
+    using Pair = std::conditional_t<sizeof(Voxel) == 1, std::uint16_t, std::uint32_t>;
     auto pair = [&](int l, std::size_t offset) {
-      std::uint16_t v;
-      std::memcpy(&v, data + c.base[l] + offset, 2);
+      Pair v;
+      std::memcpy(&v, data + c.base[l] + offset, sizeof(Pair));
       return int(v);
     };
     auto lerp_x = [&](std::size_t offset) {
       const __m128i v = _mm_setr_epi32(pair(0, offset), pair(1, offset), pair(2, offset), pair(3, offset));
-      const __m128 lo = _mm_cvtepi32_ps(_mm_and_si128(v, _mm_set1_epi32(0xff)));
-      const __m128 hi = _mm_cvtepi32_ps(_mm_srli_epi32(v, 8));
+      __m128i lo_i, hi_i;
+      if constexpr (std::is_same_v<Voxel, std::uint8_t>) {
+        lo_i = _mm_and_si128(v, _mm_set1_epi32(0xff));
+        hi_i = _mm_srli_epi32(v, 8);
+      } else if constexpr (std::is_same_v<Voxel, std::uint16_t>) {
+        lo_i = _mm_and_si128(v, _mm_set1_epi32(0xffff));
+        hi_i = _mm_srli_epi32(v, 16);
+      } else {  // int16: sign-extended halves
+        lo_i = _mm_srai_epi32(_mm_slli_epi32(v, 16), 16);
+        hi_i = _mm_srai_epi32(v, 16);
+      }
+      const __m128 lo = _mm_cvtepi32_ps(lo_i), hi = _mm_cvtepi32_ps(hi_i);
       return _mm_add_ps(lo, _mm_mul_ps(_mm_sub_ps(hi, lo), c.fx));
     };
     const __m128 c00 = lerp_x(0), c10 = lerp_x(dj), c01 = lerp_x(dk), c11 = lerp_x(dk + dj);

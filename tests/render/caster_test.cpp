@@ -41,19 +41,13 @@ TEST(Caster, ImageDoesNotDependOnThreadCount) {
   EXPECT_EQ(a->intercepted_faces, c->intercepted_faces);
 }
 
-// 8-bit volumes composite through a four-lane path (compositor.h); the same voxel values as
-// floats take the scalar one. The images must agree bit for bit, with and without empty-space
-// skipping, with a mesh splitting segments and early termination cutting rays short.
-TEST(Caster, EightBitVolumeRendersAsItsFloatCopy) {
-  Scene scene = make_demo_scene();
-  const auto& hu = std::get<std::vector<std::int16_t>>(scene.volume->voxels);
-  std::vector<std::uint8_t> u8(hu.size());
-  for (std::size_t i = 0; i < hu.size(); ++i) u8[i] = std::uint8_t(std::clamp((int(hu[i]) + 1024) / 12, 0, 255));
-  scene.volume->voxels = u8;
-  scene.transfer_function.points = {{80.0, {0, 0, 0, 0}}, {95.0, {0.9f, 0.6f, 0.5f, 0.05f}},
-                                    {110.0, {1, 0.8f, 0.7f, 0.3f}}, {200.0, {1, 1, 1, 0.9f}}};
+// 8- and 16-bit volumes composite through a four-lane path (compositor.h); the same voxel
+// values as floats take the scalar one. The images must agree bit for bit, with and without
+// empty-space skipping, with a mesh splitting segments and early termination cutting rays short.
+void expect_renders_as_float_copy(const Scene& scene, const std::string& what) {
   Scene as_float = scene;
-  as_float.volume->voxels = std::vector<float>(u8.begin(), u8.end());
+  as_float.volume->voxels = std::visit(
+      [](const auto& v) { return VoxelStorage(std::vector<float>(v.begin(), v.end())); }, scene.volume->voxels);
   for (const bool ess : {true, false})
     for (const double azimuth : {0.0, 37.0, 120.0}) {
       Camera cam = demo_camera(72);
@@ -67,9 +61,29 @@ TEST(Caster, EightBitVolumeRendersAsItsFloatCopy) {
       EXPECT_GT(sa->samples, 10000u);
       EXPECT_GT(sa->intercepted_faces, 0u);
       EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)), 0)
-          << "ess " << ess << " azimuth " << azimuth;
+          << what << " ess " << ess << " azimuth " << azimuth;
       EXPECT_EQ(sa->samples + sa->samples_skipped, sb->samples + sb->samples_skipped);
     }
+}
+
+TEST(Caster, IntegerVolumesRenderAsTheirFloatCopies) {
+  const Scene ct = make_demo_scene();  // int16 HU
+  ASSERT_TRUE(std::holds_alternative<std::vector<std::int16_t>>(ct.volume->voxels));
+  expect_renders_as_float_copy(ct, "int16");
+  const auto& hu = std::get<std::vector<std::int16_t>>(ct.volume->voxels);
+  Scene u16 = ct;
+  std::vector<std::uint16_t> shifted(hu.size());
+  for (std::size_t i = 0; i < hu.size(); ++i) shifted[i] = std::uint16_t(int(hu[i]) + 1024);
+  u16.volume->voxels = shifted;
+  for (auto& p : u16.transfer_function.points) p.value += 1024.0;
+  expect_renders_as_float_copy(u16, "uint16");
+  Scene u8 = ct;
+  std::vector<std::uint8_t> bytes(hu.size());
+  for (std::size_t i = 0; i < hu.size(); ++i) bytes[i] = std::uint8_t(std::clamp((int(hu[i]) + 1024) / 12, 0, 255));
+  u8.volume->voxels = bytes;
+  u8.transfer_function.points = {{80.0, {0, 0, 0, 0}}, {95.0, {0.9f, 0.6f, 0.5f, 0.05f}},
+                                 {110.0, {1, 0.8f, 0.7f, 0.3f}}, {200.0, {1, 1, 1, 0.9f}}};
+  expect_renders_as_float_copy(u8, "uint8");
 }
 
 TEST(Caster, EveryPixelIsARayOrSkipped) {

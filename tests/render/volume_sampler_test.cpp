@@ -87,9 +87,21 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
   TransferFunction tf;
   tf.points = {{20.0, {0, 0, 0, 0}}, {90.0, {1, 0.5f, 0.2f, 0.4f}}, {240.0, {1, 1, 1, 0.9f}}};
   const ClassificationLut lut(tf, 0.5);
-  for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(9, 1, 4), glm::ivec3(30, 20, 25)}) {
-    const Volume u8 = u8_volume(dims, rng);
-    const VolumeSampler<std::uint8_t> sampler(u8);
+  for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(9, 1, 4), glm::ivec3(30, 20, 25)})
+    for (int type = 0; type < 3; ++type) {
+    Volume volume = u8_volume(dims, rng);
+    const auto& bytes = std::get<std::vector<std::uint8_t>>(volume.voxels);
+    // The same grid as 16-bit voxels, signed (values -32000 .. 32000) and unsigned.
+    if (type == 1) {
+      std::vector<std::int16_t> v(bytes.size());
+      for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::int16_t((int(bytes[i]) - 128) * 250);
+      volume.voxels = std::move(v);
+    } else if (type == 2) {
+      std::vector<std::uint16_t> v(bytes.size());
+      for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::uint16_t(int(bytes[i]) * 257);
+      volume.voxels = std::move(v);
+    }
+    auto check = [&](const auto& sampler) {
     std::uniform_real_distribution<float> u(-1.f, 1.f);
     for (int i = 0; i < 2000; ++i) {
       // Rays starting around the volume (some samples fall outside and are clamped).
@@ -111,11 +123,15 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
         std::uint32_t a, b;
         std::memcpy(&a, &values[l], 4);
         std::memcpy(&b, &v, 4);
-        ASSERT_EQ(a, b) << "lane " << l << " value " << values[l] << " vs " << v;
+        ASSERT_EQ(a, b) << "type " << type << " lane " << l << " value " << values[l] << " vs " << v;
         ASSERT_EQ(index[l], lut.index(v)) << "lane " << l;
       }
     }
-  }
+    };
+    if (type == 0) check(VolumeSampler<std::uint8_t>(volume));
+    if (type == 1) check(VolumeSampler<std::int16_t>(volume));
+    if (type == 2) check(VolumeSampler<std::uint16_t>(volume));
+    }
 }
 #endif
 
