@@ -147,10 +147,4 @@ void BoundingRects::prepare(const PreparedFaces& faces, const View& view) {
   });
 }
 
-std::vector<FaceRect> project_face_rects(const View& view, const PreparedFaces& faces) {
-  BoundingRects rects;
-  rects.prepare(faces, view);
-  return rects.rects();
-}
-
 }  // namespace rvx

@@ -147,8 +147,6 @@ class FaceRectProjector {
 #endif
 };
 
-std::vector<FaceRect> project_face_rects(const View& view, const PreparedFaces& faces);
-
 class BoundingRects {
  public:
   void prepare(const PreparedFaces& faces, const View& view);
