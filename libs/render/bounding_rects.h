@@ -91,7 +91,8 @@ class FaceRectProjector {
     // Lanes (x, y, -x, -y): one min over the three vertices gives (lo x, lo y, -hi x, -hi y), and
     // the same ceil gives x0, y0 and -x1, -y1 (floor(v) = -ceil(-v)).
     auto load = [&](std::uint32_t v) {
-      const __m128 p = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(projected_ + v)));
+      // __m64 may alias the floats; a double load would not.
+      const __m128 p = _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(projected_ + v));
       return _mm_xor_ps(_mm_movelh_ps(p, p), sign_hi_);
     };
     const __m128 a = load(t.x), b = load(t.y), c = load(t.z);

@@ -101,7 +101,8 @@ struct Cells4 {
 }
 #endif
 
-// Voxel types with the four-lane sampling path (float volumes keep the scalar one).
+// Voxel types with the four-lane sampling path. Float volumes keep the scalar one, which is
+// also the reference the four-lane path is tested against (bit for bit, same voxel values).
 template <class Voxel>
 inline constexpr bool kFourLaneVoxel = std::is_same_v<Voxel, std::uint8_t> || std::is_same_v<Voxel, std::int16_t> ||
                                        std::is_same_v<Voxel, std::uint16_t>;
