@@ -1,5 +1,7 @@
 #include "render/empty_space.h"
 
+#include <cstring>
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -140,14 +142,38 @@ EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassificat
   });
 }
 
+std::uint64_t volume_fingerprint(const Volume& volume, const LabelVolume* labels) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](std::uint64_t x) { h = (h ^ x) * 1099511628211ull; };
+  auto sample = [&](const auto& values) {
+    using T = typename std::decay_t<decltype(values)>::value_type;
+    const std::size_t n = values.size();
+    mix(n);
+    mix(sizeof(T));
+    const std::size_t count = std::min<std::size_t>(n, 4096);
+    for (std::size_t i = 0; i < count; ++i) {
+      const T v = values[i * n / count];
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &v, sizeof(T));
+      mix(bits);
+    }
+  };
+  mix(volume.voxels.index());
+  std::visit(sample, volume.voxels);
+  if (labels) sample(labels->labels);
+  return h;
+}
+
 const EmptySpaceMap& EmptySpaceCache::get(const Volume& volume, const LabelVolume* labels,
                                           const ClassificationLut& lut,
                                           const LabelClassification* label_classes) {
   const void* voxels = std::visit([](const auto& v) -> const void* { return v.data(); }, volume.voxels);
   const void* label_data = labels ? labels->labels.data() : nullptr;
+  const std::uint64_t fingerprint = volume_fingerprint(volume, labels);
   if (bricks_.voxels != voxels || bricks_.labels != label_data || bricks_.dims != volume.geometry.dims ||
-      bricks_.brick_count() == 0) {
+      bricks_.fingerprint != fingerprint || bricks_.brick_count() == 0) {
     bricks_ = build_minmax_bricks(volume, labels);
+    bricks_.fingerprint = fingerprint;
     ++brick_builds;
     have_map_ = false;
   }

@@ -33,13 +33,19 @@ struct MinMaxBricks {
   std::vector<float> lo, hi;
   std::vector<std::uint32_t> label_begin;  // CSR: labels of brick b are label_values[begin[b]..begin[b+1])
   std::vector<Label> label_values;
-  // What the bricks were built from, to notice a different volume.
+  // What the bricks were built from, to notice a different volume: the buffers, and a
+  // fingerprint of their contents (another volume can be allocated where a freed one was).
   const void* voxels = nullptr;
   const void* labels = nullptr;
+  std::uint64_t fingerprint = 0;
   std::size_t brick_count() const { return lo.size(); }
 };
 
 MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels);
+
+// A hash of the voxel type, count and 4,096 evenly spread voxels (and labels): cheap enough for
+// every frame, and different for a different volume at the same address.
+std::uint64_t volume_fingerprint(const Volume& volume, const LabelVolume* labels);
 
 struct EmptySpaceMap {
   glm::ivec3 count{0};
@@ -60,6 +66,9 @@ class EmptySpaceCache {
   // `labels` (with `label_classes`) when the scene is segmented, else null.
   const EmptySpaceMap& get(const Volume& volume, const LabelVolume* labels, const ClassificationLut& lut,
                            const LabelClassification* label_classes);
+  // Forgets the bricks: for voxels edited in place (the fingerprint samples 4,096 voxels, so a
+  // small edit may go unnoticed).
+  void invalidate() { bricks_ = {}; have_map_ = false; }
   int brick_builds = 0;  // how often the min/max bricks were (re)built
   int map_builds = 0;    // how often the occupancy was (re)computed
 

@@ -3,6 +3,8 @@
 // transparency changes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstring>
 
 #include "render/caster.h"
@@ -88,6 +90,34 @@ TEST(EmptySpace, SegmentedSceneBitwiseIdentical) {
   EXPECT_TRUE(bitwise_equal(p.on, p.off));
   EXPECT_GT(p.on_stats.samples_skipped, p.on_stats.samples);  // most of the box is hidden label 0
   EXPECT_EQ(p.on_stats.samples + p.on_stats.samples_skipped, p.off_stats.samples);
+}
+
+// Another volume in the same buffer (same address, same dims: what a freed and reallocated one
+// can look like) must not reuse the old bricks; the image equals a fresh one.
+TEST(EmptySpace, CacheNoticesNewContentsAtTheSameAddress) {
+  Scene scene = make_demo_scene();
+  FrameCache frame_cache;
+  RenderSettings rs;
+  rs.cache = &frame_cache;
+  Camera cam;
+  cam.width = cam.height = 40;
+  Image img;
+  ASSERT_TRUE(render(scene, cam, rs, img).ok());
+  auto& hu = std::get<std::vector<std::int16_t>>(scene.volume->voxels);
+  const void* address = hu.data();
+  // Turn the head upside down in place (reversed voxel order): the same values, elsewhere (the
+  // phantom is left-right symmetric, not top-bottom).
+  std::reverse(hu.begin(), hu.end());
+  ASSERT_EQ(address, static_cast<const void*>(hu.data()));
+  Image cached, fresh;
+  ASSERT_TRUE(render(scene, cam, rs, cached).ok());
+  EXPECT_EQ(frame_cache.empty_space.brick_builds, 2);
+  ASSERT_TRUE(render(scene, cam, RenderSettings{}, fresh).ok());
+  EXPECT_EQ(std::memcmp(cached.pixels.data(), fresh.pixels.data(), cached.pixels.size() * sizeof(glm::vec4)), 0);
+  // An explicit invalidate() rebuilds too.
+  frame_cache.empty_space.invalidate();
+  ASSERT_TRUE(render(scene, cam, rs, cached).ok());
+  EXPECT_EQ(frame_cache.empty_space.brick_builds, 3);
 }
 
 TEST(EmptySpace, CacheRebuildsMapOnlyWhenTransparencyChanges) {
