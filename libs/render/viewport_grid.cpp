@@ -55,10 +55,11 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
   // per cell of its own: no atomics, no cache lines shared between threads, and at a million
   // faces the later passes skip the half of the faces whose rectangle holds no pixel centre.
   // Chunk c's entries in a cell follow chunk c - 1's, so every cell lists its faces in face
-  // order however many chunks there are.
+  // order however many chunks there are. Four chunks per thread, so that a thread the
+  // (shared) machine holds back does not leave the others waiting at each pass.
   const std::size_t nfaces = faces.size();
   const std::size_t chunks =
-      std::clamp<std::size_t>(nfaces / 8192, 1, std::size_t(std::max(1, tbb::this_task_arena::max_concurrency())));
+      std::clamp<std::size_t>(nfaces / 8192, 1, 4 * std::size_t(std::max(1, tbb::this_task_arena::max_concurrency())));
   auto chunk_begin = [&](std::size_t c) { return c * nfaces / chunks; };
   live_.resize(nfaces + 1);  // + 1: the branch-free store past the last live entry
   live_count_.assign(chunks, 0);
