@@ -92,15 +92,25 @@ TEST(EmptySpace, SegmentedSceneBitwiseIdentical) {
   EXPECT_EQ(p.on_stats.samples + p.on_stats.samples_skipped, p.off_stats.samples);
 }
 
+// A square view rendering through one kept FrameCache, as an application's view does.
+struct CachedView {
+  FrameCache frame_cache;
+  RenderSettings rs;
+  Camera cam;
+  explicit CachedView(int size) {
+    rs.cache = &frame_cache;
+    cam.width = cam.height = size;
+  }
+};
+
 // Another volume in the same buffer (same address, same dims: what a freed and reallocated one
 // can look like) must not reuse the old bricks; the image equals a fresh one.
 TEST(EmptySpace, CacheNoticesNewContentsAtTheSameAddress) {
   Scene scene = make_demo_scene();
-  FrameCache frame_cache;
-  RenderSettings rs;
-  rs.cache = &frame_cache;
-  Camera cam;
-  cam.width = cam.height = 40;
+  CachedView view(40);
+  FrameCache& frame_cache = view.frame_cache;
+  const RenderSettings& rs = view.rs;
+  const Camera& cam = view.cam;
   Image img;
   ASSERT_TRUE(render(scene, cam, rs, img).ok());
   auto& hu = std::get<std::vector<std::int16_t>>(scene.volume->voxels);
@@ -122,12 +132,10 @@ TEST(EmptySpace, CacheNoticesNewContentsAtTheSameAddress) {
 
 TEST(EmptySpace, CacheRebuildsMapOnlyWhenTransparencyChanges) {
   const Scene scene = make_demo_scene();
-  FrameCache frame_cache;
-  EmptySpaceCache& cache = frame_cache.empty_space;
-  RenderSettings rs;
-  rs.cache = &frame_cache;
-  Camera cam;
-  cam.width = cam.height = 24;
+  CachedView view(24);
+  EmptySpaceCache& cache = view.frame_cache.empty_space;
+  const RenderSettings& rs = view.rs;
+  const Camera& cam = view.cam;
   Image img;
   ASSERT_TRUE(render(scene, cam, rs, img).ok());
   ASSERT_TRUE(render(scene, cam, rs, img).ok());
