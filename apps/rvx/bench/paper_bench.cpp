@@ -82,6 +82,18 @@ json to_json(const MethodRun& r) {
           {"samples", r.samples},        {"repetitions", r.repetitions}};
 }
 
+// A scene's faces prepared once (view-independent) and how long that took.
+struct SceneFaces {
+  PreparedFaces faces;
+  double prepare_ms = 0.0;
+  SceneFaces() = default;
+  explicit SceneFaces(const Scene& scene) {
+    const auto t = Clock::now();
+    faces = prepare_faces(scene.meshes);
+    prepare_ms = ms_since(t);
+  }
+};
+
 struct Bench {
   const PaperBenchOptions& opt;
   std::ostream& out;
@@ -95,15 +107,18 @@ struct Bench {
   // Full hybrid frames and the surface pass, medians of `reps`. When the brute or rects geometry
   // would exceed `budget_tests` pixel/face tests, it is timed on a sample of rays and scaled; the
   // total is then the grid frame's volume part plus the scaled geometry (labelled).
+  // `scene_faces`: the scene's faces prepared once by a caller that runs it many times; null:
+  // prepared here.
   MethodRun run(const Scene& scene, const Camera& cam, SurfaceMethod method, int cells,
                 const MethodRun* grid_ref, double budget_tests, int reps_override = 0,
-                double pass_budget = 0.0) {
+                double pass_budget = 0.0, const SceneFaces* scene_faces = nullptr) {
     // The faces are prepared once per scene (world positions, planes: view-independent), as an
     // application rendering many frames of one scene does; the time is reported on its own.
-    const auto tp = Clock::now();
-    const PreparedFaces prepared = prepare_faces(scene.meshes);
+    const SceneFaces own = scene_faces ? SceneFaces{} : SceneFaces(scene);
+    const SceneFaces& sf = scene_faces ? *scene_faces : own;
+    const PreparedFaces& prepared = sf.faces;
     MethodRun r;
-    r.faces_prepare_ms = ms_since(tp);
+    r.faces_prepare_ms = sf.prepare_ms;
     r.method = to_string(method);
     const std::uint64_t faces = [&] {
       std::uint64_t n = 0;
@@ -325,9 +340,11 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
   // medians per method and face count.
   {
     std::vector<Scene> scenes;
+    std::vector<SceneFaces> faces_of;
     std::vector<double> frame_rays_n;
     for (std::size_t i = 0; i < paper_faces.size(); ++i) {
       scenes.push_back(make_scene((*heads)[i]));
+      faces_of.emplace_back(scenes.back());
       frame_rays_n.push_back(double(frame_rays(scenes.back(), cam, 1 << 30).total_rays));
     }
     const double pass_budget = opt.quick ? 3e8 : 0.0;
@@ -338,14 +355,15 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
       // differences (Table 2's growth) are a few ms, so they get the most samples.
       for (int g = 0; g < 3; ++g)
         for (std::size_t i = 0; i < paper_faces.size(); ++i)
-          reps[paper_faces[i]]["grid"].push_back(b.run(scenes[i], cam, SurfaceMethod::grid, paper_cells, nullptr, budget, 1));
+          reps[paper_faces[i]]["grid"].push_back(
+              b.run(scenes[i], cam, SurfaceMethod::grid, paper_cells, nullptr, budget, 1, 0.0, &faces_of[i]));
       for (std::size_t i = 0; i < paper_faces.size(); ++i) {
         auto& r = reps[paper_faces[i]];
         const MethodRun grid = r["grid"].back();
         const bool slow = frame_rays_n[i] * double(paper_faces[i]) >= 2e8;
         if (rep < b.reps_slow || !slow) {
-          r["rects"].push_back(b.run(scenes[i], cam, SurfaceMethod::rects, paper_cells, &grid, budget, 1, pass_budget));
-          r["brute"].push_back(b.run(scenes[i], cam, SurfaceMethod::brute, paper_cells, &grid, budget, 1, pass_budget));
+          r["rects"].push_back(b.run(scenes[i], cam, SurfaceMethod::rects, paper_cells, &grid, budget, 1, pass_budget, &faces_of[i]));
+          r["brute"].push_back(b.run(scenes[i], cam, SurfaceMethod::brute, paper_cells, &grid, budget, 1, pass_budget, &faces_of[i]));
         }
       }
     }
@@ -559,12 +577,13 @@ Result<std::string> run_paper_bench(const PaperBenchOptions& opt, std::ostream& 
     out << "\nGrowth 9,184 -> 1M faces, 360x360 (grid frames interleaved, medians of " << 2 * b.reps_fast << ")\n";
     out << cell("cells", 12) << cell("9,184 f", 12) << cell("1M f", 12) << cell("growth", 10) << "\n";
     const Scene s9 = make_scene((*heads)[2]), s1m = make_scene((*heads)[all_faces.size() - 1]);
+    const SceneFaces f9(s9), f1m(s1m);  // once, not per repetition (1M faces: ~0.1 s each)
     std::map<int, std::vector<MethodRun>> r9, r1m;
     for (int rep = 0; rep < 2 * b.reps_fast; ++rep) {
       log << "growth 9,184 -> 1M, repetition " << rep + 1 << " of " << 2 * b.reps_fast << " ...\n" << std::flush;
       for (int cells : {0, paper_cells}) {
-        r9[cells].push_back(b.run(s9, cam, SurfaceMethod::grid, cells, nullptr, 0, 1));
-        r1m[cells].push_back(b.run(s1m, cam, SurfaceMethod::grid, cells, nullptr, 0, 1));
+        r9[cells].push_back(b.run(s9, cam, SurfaceMethod::grid, cells, nullptr, 0, 1, 0.0, &f9));
+        r1m[cells].push_back(b.run(s1m, cam, SurfaceMethod::grid, cells, nullptr, 0, 1, 0.0, &f1m));
       }
     }
     for (int cells : {0, paper_cells}) {
