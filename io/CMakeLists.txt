@@ -21,9 +21,12 @@ add_library(rvx_io
   json_document.h
   load_control.h
   dicom_series.h dicom_series.cpp
+  dicom_attributes.h dicom_attributes.cpp
+  rt_plan.h rt_plan.cpp
+  rt_struct.h rt_struct.cpp
   head_mesh.h head_mesh.cpp
 )
 target_include_directories(rvx_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools PNG::PNG nlohmann_json::nlohmann_json
-  DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls ZLIB::ZLIB)
+  DCMTK::dcmdata DCMTK::dcmrt DCMTK::dcmjpeg DCMTK::dcmjpls ZLIB::ZLIB)
 target_compile_definitions(rvx_io PRIVATE _USE_MATH_DEFINES)

@@ -1,14 +1,12 @@
 #include "io/dicom_series.h"
 
+#include "io/dicom_attributes.h"
+
 #include <dcmtk/config/osconfig.h>  // must come first
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcfilefo.h>
 #include <dcmtk/dcmdata/dcpixel.h>
-#include <dcmtk/dcmdata/dcrledrg.h>
 #include <dcmtk/dcmdata/dcxfer.h>
-#include <dcmtk/dcmjpeg/djdecode.h>
-#include <dcmtk/dcmjpls/djdecode.h>
-#include <dcmtk/oflog/oflog.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,70 +23,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Codecs register once per process; DCMTK's own log is silenced because every problem is
-// reported through our messages instead.
-void init_dcmtk() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    OFLog::configure(OFLogger::OFF_LOG_LEVEL);
-    DJDecoderRegistration::registerCodecs();
-    DJLSDecoderRegistration::registerCodecs();
-    DcmRLEDecoderRegistration::registerCodecs();
-  });
-}
+using dicom::get_double;
+using dicom::get_doubles;
+using dicom::get_int;
+using dicom::get_string;
+using dicom::has_bad_int;
+using dicom::init_dcmtk;
+using dicom::sequence_item;
 
 std::string fmt(double v, int precision = 4) {
   std::ostringstream o;
   o.precision(precision);
   o << v;
   return o.str();
-}
-
-std::string get_string(DcmItem* item, const DcmTagKey& key) {
-  OFString s;
-  if (item && item->findAndGetOFStringArray(key, s).good()) {
-    std::string r = s.c_str();
-    while (!r.empty() && (r.back() == ' ' || r.back() == '\0')) r.pop_back();
-    return r;
-  }
-  return {};
-}
-
-bool get_doubles(DcmItem* item, const DcmTagKey& key, double* out, int n) {
-  // DCMTK zeroes the output on failure; keep the caller's default instead.
-  if (!item) return false;
-  double tmp[16];
-  for (int i = 0; i < n && i < 16; ++i)
-    if (item->findAndGetFloat64(key, tmp[i], i).bad() || !std::isfinite(tmp[i])) return false;
-  std::copy(tmp, tmp + std::min(n, 16), out);
-  return true;
-}
-
-bool get_double(DcmItem* item, const DcmTagKey& key, double& out) { return get_doubles(item, key, &out, 1); }
-
-int get_int(DcmItem* item, const DcmTagKey& key, int fallback) {
-  Sint32 v;
-  if (item && item->findAndGetSint32(key, v).good()) return int(v);
-  Uint16 u;
-  if (item && item->findAndGetUint16(key, u).good()) return int(u);
-  return fallback;
-}
-
-// Present but unparsable (a bad VR or value, e.g. NumberOfFrames "1A") is an error, not a default.
-bool has_bad_int(DcmItem* item, const DcmTagKey& key) {
-  if (!item || !item->tagExistsWithValue(key)) return false;
-  const std::string text = get_string(item, key);
-  if (!text.empty() && text.find_first_not_of("0123456789+- ") != std::string::npos) return true;
-  Sint32 v;
-  if (item->findAndGetSint32(key, v).good()) return false;
-  Uint16 u;
-  return item->findAndGetUint16(key, u).bad();
-}
-
-DcmItem* sequence_item(DcmItem* item, const DcmTagKey& seq, int index = 0) {
-  DcmItem* out = nullptr;
-  if (item && item->findAndGetSequenceItem(seq, out, index).good()) return out;
-  return nullptr;
 }
 
 // First two bytes of a file without the 128-byte preamble are a group number; DICOM files
@@ -150,6 +97,8 @@ ParsedFile parse_file(const std::string& path) {
   s.modality = get_string(ds, DCM_Modality);
   s.description = get_string(ds, DCM_SeriesDescription);
   s.series_number = get_int(ds, DCM_SeriesNumber, 0);
+  s.frame_of_reference_uid = get_string(ds, DCM_FrameOfReferenceUID);
+  s.patient_position = get_string(ds, DCM_PatientPosition);
   const std::string image_type = get_string(ds, DCM_ImageType);
   s.localizer = image_type.find("LOCALIZER") != std::string::npos;
   s.rows = get_int(ds, DCM_Rows, 0);
@@ -522,6 +471,8 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
   Volume vol;
   vol.geometry = g;
   vol.modality = s.modality;
+  vol.frame_of_reference_uid = s.frame_of_reference_uid;
+  vol.patient_position = s.patient_position;
   std::vector<T> voxels;
   try {
     voxels.assign(g.voxel_count(), T{});

@@ -54,6 +54,7 @@ struct DicomStack {
   std::string id;          // what --series accepts: the UID, or "UID#n" when the series splits
   std::string series_uid;
   std::string modality, description;
+  std::string frame_of_reference_uid, patient_position;
   int series_number = 0;
   bool localizer = false;
   std::size_t file_count = 0;

@@ -3,6 +3,8 @@ add_library(rvx_scene
   scene/result.h
   scene/volume.h scene/volume.cpp
   scene/mesh.h scene/mesh.cpp
+  scene/beam.h scene/beam.cpp
+  scene/structure_set.h scene/structure_set.cpp
   scene/camera.h scene/camera.cpp
   scene/classification.h scene/classification.cpp
   scene/label_volume.h scene/label_volume.cpp

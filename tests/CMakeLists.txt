@@ -70,3 +70,11 @@ add_dependencies(classify_cli_tests rvx)
 
 rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_render)
 add_dependencies(bench_cli_tests rvx)
+
+# Radiotherapy (issue 10): beam geometry in IEC 61217, beam surfaces.
+rvx_test(beam_tests SOURCES scene/beam_test.cpp scene/structure_set_test.cpp LIBS rvx_scene)
+add_library(rvx_rt_test_writer STATIC io/rt_test_writer.h io/rt_test_writer.cpp)
+target_link_libraries(rvx_rt_test_writer PUBLIC DCMTK::dcmdata)
+rvx_test(rt_io_tests SOURCES io/rt_plan_test.cpp io/rt_struct_test.cpp
+         LIBS rvx_io rvx_rt_test_writer nlohmann_json::nlohmann_json)
+target_include_directories(rt_io_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)

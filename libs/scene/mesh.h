@@ -15,6 +15,8 @@ struct TriangleMesh {
   std::vector<glm::uvec3> triangles;
   glm::vec4 rgba{0.9f, 0.9f, 0.9f, 1.0f};  // flat colour and opacity of one surface crossing
   glm::dmat4 transform{1.0};                 // mesh frame -> LPS mm
+  // Index into Scene::beams when this is a beam's surface (see scene/beam.h); -1 otherwise.
+  int beam = -1;
 
   // Empty string if usable; otherwise the problem (NaN coordinates, out-of-range indices...).
   // geometry false: colour and transform only, not every vertex and triangle.

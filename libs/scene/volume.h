@@ -48,6 +48,10 @@ struct Volume {
   VolumeGeometry geometry;
   VoxelStorage voxels = std::vector<float>{};
   std::string modality;  // "CT", "MR", ... when known
+  // DICOM only: FrameOfReferenceUID (plans and structure sets must share it) and the
+  // PatientPosition code (HFS, ...) the images were taken in; empty when unknown.
+  std::string frame_of_reference_uid;
+  std::string patient_position;
 
   double value(int i, int j, int k) const;
   // Minimum and maximum voxel value; {0, 0} for an empty volume.

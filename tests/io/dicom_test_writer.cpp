@@ -52,7 +52,8 @@ void write_dicom(const std::string& path, const SliceSpec& s) {
   put(DCM_ImageType, s.image_type);
   put(DCM_SeriesNumber, std::to_string(s.series_number));
   put(DCM_InstanceNumber, std::to_string(s.instance_number));
-  put(DCM_FrameOfReferenceUID, "1.2.826.0.1.3680043.9.7777.9");
+  put(DCM_FrameOfReferenceUID, s.frame_of_reference_uid);
+  if (!s.patient_position.empty()) put(DCM_PatientPosition, s.patient_position);
   const std::string iop = ds(s.row_cosine.x) + "\\" + ds(s.row_cosine.y) + "\\" + ds(s.row_cosine.z) + "\\" +
                           ds(s.column_cosine.x) + "\\" + ds(s.column_cosine.y) + "\\" + ds(s.column_cosine.z);
   auto ipp_text = [&](const glm::dvec3& p) { return ds(p.x) + "\\" + ds(p.y) + "\\" + ds(p.z); };

@@ -16,6 +16,8 @@ struct SliceSpec {
   std::string sop_uid;  // default: derived from series uid and instance
   std::string modality = "CT";
   std::string description = "test series";
+  std::string frame_of_reference_uid = "1.2.826.0.1.3680043.9.7777.9";
+  std::string patient_position;             // empty: tag omitted
   std::string image_type = "ORIGINAL\\PRIMARY\\AXIAL";
   int series_number = 1;
   int instance_number = 1;

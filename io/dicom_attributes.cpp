@@ -1,0 +1,90 @@
+#include "io/dicom_attributes.h"
+
+#include <dcmtk/dcmdata/dcrledrg.h>
+#include <dcmtk/dcmjpeg/djdecode.h>
+#include <dcmtk/dcmjpls/djdecode.h>
+#include <dcmtk/oflog/oflog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <mutex>
+
+namespace rvx::dicom {
+
+void init_dcmtk() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    OFLog::configure(OFLogger::OFF_LOG_LEVEL);
+    DJDecoderRegistration::registerCodecs();
+    DJLSDecoderRegistration::registerCodecs();
+    DcmRLEDecoderRegistration::registerCodecs();
+  });
+}
+
+std::string get_string(DcmItem* item, const DcmTagKey& key) {
+  OFString s;
+  if (item && item->findAndGetOFStringArray(key, s).good()) {
+    std::string r = s.c_str();
+    while (!r.empty() && (r.back() == ' ' || r.back() == '\0')) r.pop_back();
+    return r;
+  }
+  return {};
+}
+
+bool get_doubles(DcmItem* item, const DcmTagKey& key, double* out, int n) {
+  // DCMTK zeroes the output on failure; keep the caller's default instead.
+  if (!item) return false;
+  double tmp[16];
+  for (int i = 0; i < n && i < 16; ++i)
+    if (item->findAndGetFloat64(key, tmp[i], i).bad() || !std::isfinite(tmp[i])) return false;
+  std::copy(tmp, tmp + std::min(n, 16), out);
+  return true;
+}
+
+bool get_double(DcmItem* item, const DcmTagKey& key, double& out) { return get_doubles(item, key, &out, 1); }
+
+int get_int(DcmItem* item, const DcmTagKey& key, int fallback) {
+  Sint32 v;
+  if (item && item->findAndGetSint32(key, v).good()) return int(v);
+  Uint16 u;
+  if (item && item->findAndGetUint16(key, u).good()) return int(u);
+  return fallback;
+}
+
+bool has_bad_int(DcmItem* item, const DcmTagKey& key) {
+  if (!item || !item->tagExistsWithValue(key)) return false;
+  const std::string text = get_string(item, key);
+  if (!text.empty() && text.find_first_not_of("0123456789+- ") != std::string::npos) return true;
+  Sint32 v;
+  if (item->findAndGetSint32(key, v).good()) return false;
+  Uint16 u;
+  return item->findAndGetUint16(key, u).bad();
+}
+
+DcmItem* sequence_item(DcmItem* item, const DcmTagKey& seq, int index) {
+  DcmItem* out = nullptr;
+  if (item && item->findAndGetSequenceItem(seq, out, index).good()) return out;
+  return nullptr;
+}
+
+std::optional<std::vector<double>> parse_decimals(const std::string& text) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find('\\', start);
+    if (end == std::string::npos) end = text.size();
+    std::string value = text.substr(start, end - start);
+    const auto first = value.find_first_not_of(' '), last = value.find_last_not_of(" \0");
+    value = first == std::string::npos ? std::string() : value.substr(first, last - first + 1);
+    if (value.empty()) return std::nullopt;
+    char* stop = nullptr;
+    const double v = std::strtod(value.c_str(), &stop);
+    if (stop != value.c_str() + value.size()) return std::nullopt;
+    values.push_back(v);
+    start = end + 1;
+  }
+  return values;
+}
+
+}  // namespace rvx::dicom
