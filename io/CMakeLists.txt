@@ -24,6 +24,7 @@ add_library(rvx_io
   dicom_attributes.h dicom_attributes.cpp
   rt_plan.h rt_plan.cpp
   rt_struct.h rt_struct.cpp
+  rt_scene.h rt_scene.cpp
   head_mesh.h head_mesh.cpp
 )
 target_include_directories(rvx_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -295,6 +295,7 @@ Result<RtPlan> read_rt_plan(const std::string& path, const std::string& ct_patie
     if (!beam) return Error{path + ": " + beam.error()};
     if (!numbers.insert(beam->number).second)
       return Error{path + ": two beams have BeamNumber " + std::to_string(beam->number)};
+    beam->plan_label = plan.label;
     plan.beams.push_back(std::move(beam.value()));
   }
   return plan;

@@ -6,6 +6,7 @@
 #include "io/label_table_io.h"
 #include "io/label_volume_io.h"
 #include "io/mesh_io.h"
+#include "io/rt_scene.h"
 #include "io/transfer_function_io.h"
 #include "io/volume_io.h"
 #include "scene/demo_scene.h"
@@ -95,6 +96,7 @@ Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control
     scene.meshes.push_back(std::move(mesh.value()));
   }
   if (request.background) scene.background = *request.background;
+  if (auto st = add_radiotherapy(scene, request); !st) return Error{st.error()};
   if (auto why = scene.validate(); !why.empty()) return Error{why};
   return scene;
 }

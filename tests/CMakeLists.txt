@@ -75,6 +75,6 @@ add_dependencies(bench_cli_tests rvx)
 rvx_test(beam_tests SOURCES scene/beam_test.cpp scene/structure_set_test.cpp LIBS rvx_scene)
 add_library(rvx_rt_test_writer STATIC io/rt_test_writer.h io/rt_test_writer.cpp)
 target_link_libraries(rvx_rt_test_writer PUBLIC DCMTK::dcmdata)
-rvx_test(rt_io_tests SOURCES io/rt_plan_test.cpp io/rt_struct_test.cpp
-         LIBS rvx_io rvx_rt_test_writer nlohmann_json::nlohmann_json)
+rvx_test(rt_io_tests SOURCES io/rt_plan_test.cpp io/rt_struct_test.cpp io/rt_scene_test.cpp
+         LIBS rvx_io rvx_rt_test_writer rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 target_include_directories(rt_io_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)

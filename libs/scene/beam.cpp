@@ -61,6 +61,7 @@ bool finite(double v) { return std::isfinite(v); }
 struct Row {
   std::size_t pair;
   double u0, u1, v0, v1;
+  std::size_t last_pair;  // after merging neighbours with the same opening
 };
 
 bool mlc_along_x(const Beam& beam) { return !beam.mlc || beam.mlc->axis == MlcGeometry::Axis::x; }
@@ -72,7 +73,7 @@ std::vector<Row> open_rows(const Beam& beam, const BeamControlPoint& cp) {
   const double v_lo = along_x ? cp.y1_mm : cp.x1_mm, v_hi = along_x ? cp.y2_mm : cp.x2_mm;
   if (!beam.mlc || cp.leaves_mm.empty()) {
     if (u_hi > u_lo && v_hi > v_lo && finite(u_hi - u_lo) && finite(v_hi - v_lo))
-      rows.push_back({0, u_lo, u_hi, v_lo, v_hi});
+      rows.push_back({0, u_lo, u_hi, v_lo, v_hi, 0});
     return rows;
   }
   const auto& b = beam.mlc->boundaries_mm;
@@ -81,7 +82,7 @@ std::vector<Row> open_rows(const Beam& beam, const BeamControlPoint& cp) {
   for (std::size_t i = 0; i < n; ++i) {
     const double v0 = std::max(b[i], v_lo), v1 = std::min(b[i + 1], v_hi);
     const double u0 = std::max(cp.leaves_mm[i], u_lo), u1 = std::min(cp.leaves_mm[n + i], u_hi);
-    if (v1 > v0 && u1 > u0) rows.push_back({i, u0, u1, v0, v1});
+    if (v1 > v0 && u1 > u0) rows.push_back({i, u0, u1, v0, v1, i});
   }
   return rows;
 }
@@ -96,7 +97,17 @@ struct Cap {
 };
 
 std::vector<Cap> field_caps(const Beam& beam, const BeamControlPoint& cp) {
-  const std::vector<Row> rows = open_rows(beam, cp);
+  // Neighbouring pairs with the same opening are one rectangle (no collinear split vertices).
+  std::vector<Row> rows;
+  for (const Row& r : open_rows(beam, cp)) {
+    if (!rows.empty() && rows.back().last_pair + 1 == r.pair && rows.back().u0 == r.u0 && rows.back().u1 == r.u1 &&
+        rows.back().v1 == r.v0) {
+      rows.back().v1 = r.v1;
+      rows.back().last_pair = r.pair;
+    } else {
+      rows.push_back(r);
+    }
+  }
   const bool along_x = mlc_along_x(beam);
   std::vector<Cap> caps;
   std::map<std::pair<double, double>, std::uint32_t> index;  // (u, v) -> point of the current cap
@@ -106,7 +117,7 @@ std::vector<Cap> field_caps(const Beam& beam, const BeamControlPoint& cp) {
     return it->second;
   };
   auto overlaps = [](const Row& a, const Row& b) {
-    return b.pair == a.pair + 1 && std::min(a.u1, b.u1) > std::max(a.u0, b.u0);
+    return b.pair == a.last_pair + 1 && std::min(a.u1, b.u1) > std::max(a.u0, b.u0);
   };
   // The u values on one horizontal edge of row r: its ends and the ends of the neighbour that
   // fall inside it.

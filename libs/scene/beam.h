@@ -72,6 +72,7 @@ struct Beam {
   std::string type = "STATIC";          // STATIC or DYNAMIC (BeamType)
   std::string radiation_type = "PHOTON";
   std::string machine;                  // TreatmentMachineName
+  std::string plan_label;               // RTPlanLabel of the plan it comes from; empty: none
   double sad_mm = 1000.0;               // source to isocentre
   PatientPosition patient_position = PatientPosition::hfs;
   std::optional<MlcGeometry> mlc;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "scene/beam.h"
+
 namespace rvx {
 
 struct MeshRequest {
@@ -18,6 +20,29 @@ struct MeshRequest {
   std::string transform;
 };
 
+// How beams are drawn, where given (unset fields keep the beam's own or the default).
+struct BeamStyle {
+  std::optional<glm::vec3> color;
+  std::optional<bool> surface;
+  std::optional<float> surface_opacity;
+  std::optional<bool> highlight;
+  std::optional<float> tint_strength;
+};
+
+// A beam given by its numbers rather than a plan, and its own style over the scene's.
+struct ManualBeam {
+  Beam beam;
+  BeamStyle style;
+};
+
+// A spherical target (the seed paper's tumour), drawn as a mesh.
+struct TargetSphere {
+  glm::dvec3 center_mm{0.0};
+  double radius_mm = 10.0;
+  std::optional<glm::vec3> color;  // default red
+  std::optional<float> opacity;    // default 0.6
+};
+
 struct SceneRequest {
   std::string volume_path;        // empty: no volume (unless demo); file or DICOM folder
   std::string series_uid;         // DICOM series (or "UID#n" stack) to load; empty: the only one
@@ -27,6 +52,16 @@ struct SceneRequest {
   std::string labels_path;              // label volume (NIfTI), resampled onto the volume's grid
   std::string label_table_path;         // JSON, or mricron .txt (+ .lut) / .lut; empty: see loader
   std::optional<glm::vec3> background;  // 0..1; default black
+  // Radiotherapy (see scene/beam.h, io/rt_plan.h, io/rt_struct.h).
+  std::string rtplan_path;        // RT Plan whose beams are shown
+  std::string beam_filter;        // beams of the plan to show (names or numbers); empty: all
+  bool arc = false;               // dynamic beams swept through all control points
+  std::vector<ManualBeam> beams;  // beams given by their numbers
+  BeamStyle beam_style;           // for every beam (a manual beam's own style wins)
+  std::vector<TargetSphere> spheres;
+  std::string rtstruct_path;      // RT Structure Set drawn on the volume's grid
+  std::string roi_filter;         // ROIs to draw (names or numbers); empty: all but EXTERNAL
+  bool rtstruct_surfaces = false; // ROIs as smooth surfaces instead of labels
   bool demo = false;              // the embedded demo scene; files given are added to it
 };
 

@@ -335,8 +335,10 @@ TEST(BeamSurface, MlcOutlineOfAdjacentOpenLeafPairs) {
   expect_solid_of_the_field(mlc_beam({-20, -10, 0, -5, 10}, {10, 25, 0, 5, 30}), 3, "closed pair");
   // Openings that touch at a corner only stay separate closed pieces.
   expect_solid_of_the_field(mlc_beam({-20, 0}, {0, 20}), 2, "corner");
-  // Identical neighbouring openings: a rectangle with split sides.
+  // Identical neighbouring openings merge into one rectangle: the 12 faces of a jaw field.
   expect_solid_of_the_field(mlc_beam({-10, -10, -10}, {10, 10, 10}), 1, "rectangle");
+  EXPECT_EQ(beam_surface(mlc_beam({-10, -10, -10}, {10, 10, 10}), 0, {-200, -200, -200}, {200, 200, 200}).triangles.size(),
+            12u);
   // Leaves along Y (MLCY) mirror the (u, v) -> (x, y) map.
   expect_solid_of_the_field(mlc_beam({-20, -10, -30, -5}, {10, 25, 5, 30}, MlcGeometry::Axis::y), 1, "MLCY");
 }
