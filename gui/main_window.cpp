@@ -92,10 +92,6 @@ int run_application(int argc, char** argv) {
   // `rendervox PATH` (as the desktop file opens a file): the path is the volume.
   if (!args.empty() && !args[0].empty() && args[0][0] != '-') args.insert(args.begin(), "--volume");
   const bool grab = std::find(args.begin(), args.end(), "-o") != args.end();
-  if (!grab) {
-    args.push_back("-o");
-    args.push_back("unused.png");
-  }
   auto report = [&](const std::string& message) {
     std::fprintf(stderr, "rendervox: %s\n", message.c_str());
     if (!grab) QMessageBox::critical(nullptr, "RenderVox", QString::fromStdString(message));
@@ -104,7 +100,7 @@ int run_application(int argc, char** argv) {
   auto job = parse_render_args(args);
   if (!job) return report(job.error());
   auto scene = load_scene(job->scene);
-  if (!scene) return report(scene.error());
+  if (!scene) return report(flag_message(scene.error_value()));
   const std::string grab_path = grab ? job->output_path : std::string();
   MainWindow window(std::move(scene.value()), std::move(job.value()), grab_path);
   window.show();

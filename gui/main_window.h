@@ -8,9 +8,11 @@
 #include <memory>
 #include <thread>
 
+#include "cli/options.h"
 #include "render/caster.h"
+#include "render/frame_cache.h"
 #include "render/image.h"
-#include "render/options.h"
+#include "render/surface/prepared_faces.h"
 #include "scene/scene.h"
 
 namespace rvx::gui {

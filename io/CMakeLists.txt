@@ -1,6 +1,5 @@
 # Readers and writers. The only place that knows file formats and the libraries behind them.
-find_package(ITK REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta ITKIOGDCM
-  ITKThresholding ITKConnectedComponents ITKLabelMap ITKMesh ITKImageGrid ITKBinaryMathematicalMorphology)
+find_package(ITK REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta ITKIOGDCM)
 include(${ITK_USE_FILE})
 find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
@@ -15,15 +14,14 @@ add_library(rvx_io
   transfer_function_io.h transfer_function_io.cpp
   label_table_io.h label_table_io.cpp
   label_volume_io.h label_volume_io.cpp
-  paper_scene.h paper_scene.cpp
   scene_loader.h scene_loader.cpp
   atomic_file.h atomic_file.cpp
+  file_types.h file_types.cpp
   json_document.h
   load_control.h
   dicom_series.h dicom_series.cpp
-  head_mesh.h head_mesh.cpp
 )
 target_include_directories(rvx_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools PNG::PNG nlohmann_json::nlohmann_json
+target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore PNG::PNG nlohmann_json::nlohmann_json
   DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls ZLIB::ZLIB)
 target_compile_definitions(rvx_io PRIVATE _USE_MATH_DEFINES)

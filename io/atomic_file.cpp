@@ -1,5 +1,7 @@
 #include "io/atomic_file.h"
 
+#include "io/file_types.h"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -39,13 +41,13 @@ Status write_text_atomically(const std::string& path, const std::string& text) {
   });
 }
 
-std::string file_extension(const std::string& path) {
-  std::string name = std::filesystem::path(path).filename().string();
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
-  for (const char* dbl : {".nii.gz", ".tar.gz"})
-    if (name.size() > std::string(dbl).size() && name.ends_with(dbl)) return std::string(dbl + 1);
-  const auto dot = name.rfind('.');
-  return dot == std::string::npos ? std::string() : name.substr(dot + 1);
+std::string check_output_path(const std::string& path, const char* extension) {
+  namespace fs = std::filesystem;
+  if (file_extension(path) != extension) return "'" + path + "' must end in ." + extension;
+  const fs::path parent = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) return "folder '" + parent.string() + "' does not exist";
+  return {};
 }
 
 }  // namespace rvx

@@ -15,7 +15,8 @@ Status write_atomically(const std::string& path,
 // Writes `text` to `path` through write_atomically.
 Status write_text_atomically(const std::string& path, const std::string& text);
 
-// "file.ext" -> "ext" in lower case, with ".nii.gz" style double extensions kept whole ("nii.gz").
-std::string file_extension(const std::string& path);
+// Checked before any work, so that a bad output path fails fast and nothing is written: empty,
+// or what is wrong ("'x.jpg' must end in .png", "folder 'y' does not exist").
+std::string check_output_path(const std::string& path, const char* extension);
 
 }  // namespace rvx

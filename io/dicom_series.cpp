@@ -732,7 +732,7 @@ Result<const DicomStack*> select_dicom_stack(const DicomScan& scan, const std::s
       if (!s.localizer) volumes.push_back(&s);
     if (volumes.size() == 1) return volumes.front();
     if (volumes.empty()) return Error{scan.root + ": only localizer images, no volume series:" + list()};
-    return Error{scan.root + ": " + std::to_string(volumes.size()) + " series; choose one with --series:" + list()};
+    return Error{scan.root + ": " + std::to_string(volumes.size()) + " series; choose one with series_uid:" + list()};
   }
   for (const auto& s : scan.stacks)
     if (s.id == id) return &s;
@@ -741,7 +741,7 @@ Result<const DicomStack*> select_dicom_stack(const DicomScan& scan, const std::s
     if (s.series_uid == id && !s.localizer) by_uid.push_back(&s);
   if (by_uid.size() == 1) return by_uid.front();
   if (by_uid.size() > 1)
-    return Error{scan.root + ": series " + id + " holds several stacks; choose one with --series:" + list()};
+    return Error{scan.root + ": series " + id + " holds several stacks; choose one with series_uid:" + list()};
   return Error{scan.root + ": no series '" + id + "'; found:" + list()};
 }
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/file_types.h"
 #include "io/json_document.h"
 #include "io/transfer_function_io.h"
 

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/file_types.h"
 
 namespace rvx {
 namespace {
@@ -180,7 +181,7 @@ std::optional<std::vector<double>> parse_numbers(const std::string& text, char s
 }  // namespace
 
 Result<glm::dmat4> parse_mesh_transform(const std::string& spec) {
-  const std::string what = "--mesh-transform '" + spec + "': ";
+  const std::string what = "placement '" + spec + "': ";
   if (spec.find('=') != std::string::npos) {
     glm::dvec3 t(0.0), r(0.0), k(1.0);
     std::set<char> seen;

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "io/atomic_file.h"
+#include "io/file_types.h"
 #include "io/label_table_io.h"
 #include "io/label_volume_io.h"
 #include "io/mesh_io.h"
@@ -18,10 +19,10 @@ Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control
   bool automatic_table = false;
   if (request.demo) scene = make_demo_scene();
   if (request.volume_path.empty() && !request.series_uid.empty())
-    return Error{"--series " + request.series_uid + ": needs a --volume DICOM folder"};
+    return field_error("series_uid", "'" + request.series_uid + "' needs a DICOM folder in volume_path");
   if (!request.volume_path.empty()) {
     auto volume = read_volume(request.volume_path, request.series_uid, control);
-    if (!volume) return Error{volume.error()};
+    if (!volume) return Error{volume.error(), "volume_path"};
     scene.volume = std::move(volume.value());
     const auto [lo, hi] = scene.volume->value_range();
     scene.transfer_function = default_transfer_function(lo, hi, scene.volume->modality);
@@ -39,9 +40,9 @@ Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control
         if (name.find('.') == std::string::npos && name.find('/') == std::string::npos) {
           std::string known;
           for (const auto& p : preset_names()) known += (known.empty() ? "" : ", ") + p;
-          return Error{"--tf: '" + name + "' is neither a preset (" + known + ") nor a file"};
+          return field_error("transfer_function_path", "'" + name + "' is neither a preset (" + known + ") nor a file");
         }
-        return Error{tf.error()};
+        return Error{tf.error(), "transfer_function_path"};
       }
       scene.transfer_function = std::move(tf.value());
     }
@@ -55,9 +56,9 @@ Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control
       scene.transfer_function = apply_window_level(scene.transfer_function, request.window, request.level);
   }
   if (!request.labels_path.empty()) {
-    if (!scene.volume) return Error{"--labels: a label volume needs an intensity volume (--volume)"};
+    if (!scene.volume) return field_error("labels_path", "a label volume needs an intensity volume (volume_path)");
     auto labels = read_label_volume(request.labels_path);
-    if (!labels) return Error{labels.error()};
+    if (!labels) return Error{labels.error(), "labels_path"};
     LabelVolume on_grid = resample_labels(*labels, scene.volume->geometry);
     std::string table_path = request.label_table_path;
     if (table_path.empty()) {
@@ -69,18 +70,18 @@ Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control
     }
     if (!table_path.empty()) {
       auto table = read_label_table(table_path, lo, hi);
-      if (!table) return Error{table.error()};
+      if (!table) return Error{table.error(), "label_table_path"};
       on_grid.table = std::move(table.value());
     } else {
       on_grid.table = default_label_table(on_grid.values_present());
     }
     scene.labels = std::move(on_grid);
   } else if (!request.label_table_path.empty()) {
-    return Error{"--label-table: needs a label volume (--labels)"};
+    return field_error("label_table_path", "needs a label volume (labels_path)");
   }
   for (const auto& m : request.meshes) {
     auto mesh = read_mesh_file(m.path);
-    if (!mesh) return Error{mesh.error()};
+    if (!mesh) return Error{mesh.error(), "meshes.path"};
     if (m.color) {
       mesh->rgba.r = m.color->r;
       mesh->rgba.g = m.color->g;
@@ -89,7 +90,7 @@ Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control
     if (m.opacity) mesh->rgba.a = *m.opacity;
     if (!m.transform.empty()) {
       auto placement = parse_mesh_transform(m.transform);
-      if (!placement) return Error{m.path + ": " + placement.error()};
+      if (!placement) return Error{m.path + ": " + placement.error(), "meshes.transform"};
       mesh->transform = *placement;
     }
     scene.meshes.push_back(std::move(mesh.value()));

@@ -15,6 +15,7 @@
 #include <fstream>
 
 #include "io/atomic_file.h"
+#include "io/file_types.h"
 #include "io/dicom_series.h"
 
 namespace rvx {
@@ -220,8 +221,8 @@ Result<Volume> read_volume_file(const std::string& path) {
   if (!fs::exists(path, ec)) return Error{path + ": file not found"};
   if (fs::is_directory(path, ec)) return Error{path + ": is a folder, not a volume file"};
   const std::string ext = file_extension(path);
-  if (ext != "nii" && ext != "nii.gz" && ext != "mha" && ext != "mhd")
-    return Error{path + ": unsupported volume format '." + ext + "' (expected .nii, .nii.gz, .mha, .mhd)"};
+  if (!is_itk_volume_extension(ext))
+    return Error{path + ": unsupported volume format '." + ext + "' (expected " + kItkVolumeExtensions + ")"};
   if (fs::file_size(path, ec) == 0) return Error{path + ": file is empty"};
   bool force_float = false;
   if (ext == "nii" || ext == "nii.gz") {
@@ -282,9 +283,9 @@ Result<Volume> read_volume(const std::string& path, const std::string& series_id
   std::error_code ec;
   if (!fs::exists(path, ec)) return Error{path + ": file not found"};
   const std::string ext = file_extension(path);
-  const bool itk_format = ext == "nii" || ext == "nii.gz" || ext == "mha" || ext == "mhd";
+  const bool itk_format = is_itk_volume_extension(ext);
   if (!fs::is_directory(path, ec) && itk_format) {
-    if (!series_id.empty()) return Error{path + ": --series applies to DICOM input only"};
+    if (!series_id.empty()) return field_error("series_uid", path + ": a series applies to DICOM input only");
     return read_volume_file(path);
   }
   if (fs::is_directory(path, ec) || ext == "dcm" || ext == "ima" || is_dicom_file(path))
@@ -296,8 +297,8 @@ Result<Volume> read_volume(const std::string& path, const std::string& series_id
 
 Status write_volume_file(const std::string& path, const Volume& volume) {
   const std::string ext = file_extension(path);
-  if (ext != "nii" && ext != "nii.gz" && ext != "mha" && ext != "mhd")
-    return Error{path + ": unsupported output format '." + ext + "'"};
+  if (!is_itk_volume_extension(ext))
+    return Error{path + ": unsupported output format '." + ext + "' (expected " + kItkVolumeExtensions + ")"};
   return std::visit(
       [&](const auto& voxels) -> Status {
         using T = typename std::decay_t<decltype(voxels)>::value_type;

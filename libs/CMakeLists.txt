@@ -15,24 +15,37 @@ target_link_libraries(rvx_scene PUBLIC glm::glm)
 target_compile_definitions(rvx_scene PUBLIC GLM_ENABLE_EXPERIMENTAL)
 
 add_library(rvx_render
+  render/caster.h render/caster.cpp
   render/image.h render/image.cpp
   render/stats.h render/stats.cpp
-  render/intersect.h render/intersect.cpp
-  render/surface_methods.h render/surface_methods.cpp
-  render/brute.h render/brute.cpp
-  render/bounding_rects.h render/bounding_rects.cpp
-  render/viewport_grid.h render/viewport_grid.cpp
-  render/rays.h render/rays.cpp
-  render/volume_sampler.h
-  render/label_classifier.h render/label_classifier.cpp
-  render/empty_space.h render/empty_space.cpp
-  render/chart_svg.h render/chart_svg.cpp
-  render/speed_accuracy.h render/speed_accuracy.cpp
-  render/compositor.h
-  render/caster.h render/caster.cpp
-  render/options.h render/options.cpp
-  render/closed_mesh_rays.h render/closed_mesh_rays.cpp
-  render/surface_pass.h render/surface_pass.cpp
+  render/tiles.h render/tiles.cpp
+  render/pixel_rect.h
+  render/timing.h
+  render/frame_cache.h render/frame_cache_parts.h render/frame_cache.cpp
+  render/surface/methods.h render/surface/methods.cpp
+  render/surface/intersect.h render/surface/intersect.cpp
+  render/surface/prepared_faces.h render/surface/prepared_faces.cpp
+  render/surface/hits.h
+  render/surface/ray_tester.h
+  render/surface/brute.h render/surface/brute.cpp
+  render/surface/bounding_rects.h render/surface/bounding_rects.cpp
+  render/surface/viewport_grid.h render/surface/viewport_grid.cpp
+  render/volume/volume_sampler.h
+  render/volume/classification_lut.h render/volume/classification_lut.cpp
+  render/volume/label_classifier.h render/volume/label_classifier.cpp
+  render/volume/empty_space.h render/volume/empty_space.cpp
+  render/volume/shading.h
+  render/volume/compositor.h
 )
 target_include_directories(rvx_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rvx_render PUBLIC rvx_scene TBB::tbb Threads::Threads)
+target_link_libraries(rvx_render PUBLIC rvx_scene PRIVATE TBB::tbb Threads::Threads)
+
+# The command line's vocabulary, shared by rvx and rendervox: the render options declared once,
+# strict value parsers, and the mapping of scene and settings fields to flags for messages.
+add_library(rvx_cli
+  cli/options.h cli/options.cpp
+  cli/parse.h cli/parse.cpp
+  cli/render_job.h
+)
+target_include_directories(rvx_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rvx_cli PUBLIC rvx_render rvx_scene)

@@ -1,8 +1,7 @@
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "bench/paper_bench.h"
+#include "cli/parse.h"
 #include "commands.h"
 #include "io/atomic_file.h"
 
@@ -26,18 +25,12 @@ int bench(const Args& args) {
       opt.quick = true;
     } else if (args[i] == "--json" && i + 1 < args.size()) {
       json_path = args[++i];
-      if (file_extension(json_path) != "json") return fail("--json: '" + json_path + "' must end in .json");
       // Checked before the minutes of work, not after.
-      const std::filesystem::path parent = std::filesystem::path(json_path).parent_path();
-      std::error_code ec;
-      if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
-        return fail("--json: folder '" + parent.string() + "' does not exist");
+      if (auto why = check_output_path(json_path, "json"); !why.empty()) return fail("--json: " + why);
     } else if (args[i] == "--threads" && i + 1 < args.size()) {
-      try {
-        opt.threads = std::stoi(args[++i]);
-      } catch (...) {
-        return fail("--threads: expected a number");
-      }
+      const auto n = parse_int(args[++i]);
+      if (!n || *n <= 0 || *n > 1024) return fail("--threads: expected a positive thread count, got '" + args[i] + "'");
+      opt.threads = *n;
     } else if (args[i] == "--data" && i + 1 < args.size()) {
       opt.data_dir = args[++i];
     } else {

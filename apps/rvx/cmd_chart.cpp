@@ -8,9 +8,9 @@
 
 #include "commands.h"
 #include "io/atomic_file.h"
-#include "io/paper_scene.h"
-#include "render/options.h"
-#include "render/speed_accuracy.h"
+#include "bench/paper_scene.h"
+#include "cli/parse.h"
+#include "bench/speed_accuracy.h"
 #include "scene/demo_scene.h"
 
 namespace rvx::cmd {
@@ -61,13 +61,10 @@ int chart(const Args& args) {
       opt.cpu_time = v == "cpu";
     }
     else if (a == "--size") {
-      const auto x = v.find('x');
-      const auto w = x == std::string::npos ? std::nullopt : parse_int(v.substr(0, x));
-      const auto h = x == std::string::npos ? std::nullopt : parse_int(v.substr(x + 1));
-      if (!w || !h || *w <= 0 || *h <= 0 || *w > 4096 || *h > 4096)
-        return fail("--size: expected WxH with 1..4096 pixels per side, got '" + v + "'");
-      opt.camera.width = *w;
-      opt.camera.height = *h;
+      const auto size = parse_size(v, 4096);
+      if (!size) return fail("--size: expected WxH with 1..4096 pixels per side, got '" + v + "'");
+      opt.camera.width = size->x;
+      opt.camera.height = size->y;
     } else if (a == "--repeat" || a == "--threads") {
       const auto n = parse_int(v);
       if (!n || *n <= 0 || *n > 1000) return fail(a + ": expected a positive count, got '" + v + "'");
@@ -81,11 +78,8 @@ int chart(const Args& args) {
     }
   }
   if (out_svg.empty()) return fail("-o: an output file is required");
-  if (file_extension(out_svg) != "svg") return fail("-o: '" + out_svg + "' must end in .svg");
+  if (auto why = check_output_path(out_svg, "svg"); !why.empty()) return fail("-o: " + why);
   namespace fs = std::filesystem;
-  const fs::path parent = fs::path(out_svg).has_parent_path() ? fs::path(out_svg).parent_path() : ".";
-  std::error_code ec;
-  if (!fs::is_directory(parent, ec)) return fail("-o: folder '" + parent.string() + "' does not exist");
   const std::string out_csv = out_svg.substr(0, out_svg.size() - 3) + "csv";
 
   std::vector<std::pair<std::string, Scene>> todo;

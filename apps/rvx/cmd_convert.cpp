@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "io/atomic_file.h"
+#include "io/file_types.h"
 #include "io/volume_io.h"
 #include "progress.h"
 
@@ -29,8 +30,7 @@ int convert(const Args& args) {
   if (paths.size() != 2) return fail("convert: expected INPUT and OUT.nii.gz");
   const std::string& out = paths[1];
   const std::string ext = file_extension(out);
-  if (ext != "nii" && ext != "nii.gz" && ext != "mha" && ext != "mhd")
-    return fail(out + ": output must end in .nii, .nii.gz, .mha or .mhd");
+  if (!is_itk_volume_extension(ext)) return fail(out + ": output must end in " + kItkVolumeExtensions);
   namespace fs = std::filesystem;
   const fs::path parent = fs::path(out).has_parent_path() ? fs::path(out).parent_path() : fs::path(".");
   std::error_code ec;
@@ -41,8 +41,8 @@ int convert(const Args& args) {
     ProgressBar bar;
     volume = read_volume(paths[0], series_id, bar.control());
   }
-  if (!volume) return fail(volume.error());
-  if (auto st = write_volume_file(out, *volume); !st) return fail(st.error());
+  if (!volume) return fail(volume.error_value());
+  if (auto st = write_volume_file(out, *volume); !st) return fail(st.error_value());
   const auto& g = volume->geometry;
   std::cout << "wrote " << fs::absolute(out).string() << " (" << g.dims.x << "x" << g.dims.y << "x" << g.dims.z << ", "
             << volume->datatype_name() << ")\n";

@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "io/atomic_file.h"
+#include "io/file_types.h"
 #include "io/dicom_series.h"
 #include "io/volume_io.h"
 #include "progress.h"
@@ -39,13 +40,13 @@ int info(const Args& args) {
     ProgressBar bar;
     std::error_code ec;
     const std::string ext = file_extension(path);
-    const bool itk = ext == "nii" || ext == "nii.gz" || ext == "mha" || ext == "mhd";
+    const bool itk = is_itk_volume_extension(ext);
     if (!itk && (std::filesystem::is_directory(path, ec) || is_dicom_file(path))) {
       // DICOM goes through the scan here so the series and its notes can be shown too.
       auto scan = scan_dicom(path, bar.control());
-      if (!scan) return fail(scan.error());
+      if (!scan) return fail(scan.error_value());
       auto stack = select_dicom_stack(*scan, series_id);
-      if (!stack) return fail(stack.error());
+      if (!stack) return fail(stack.error_value());
       extra["series_uid"] = (*stack)->series_uid;
       extra["series"] = (*stack)->id;
       extra["notes"] = (*stack)->notes;
@@ -54,7 +55,7 @@ int info(const Args& args) {
       volume = read_volume(path, series_id, bar.control());
     }
   }
-  if (!volume) return fail(volume.error());
+  if (!volume) return fail(volume.error_value());
   const auto [lo, hi] = volume->value_range();
   nlohmann::json j = geometry_json(volume->geometry);
   j["datatype"] = volume->datatype_name();

@@ -1,5 +1,4 @@
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "commands.h"
@@ -8,24 +7,9 @@
 #include "io/scene_loader.h"
 #include "progress.h"
 #include "render/caster.h"
-#include "render/options.h"
+#include "cli/options.h"
 
 namespace rvx::cmd {
-namespace {
-
-// Checked before any work, so a bad output path fails fast and nothing is written.
-std::string check_output_path(const std::string& path, const char* option, const char* ext) {
-  namespace fs = std::filesystem;
-  if (file_extension(path) != ext)
-    return std::string(option) + ": '" + path + "' must end in ." + ext;
-  const fs::path parent = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : ".";
-  std::error_code ec;
-  if (!fs::is_directory(parent, ec))
-    return std::string(option) + ": folder '" + parent.string() + "' does not exist";
-  return {};
-}
-
-}  // namespace
 
 int render(const Args& args) {
   for (const auto& a : args)
@@ -37,25 +21,26 @@ int render(const Args& args) {
     }
   auto job = parse_render_args(args);
   if (!job) return fail(job.error());
-  if (auto why = check_output_path(job->output_path, "-o", "png"); !why.empty()) return fail(why);
+  if (job->output_path.empty()) return fail("-o: an output file is required");
+  if (auto why = check_output_path(job->output_path, "png"); !why.empty()) return fail("-o: " + why);
   if (!job->stats_path.empty())
-    if (auto why = check_output_path(job->stats_path, "--stats", "json"); !why.empty()) return fail(why);
+    if (auto why = check_output_path(job->stats_path, "json"); !why.empty()) return fail("--stats: " + why);
 
   Result<Scene> scene = Error{""};
   {
     ProgressBar bar;  // a DICOM series can take a while
     scene = load_scene(job->scene, bar.control());
   }
-  if (!scene) return fail(scene.error());
+  if (!scene) return fail(scene.error_value());
 
   Image image;
   auto stats = rvx::render(*scene, job->camera, job->settings, image);
-  if (!stats) return fail(stats.error());
+  if (!stats) return fail(stats.error_value());
 
   Rgb8Image out{image.width, image.height, image.to_rgb8()};
-  if (auto st = write_png(job->output_path, out); !st) return fail(st.error());
+  if (auto st = write_png(job->output_path, out); !st) return fail(st.error_value());
   if (!job->stats_path.empty())
-    if (auto st = write_text_atomically(job->stats_path, stats->to_json()); !st) return fail(st.error());
+    if (auto st = write_text_atomically(job->stats_path, stats->to_json()); !st) return fail(st.error_value());
   std::cout << "wrote " << std::filesystem::absolute(job->output_path).string() << " (" << image.width
             << "x" << image.height << ", " << stats->method << ", " << stats->rays << " rays, "
             << stats->render_ms << " ms)\n";

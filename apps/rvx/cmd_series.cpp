@@ -29,7 +29,7 @@ int series(const Args& args) {
     ProgressBar bar;
     scan = scan_dicom(path, bar.control());
   }
-  if (!scan) return fail(scan.error());
+  if (!scan) return fail(scan.error_value());
 
   if (json) {
     nlohmann::json out;

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "scene/result.h"
+
 namespace rvx::cmd {
 
 using Args = std::vector<std::string>;
@@ -16,5 +18,7 @@ int bench(const Args& args);
 
 // Prints "rvx: <message>" on stderr and returns 1: every failure is one clear line.
 int fail(const std::string& message);
+// The same for an error from libs/ or io/, in the command line's terms (fields named as flags).
+int fail(const Error& error);
 
 }  // namespace rvx::cmd

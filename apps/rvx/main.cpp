@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 
+#include "cli/options.h"
 #include "commands.h"
 
 namespace {
@@ -36,6 +37,7 @@ int fail(const std::string& message) {
   std::cerr << "rvx: " << message << "\n";
   return 1;
 }
+int fail(const Error& error) { return fail(flag_message(error)); }
 }  // namespace rvx::cmd
 
 int main(int argc, char** argv) {

@@ -4,29 +4,20 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <chrono>
 #if defined(__x86_64__) || defined(__i386__)
 #include <x86intrin.h>
 #endif
 #include <cmath>
 #include <memory>
 
-#include "render/bounding_rects.h"
-#include "render/brute.h"
-#include "render/compositor.h"
-#include "render/empty_space.h"
-#include "render/label_classifier.h"
-#include "render/viewport_grid.h"
-#include "render/volume_sampler.h"
+#include "render/frame_cache_parts.h"
+#include "render/surface/brute.h"
+#include "render/surface/prepared_faces.h"
+#include "render/timing.h"
+#include "render/volume/compositor.h"
 
 namespace rvx {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // The per-ray geometry timer: the time-stamp counter where there is one (a few ns a read, where
 // two clock reads per ray would cost more than a grid ray's whole surface work), calibrated
@@ -185,13 +176,13 @@ void cast_with_test(const Frame& frame, const Method& method, const std::vector<
 
 }  // namespace
 
-std::string RenderSettings::validate() const {
-  if (!(step_mm >= 0.0) || !std::isfinite(step_mm)) return "--step must be a positive number of mm";
-  if (!(ert_threshold > 0.0 && ert_threshold <= 1.0)) return "--ert must lie in (0, 1]";
-  if (cells < 0) return "--cells must be positive";
-  if (tile_px <= 0) return "tile size must be positive";
-  if (threads < 0) return "thread count must not be negative";
-  return {};
+std::optional<Error> RenderSettings::validate() const {
+  if (!(step_mm >= 0.0) || !std::isfinite(step_mm)) return field_error("step_mm", "must be a positive number of mm");
+  if (!(ert_threshold > 0.0 && ert_threshold <= 1.0)) return field_error("ert_threshold", "must lie in (0, 1]");
+  if (cells < 0) return field_error("cells", "must be positive");
+  if (tile_px <= 0) return field_error("tile_px", "must be positive");
+  if (threads < 0) return field_error("threads", "must not be negative");
+  return std::nullopt;
 }
 
 double effective_step_mm(const Scene& scene, const RenderSettings& settings) {
@@ -201,8 +192,8 @@ double effective_step_mm(const Scene& scene, const RenderSettings& settings) {
 
 Result<RenderStats> render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
                            Image& image) {
-  if (auto why = camera.validate(); !why.empty()) return Error{why};
-  if (auto why = settings.validate(); !why.empty()) return Error{why};
+  if (auto why = camera.validate()) return *why;
+  if (auto why = settings.validate()) return *why;
   std::size_t scene_faces = 0;
   for (const auto& m : scene.meshes) scene_faces += m.triangles.size();
   const bool use_prepared = settings.prepared_faces && settings.prepared_faces->size() == scene_faces &&
@@ -251,7 +242,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
     }
     if (settings.empty_space_skipping) {
       const EmptySpaceMap& map =
-          frame.cache->empty_space.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
+          frame.cache->parts().empty_space.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
                     scene.labels ? &frame.label_classes : nullptr);
       frame.ess_view = view_of(map);
       frame.params.ess = &frame.ess_view;
@@ -282,8 +273,8 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
       centre_out_tiles(scene_rect, camera.width, camera.height, settings.tile_px);
 
   BruteForce brute;
-  BoundingRects& rects = frame.cache->rects;
-  ViewportGrid& grid = frame.cache->grid;
+  BoundingRects& rects = frame.cache->parts().rects;
+  ViewportGrid& grid = frame.cache->parts().grid;
   switch (settings.method) {
     case SurfaceMethod::brute: brute.prepare(*frame.faces); break;
     case SurfaceMethod::rects: rects.prepare(*frame.faces, frame.view); break;

@@ -2,18 +2,20 @@
 // The hybrid ray caster: volume samples and mesh intersections merged along every ray.
 #include <atomic>
 #include <functional>
+#include <optional>
 
-#include "render/frame_cache.h"
 #include "render/image.h"
-#include "render/intersect.h"
-#include "render/rays.h"
 #include "render/stats.h"
-#include "render/surface_methods.h"
+#include "render/surface/methods.h"
+#include "render/tiles.h"
 #include "scene/camera.h"
 #include "scene/result.h"
 #include "scene/scene.h"
 
 namespace rvx {
+
+class FrameCache;
+struct PreparedFaces;
 
 struct RenderSettings {
   SurfaceMethod method = SurfaceMethod::grid;
@@ -42,7 +44,8 @@ struct RenderSettings {
   // Called after each finished tile, from a worker thread, in centre-out order of start.
   std::function<void(const Tile&)> on_tile;
 
-  std::string validate() const;
+  // What is wrong with the settings, naming the field; nullopt when they can be used.
+  std::optional<Error> validate() const;
 };
 
 // Renders `scene` seen by `camera` into `image` (resized; pixels outside the scene's projected

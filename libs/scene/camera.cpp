@@ -8,17 +8,18 @@
 
 namespace rvx {
 
-std::string Camera::validate() const {
-  std::ostringstream why;
+std::optional<Error> Camera::validate() const {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384) {
-    why << "image size must be between 1x1 and 16384x16384 (got " << width << "x" << height << ")";
-    return why.str();
+    std::ostringstream why;
+    why << "must be between 1x1 and 16384x16384 (got " << width << "x" << height << ")";
+    return field_error("camera.size", why.str());
   }
-  if (!(zoom > 0.0) || !std::isfinite(zoom)) return "zoom must be a positive number";
-  if (!std::isfinite(azimuth_deg) || !std::isfinite(elevation_deg)) return "angles must be finite";
+  if (!(zoom > 0.0) || !std::isfinite(zoom)) return field_error("zoom", "must be a positive number");
+  if (!std::isfinite(azimuth_deg)) return field_error("azimuth_deg", "must be finite");
+  if (!std::isfinite(elevation_deg)) return field_error("elevation_deg", "must be finite");
   if (projection == Projection::perspective && !(fov_deg > 0.5 && fov_deg < 179.0))
-    return "field of view must lie between 0.5 and 179 degrees";
-  return {};
+    return field_error("fov_deg", "must lie between 0.5 and 179 degrees");
+  return std::nullopt;
 }
 
 Ray View::ray(double px, double py) const {

@@ -8,7 +8,10 @@
 // (x + 0.5, y + 0.5); row 0 is the top of the image.
 #include <glm/glm.hpp>
 
+#include <optional>
 #include <string>
+
+#include "scene/result.h"
 
 namespace rvx {
 
@@ -22,7 +25,8 @@ struct Camera {
   double elevation_deg = 0.0;
   double zoom = 1.0;     // 1: the scene's bounding sphere fills the shorter image side
   double fov_deg = 30.0;  // perspective only: full vertical/shorter-side field of view
-  std::string validate() const;
+  // What is wrong with the camera, naming the field; nullopt when it can be used.
+  std::optional<Error> validate() const;
 };
 
 struct Ray {

@@ -2,7 +2,7 @@
 // A segmentation: one integer label per voxel, placed in patient space like a Volume, and the
 // table saying what each label is and how it is drawn.
 //
-// Rendering (see docs/segmentation.md): a visible label is drawn in its own colour and opacity
+// Rendering (see docs/classification.md, "Segmentation-based rendering"): a visible label is drawn in its own colour and opacity
 // per unit distance, or, when it has its own classification table, by that table applied to the
 // intensity inside it; hidden labels and labels missing from the table are transparent.
 #include <glm/glm.hpp>

@@ -1,6 +1,7 @@
 #pragma once
 // A value or an error message. Readers return this instead of throwing so that bad input is an
 // ordinary outcome the caller reports (the message names the file and the problem).
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -8,8 +9,16 @@
 namespace rvx {
 
 struct Error {
-  std::string message;
+  std::string message;  // the file or field, and the problem
+  // The request or settings field at fault ("step_mm", "label_table_path"), when there is one:
+  // the command line maps it to its flag (cli/options.h), the application to its control.
+  std::string field = {};
 };
+
+// An error about `field`: "field: problem".
+inline Error field_error(const std::string& field, const std::string& problem) {
+  return Error{field + ": " + problem, field};
+}
 
 template <class T>
 class Result {
@@ -27,6 +36,7 @@ class Result {
   T& operator*() & { return value(); }
   const T& operator*() const& { return value(); }
   const std::string& error() const { return std::get<1>(state_).message; }
+  const Error& error_value() const { return std::get<1>(state_); }
 
  private:
   std::variant<T, Error> state_;

@@ -74,6 +74,9 @@ TEST_F(ClassifyCli, BadOptionsFailWithOneLineAndNoOutput) {
       {"--volume /usr/share/mricron/templates/ch2bet.nii.gz --labels /usr/share/mricron/templates/aal.nii.gz "
        "--label-table /nonexistent/t.json",
        "/nonexistent/t.json: file not found"},
+      {"--label-table /nonexistent/t.json", "--label-table: needs a label volume (--labels)"},  // on the demo
+      {"--series 1.2.3", "--series: '1.2.3' needs a DICOM folder in --volume"},
+      {"--step 0x10", "--step: expected a step in mm"},
   };
   for (const auto& c : cases) {
     const CliRun r = rvx("render " + c.args + " --size 8x8 -o " + at("x.png"));

@@ -285,7 +285,8 @@ TEST(DicomSeries, TwoSeriesInOneFolderNeedASeriesChoice) {
   ASSERT_TRUE(scan.ok());
   ASSERT_EQ(scan->stacks.size(), 2u);
   const std::string why = load_error(dir.str());
-  EXPECT_NE(why.find("2 series; choose one with --series"), std::string::npos) << why;
+  // io names the field; the command line its flag (DicomCli tests).
+  EXPECT_NE(why.find("2 series; choose one with series_uid"), std::string::npos) << why;
   EXPECT_NE(why.find(a.series_uid), std::string::npos);
   EXPECT_NE(why.find(b.series_uid), std::string::npos);
   expect_matches(load_ok(dir.str(), a.series_uid), a);

@@ -224,7 +224,9 @@ TEST_F(LoaderTest, BadLabelInput) {
   t.label_table_path = "x.json";
   auto table_alone = load_scene(t);
   ASSERT_FALSE(table_alone.ok());
-  EXPECT_NE(table_alone.error().find("--label-table: needs a label volume"), std::string::npos);
+  // The loader names the field; the command line names its flag (ClassifyCli tests).
+  EXPECT_EQ(table_alone.error_value().field, "label_table_path");
+  EXPECT_NE(table_alone.error().find("label_table_path: needs a label volume"), std::string::npos);
   auto missing = read_label_volume((dir / "none.nii.gz").string());
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().find("file not found"), std::string::npos);

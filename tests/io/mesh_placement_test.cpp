@@ -84,7 +84,8 @@ TEST(MeshTransform, LoadScenePlacesTheMesh) {
   req.meshes[0].transform = "t=1";
   auto bad = load_scene(req);
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().find(path + ": --mesh-transform 't=1'"), std::string::npos) << bad.error();
+  EXPECT_NE(bad.error().find(path + ": placement 't=1'"), std::string::npos) << bad.error();
+  EXPECT_EQ(bad.error_value().field, "meshes.transform");
   fs::remove(path);
 }
 

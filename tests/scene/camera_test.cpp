@@ -65,10 +65,12 @@ INSTANTIATE_TEST_SUITE_P(Both, ProjectionRoundTrip,
 TEST(Camera, ValidateRejectsBadSizes) {
   Camera cam;
   cam.width = 0;
-  EXPECT_NE(cam.validate(), "");
+  ASSERT_TRUE(cam.validate().has_value());
+  EXPECT_EQ(cam.validate()->field, "camera.size");
   cam.width = 10;
   cam.zoom = -1.0;
-  EXPECT_NE(cam.validate(), "");
+  ASSERT_TRUE(cam.validate().has_value());
+  EXPECT_EQ(cam.validate()->field, "zoom");
 }
 
 }  // namespace

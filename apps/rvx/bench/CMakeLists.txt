@@ -1,14 +1,27 @@
-# Benchmarks behind `rvx bench`: library code (reads real data through io/, optionally times Embree) and
-# Google Benchmark programs. Nothing here runs under ctest.
+# Studies and benchmarks behind `rvx bench` and `rvx chart`: bench scenes (the seed paper's Colin27
+# scene and its head surface: ITK segmentation, OpenMesh decimation, a cache), the measurements
+# (paper tables, surface pass, Embree peer, speed-accuracy study), their reports (tables, JSON,
+# SVG), and Google Benchmark programs. The renderer and io/ never include anything from here.
 find_package(embree 3 QUIET)
 find_package(nlohmann_json REQUIRED)
+find_package(ITK REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKThresholding
+  ITKConnectedComponents ITKLabelMap ITKMesh ITKImageGrid ITKBinaryMathematicalMorphology)
+include(${ITK_USE_FILE})
+find_package(OpenMesh REQUIRED)
 
 add_library(rvx_bench
   paper_bench.h paper_bench.cpp
+  paper_scene.h paper_scene.cpp
+  head_mesh.h head_mesh.cpp
   embree_all_hits.h embree_all_hits.cpp
+  surface_pass.h surface_pass.cpp
+  closed_mesh_rays.h closed_mesh_rays.cpp
+  speed_accuracy.h speed_accuracy.cpp
+  chart_svg.h chart_svg.cpp
 )
 target_include_directories(rvx_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(rvx_bench PUBLIC rvx_render rvx_io PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(rvx_bench PUBLIC rvx_render rvx_io PRIVATE TBB::tbb ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools
+  nlohmann_json::nlohmann_json)
 if(embree_FOUND)
   target_link_libraries(rvx_bench PRIVATE embree)
   target_compile_definitions(rvx_bench PRIVATE RVX_HAVE_EMBREE=1)
@@ -21,7 +34,7 @@ if(RVX_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
     add_executable(surface_methods_gbench surface_methods_gbench.cpp)
-    target_link_libraries(surface_methods_gbench PRIVATE rvx_render benchmark::benchmark)
+    target_link_libraries(surface_methods_gbench PRIVATE rvx_bench benchmark::benchmark)
     add_executable(paper_frame_gbench paper_frame_gbench.cpp)
     target_link_libraries(paper_frame_gbench PRIVATE rvx_bench benchmark::benchmark)
   endif()

@@ -8,7 +8,7 @@
 #include <chrono>
 #include <limits>
 
-#include "render/surface_methods.h"
+#include "render/surface/ray_tester.h"
 
 #ifdef RVX_HAVE_EMBREE
 #include <embree3/rtcore.h>

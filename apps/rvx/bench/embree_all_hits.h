@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/intersect.h"
+#include "render/surface/intersect.h"
 #include "scene/mesh.h"
 
 namespace rvx {

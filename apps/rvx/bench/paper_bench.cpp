@@ -11,12 +11,14 @@
 #include <sstream>
 #include <thread>
 
+#include "bench/closed_mesh_rays.h"
 #include "bench/embree_all_hits.h"
-#include "io/head_mesh.h"
+#include "bench/head_mesh.h"
+#include "bench/surface_pass.h"
 #include "io/volume_io.h"
 #include "render/caster.h"
-#include "render/closed_mesh_rays.h"
-#include "render/surface_pass.h"
+#include "render/frame_cache.h"
+#include "render/surface/prepared_faces.h"
 
 namespace rvx {
 namespace {

@@ -6,10 +6,12 @@
 #include <map>
 
 #include "bench/paper_bench.h"
-#include "io/head_mesh.h"
-#include "io/paper_scene.h"
+#include "bench/head_mesh.h"
+#include "bench/paper_scene.h"
 #include "io/volume_io.h"
 #include "render/caster.h"
+#include "render/frame_cache.h"
+#include "render/surface/prepared_faces.h"
 
 namespace {
 

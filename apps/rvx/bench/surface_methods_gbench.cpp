@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "render/frame_cache.h"
-#include "render/surface_pass.h"
+#include "bench/surface_pass.h"
 
 namespace {
 

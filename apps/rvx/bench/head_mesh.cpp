@@ -1,0 +1,355 @@
+#include "bench/head_mesh.h"
+
+#include <itkShrinkImageFilter.h>
+#include <itkBinaryBallStructuringElement.h>
+#include <itkBinaryFillholeImageFilter.h>
+#include <itkBinaryMorphologicalClosingImageFilter.h>
+#include <itkBinaryMorphologicalOpeningImageFilter.h>
+#include <itkBinaryMask3DMeshSource.h>
+#include <itkBinaryThresholdImageFilter.h>
+#include <itkConnectedComponentImageFilter.h>
+#include <itkConstantPadImageFilter.h>
+#include <itkImage.h>
+#include <itkImageFileReader.h>
+#include <itkMesh.h>
+#include <itkRelabelComponentImageFilter.h>
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
+#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <unordered_map>
+
+#include "io/atomic_file.h"
+#include "io/volume_io.h"
+
+namespace rvx {
+namespace {
+
+using OMesh = OpenMesh::TriMesh_ArrayKernelT<>;
+using FloatImage = itk::Image<float, 3>;
+using MaskImage = itk::Image<unsigned char, 3>;
+using LabelImage = itk::Image<unsigned int, 3>;
+
+// Cache format: magic, counts, float xyz per vertex, uint32 triple per face.
+constexpr char kMagic[8] = {'R', 'V', 'X', 'M', 'E', 'S', 'H', '1'};
+constexpr int kExtractVersion = 6;
+constexpr unsigned kShrink = 2;  // bump when extraction or decimation changes
+
+OMesh to_openmesh(const TriangleMesh& m, std::size_t* dropped) {
+  OMesh om;
+  std::vector<OMesh::VertexHandle> vh;
+  vh.reserve(m.vertices.size());
+  for (const auto& v : m.vertices) vh.push_back(om.add_vertex(OMesh::Point(v.x, v.y, v.z)));
+  *dropped = 0;
+  for (const auto& t : m.triangles) {
+    const auto f = om.add_face(vh[t.x], vh[t.y], vh[t.z]);
+    if (!f.is_valid()) ++*dropped;  // non-manifold configuration
+  }
+  return om;
+}
+
+TriangleMesh from_openmesh(OMesh& om, const std::string& name) {
+  om.garbage_collection();
+  TriangleMesh m;
+  m.name = name;
+  m.vertices.reserve(om.n_vertices());
+  for (const auto& v : om.vertices()) {
+    const auto p = om.point(v);
+    m.vertices.push_back({p[0], p[1], p[2]});
+  }
+  m.triangles.reserve(om.n_faces());
+  for (const auto& f : om.faces()) {
+    // Walk the face's three halfedges (a circulator can loop forever on damaged topology).
+    auto h = om.halfedge_handle(f);
+    glm::uvec3 t;
+    for (int i = 0; i < 3; ++i, h = om.next_halfedge_handle(h)) t[i] = unsigned(om.to_vertex_handle(h).idx());
+    if (om.next_halfedge_handle(h) != om.next_halfedge_handle(om.halfedge_handle(f))) continue;
+    m.triangles.push_back(t);
+  }
+  return m;
+}
+
+Status write_cached(const std::string& path, const TriangleMesh& m) {
+  return write_atomically(path, [&](const std::string& temp) -> Status {
+    std::ofstream out(temp, std::ios::binary);
+    const std::uint64_t nv = m.vertices.size(), nf = m.triangles.size();
+    out.write(kMagic, 8);
+    out.write(reinterpret_cast<const char*>(&nv), 8);
+    out.write(reinterpret_cast<const char*>(&nf), 8);
+    out.write(reinterpret_cast<const char*>(m.vertices.data()), std::streamsize(nv * sizeof(glm::vec3)));
+    out.write(reinterpret_cast<const char*>(m.triangles.data()), std::streamsize(nf * sizeof(glm::uvec3)));
+    out.close();
+    if (!out) return Error{path + ": cannot write"};
+    return Ok{};
+  });
+}
+
+// A damaged or foreign cache file is not an error: it is regenerated.
+bool read_cached(const std::string& path, TriangleMesh& m) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  char magic[8];
+  std::uint64_t nv = 0, nf = 0;
+  in.read(magic, 8);
+  in.read(reinterpret_cast<char*>(&nv), 8);
+  in.read(reinterpret_cast<char*>(&nf), 8);
+  if (!in || std::memcmp(magic, kMagic, 8) != 0 || nv > (1ull << 28) || nf > (1ull << 28)) return false;
+  m.vertices.resize(nv);
+  m.triangles.resize(nf);
+  in.read(reinterpret_cast<char*>(m.vertices.data()), std::streamsize(nv * sizeof(glm::vec3)));
+  in.read(reinterpret_cast<char*>(m.triangles.data()), std::streamsize(nf * sizeof(glm::uvec3)));
+  if (!in) return false;
+  return m.validate().empty();
+}
+
+}  // namespace
+
+std::string head_mesh_cache_dir() {
+  if (const char* d = std::getenv("RVX_CACHE_DIR"); d && *d) return d;
+  if (const char* d = std::getenv("XDG_CACHE_HOME"); d && *d) return std::string(d) + "/rendervox";
+  if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/rendervox";
+  return (std::filesystem::temp_directory_path() / "rendervox-cache").string();
+}
+
+Result<TriangleMesh> extract_head_surface(const std::string& mri_path, const HeadMeshParams& params) {
+  // Read through our reader first: it names the file and the problem on bad input.
+  auto volume = read_volume_file(mri_path);
+  if (!volume) return Error{volume.error()};
+  const VolumeGeometry geom = volume->geometry;
+  try {
+    // The mask in index space (origin 0, unit spacing, identity direction); the vertices are
+    // taken to LPS mm with the volume's own geometry afterwards.
+    auto image = FloatImage::New();
+    FloatImage::SizeType size;
+    for (int a = 0; a < 3; ++a) size[a] = itk::SizeValueType(geom.dims[a]);
+    image->SetRegions(FloatImage::RegionType(size));
+    image->Allocate();
+    float* dst = image->GetBufferPointer();
+    std::vector<float> values(geom.voxel_count());
+    std::visit([&](const auto& v) { std::transform(v.begin(), v.end(), values.begin(), [](auto x) { return float(x); }); },
+               volume->voxels);
+    std::copy(values.begin(), values.end(), dst);
+    double threshold = params.threshold;
+    if (threshold <= 0.0) {
+      std::vector<float> sorted = values;
+      const std::size_t k = std::size_t(0.99 * double(sorted.size() - 1));
+      std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(k), sorted.end());
+      threshold = 0.25 * sorted[k];
+    }
+    auto th = itk::BinaryThresholdImageFilter<FloatImage, MaskImage>::New();
+    th->SetInput(image);
+    th->SetLowerThreshold(float(threshold));
+    th->SetInsideValue(1);
+    th->SetOutsideValue(0);
+    // Meshing the 1 mm mask gives ~1.8M faces that OpenMesh decimates slowly; a 2 mm mask keeps
+    // the outer shape with a quarter of that, still above every decimated count but 1M.
+    auto shrink = itk::ShrinkImageFilter<MaskImage, MaskImage>::New();
+    shrink->SetInput(th->GetOutput());
+    shrink->SetShrinkFactors(kShrink);
+    // Room around the head for the closing, and a closed surface where it touches the border.
+    auto pad = itk::ConstantPadImageFilter<MaskImage, MaskImage>::New();
+    pad->SetInput(shrink->GetOutput());
+    MaskImage::SizeType margin;
+    margin.Fill(3);
+    pad->SetPadLowerBound(margin);
+    pad->SetPadUpperBound(margin);
+    pad->SetConstant(0);
+    // Closing then opening: no thin tunnels or bridges, so the surface has few handles and
+    // decimates down to a few hundred faces.
+    using Ball = itk::BinaryBallStructuringElement<unsigned char, 3>;
+    Ball ball2, ball1;
+    ball2.SetRadius(2);
+    ball2.CreateStructuringElement();
+    ball1.SetRadius(1);
+    ball1.CreateStructuringElement();
+    auto closing = itk::BinaryMorphologicalClosingImageFilter<MaskImage, MaskImage, Ball>::New();
+    closing->SetInput(pad->GetOutput());
+    closing->SetKernel(ball2);
+    closing->SetForegroundValue(1);
+    auto opening = itk::BinaryMorphologicalOpeningImageFilter<MaskImage, MaskImage, Ball>::New();
+    opening->SetInput(closing->GetOutput());
+    opening->SetKernel(ball1);
+    opening->SetForegroundValue(1);
+    opening->SetBackgroundValue(0);
+    // The largest face-connected component: islands and voxels touching only by corners go.
+    auto cc = itk::ConnectedComponentImageFilter<MaskImage, LabelImage>::New();
+    cc->SetInput(opening->GetOutput());
+    cc->FullyConnectedOff();
+    auto relabel = itk::RelabelComponentImageFilter<LabelImage, LabelImage>::New();
+    relabel->SetInput(cc->GetOutput());  // label 1: the largest component
+    auto largest = itk::BinaryThresholdImageFilter<LabelImage, MaskImage>::New();
+    largest->SetInput(relabel->GetOutput());
+    largest->SetLowerThreshold(1);
+    largest->SetUpperThreshold(1);
+    largest->SetInsideValue(1);
+    largest->SetOutsideValue(0);
+    auto fill = itk::BinaryFillholeImageFilter<MaskImage>::New();
+    fill->SetInput(largest->GetOutput());
+    fill->SetForegroundValue(1);
+    fill->FullyConnectedOn();
+    using ItkMesh = itk::Mesh<double, 3>;
+    auto mesher = itk::BinaryMask3DMeshSource<MaskImage, ItkMesh>::New();
+    mesher->SetInput(fill->GetOutput());
+    mesher->SetObjectValue(1);
+    mesher->Update();
+    ItkMesh::Pointer mesh = mesher->GetOutput();
+    // The mesh source reports physical points; the image chain kept the original index space as
+    // physical space (origin 0, unit spacing; shrinking and padding keep it consistent).
+    TriangleMesh out;
+    out.name = "head";
+    const glm::dmat4 to_world = geom.index_to_world_matrix();
+    std::vector<unsigned> remap(mesh->GetNumberOfPoints(), ~0u);
+    out.vertices.reserve(mesh->GetNumberOfPoints());
+    for (auto it = mesh->GetPoints()->Begin(); it != mesh->GetPoints()->End(); ++it) {
+      const auto p = it.Value();
+      remap[it.Index()] = unsigned(out.vertices.size());
+      out.vertices.push_back(glm::vec3(to_world * glm::dvec4(p[0], p[1], p[2], 1.0)));
+    }
+    for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it) {
+      const auto* cell = it.Value();
+      if (cell->GetNumberOfPoints() != 3) continue;
+      const auto* ids = cell->GetPointIds();
+      const glm::uvec3 t(remap[ids[0]], remap[ids[1]], remap[ids[2]]);
+      if (t.x == t.y || t.y == t.z || t.x == t.z) continue;
+      out.triangles.push_back(t);
+    }
+    if (out.triangles.empty()) return Error{mri_path + ": no surface above threshold " + std::to_string(threshold)};
+    return out;
+  } catch (const itk::ExceptionObject& e) {
+    return Error{mri_path + ": surface extraction failed (" + std::string(e.GetDescription()) + ")"};
+  }
+}
+
+TriangleMesh split_at_edge_midpoints(const TriangleMesh& m) {
+  TriangleMesh out;
+  out.name = m.name;
+  out.vertices = m.vertices;
+  out.triangles.reserve(4 * m.triangles.size());
+  std::unordered_map<std::uint64_t, unsigned> midpoint;  // shared by the edge's two faces
+  midpoint.reserve(2 * m.triangles.size());
+  auto mid = [&](unsigned a, unsigned b) {
+    const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+    auto [it, inserted] = midpoint.try_emplace(key, unsigned(out.vertices.size()));
+    if (inserted) out.vertices.push_back(0.5f * (m.vertices[a] + m.vertices[b]));
+    return it->second;
+  };
+  for (const auto& t : m.triangles) {
+    const unsigned ab = mid(t.x, t.y), bc = mid(t.y, t.z), ca = mid(t.z, t.x);
+    out.triangles.push_back({t.x, ab, ca});
+    out.triangles.push_back({ab, t.y, bc});
+    out.triangles.push_back({ca, bc, t.z});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
+Result<TriangleMesh> resample_mesh_faces(const TriangleMesh& mesh, std::size_t target_faces) {
+  std::size_t dropped = 0;
+  OMesh om = to_openmesh(mesh, &dropped);
+  if (om.n_faces() == 0) return Error{"mesh '" + mesh.name + "' has no usable faces"};
+  // Above the mesh's own count: decimate to target / 4^k, then k 1-to-4 splits at the edge
+  // midpoints (exactly four faces of one; the surface itself is unchanged, as a finer scan's
+  // mesh of the same head would be, where smoothing subdivision would add folds and area).
+  int subdivisions = 0;
+  std::size_t decimate_to = target_faces;
+  while (decimate_to > om.n_faces()) {
+    decimate_to = (decimate_to + 3) / 4;
+    ++subdivisions;
+  }
+  if (om.n_faces() > decimate_to) {
+    // Quadric error orders the collapses; the normal-flipping constraint refuses collapses that
+    // fold faces over (which would leave zero-area slivers and inner folds).
+    om.request_face_normals();
+    om.update_face_normals();
+    OpenMesh::Decimater::DecimaterT<OMesh> decimater(om);
+    OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
+    OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle no_flip;
+    decimater.add(quadric);
+    decimater.add(no_flip);
+    decimater.module(quadric).unset_max_err();
+    decimater.module(no_flip).set_max_normal_deviation(60.0);
+    decimater.initialize();
+    decimater.decimate_to_faces(0, decimate_to);
+    om.garbage_collection();
+  }
+  TriangleMesh out = from_openmesh(om, mesh.name);
+  for (int k = 0; k < subdivisions; ++k) out = split_at_edge_midpoints(out);
+  out.rgba = mesh.rgba;
+  out.transform = mesh.transform;
+  return out;
+}
+
+Result<std::vector<TriangleMesh>> cached_head_meshes(const std::string& mri_path,
+                                                     const HeadMeshParams& params,
+                                                     const std::vector<std::size_t>& face_counts,
+                                                     std::string* log) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(mri_path, ec)) return Error{mri_path + ": file not found"};
+  const auto bytes = fs::file_size(mri_path, ec);
+  const auto mtime = fs::last_write_time(mri_path, ec).time_since_epoch().count();
+  std::ostringstream key;
+  key << fs::absolute(mri_path).string() << '|' << bytes << '|' << mtime << '|' << params.threshold
+      << '|' << kExtractVersion;
+  const std::size_t hash = std::hash<std::string>{}(key.str());
+  const std::string dir = head_mesh_cache_dir();
+  fs::create_directories(dir, ec);
+  auto cache_path = [&](std::size_t faces) {
+    std::ostringstream p;
+    p << dir << "/head-" << std::hex << hash << std::dec << "-" << faces << ".rvxmesh";
+    return p.str();
+  };
+
+  std::vector<TriangleMesh> out(face_counts.size());
+  std::vector<std::size_t> missing;
+  for (std::size_t i = 0; i < face_counts.size(); ++i) {
+    if (read_cached(cache_path(face_counts[i]), out[i])) {
+      out[i].name = "head " + std::to_string(out[i].triangles.size()) + " faces";
+    } else {
+      missing.push_back(i);
+    }
+  }
+  if (missing.empty()) return out;
+
+  // Full surface: cached too (the expensive step).
+  TriangleMesh full;
+  if (!read_cached(cache_path(0), full)) {
+    if (log) *log += "extracting the head surface of " + mri_path + "\n";
+    auto extracted = extract_head_surface(mri_path, params);
+    if (!extracted) return Error{extracted.error()};
+    full = std::move(extracted.value());
+    if (auto st = write_cached(cache_path(0), full); !st) return Error{st.error()};
+  }
+  // Coarser meshes are decimated from the next finer one: the chain costs one decimation.
+  std::sort(missing.begin(), missing.end(),
+            [&](std::size_t a, std::size_t b) { return face_counts[a] > face_counts[b]; });
+  const TriangleMesh* source = &full;
+  TriangleMesh previous;
+  for (std::size_t i : missing) {
+    if (log) *log += "decimating to " + std::to_string(face_counts[i]) + " faces\n";
+    const TriangleMesh& from = (source->triangles.size() >= face_counts[i]) ? *source : full;
+    auto resampled = resample_mesh_faces(from, face_counts[i]);
+    if (!resampled) return Error{resampled.error()};
+    out[i] = std::move(resampled.value());
+    out[i].name = "head " + std::to_string(out[i].triangles.size()) + " faces";
+    if (auto st = write_cached(cache_path(face_counts[i]), out[i]); !st) return Error{st.error()};
+    if (face_counts[i] <= full.triangles.size()) {
+      previous = out[i];
+      source = &previous;
+    }
+  }
+  return out;
+}
+
+}  // namespace rvx

@@ -1,0 +1,65 @@
+#pragma once
+// The speed-accuracy study behind `rvx chart speed-accuracy`: one scene rendered with every
+// combination of sample step, opacity correction, empty-space skipping and early-termination
+// threshold, timed (median of repeats) and compared with a reference rendered at 1/16 voxel.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench/chart_svg.h"
+#include "scene/camera.h"
+#include "scene/result.h"
+#include "scene/scene.h"
+
+namespace rvx {
+
+struct SpeedAccuracyConfig {
+  double step_voxels = 0.5;  // in units of the smallest voxel spacing
+  bool opacity_correction = true;
+  bool ess = true;
+  double ert = 0.99;
+  std::string label() const;  // "1/2v oc ess .99"
+};
+
+// Steps 4, 2, 1, 1/2, 1/4 voxel x correction on/off x ESS on/off x ERT 1.0/0.99/0.9 (60).
+std::vector<SpeedAccuracyConfig> speed_accuracy_configs();
+
+struct SpeedAccuracyRow {
+  std::string scene;
+  SpeedAccuracyConfig config;
+  double step_mm = 0.0;
+  double median_ms = 0.0, min_ms = 0.0;  // of the chosen time basis (SpeedAccuracyOptions::cpu_time)
+  double median_wall_ms = 0.0, median_cpu_ms = 0.0;
+  // Against the reference, over pixels the reference or the image covers, RGB in 0..1, in %.
+  double rmse_pct = 0.0, max_abs_pct = 0.0;
+  std::uint64_t samples = 0, samples_skipped = 0, rays_terminated_early = 0;
+  double ert_change_pct = 0.0;   // largest change against the same settings with ERT 1.0
+  bool same_as_without_ess = true;  // ESS on: bitwise the image of ESS off
+  double ess_build_ms = 0.0;        // building the scene's min/max bricks, once (not in median_ms)
+};
+
+struct SpeedAccuracyOptions {
+  Camera camera;
+  int repeats = 3;
+  int threads = 0;
+  double reference_step_voxels = 1.0 / 16.0;
+  // Time by the process's CPU time instead of wall time: on a shared machine the wall time of a
+  // frame depends on everyone else's load, its CPU time much less (use with threads = 1).
+  bool cpu_time = false;
+  std::vector<SpeedAccuracyConfig> configs = speed_accuracy_configs();
+  std::function<void(const std::string&)> progress;  // one line per configuration
+};
+
+Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& scene_name, const Scene& scene,
+                                                             const SpeedAccuracyOptions& options);
+
+std::string speed_accuracy_csv(const std::vector<SpeedAccuracyRow>& rows);
+// Lines a reader needs: per scene the default setting's error and time, the ESS+ERT speed-up,
+// and the fastest setting under 0.5 % RMSE.
+std::vector<std::string> speed_accuracy_summary(const std::vector<SpeedAccuracyRow>& rows);
+// Per scene two panels (RMSE, max error) of time against error, Pareto fronts marked.
+Chart speed_accuracy_chart(const std::vector<SpeedAccuracyRow>& rows, std::vector<std::string> notes,
+                           bool cpu_time = false);
+
+}  // namespace rvx

@@ -1,0 +1,22 @@
+#include "io/file_types.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+namespace rvx {
+
+std::string file_extension(const std::string& path) {
+  std::string name = std::filesystem::path(path).filename().string();
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+  for (const char* dbl : {".nii.gz", ".tar.gz"})
+    if (name.size() > std::string(dbl).size() && name.ends_with(dbl)) return std::string(dbl + 1);
+  const auto dot = name.rfind('.');
+  return dot == std::string::npos ? std::string() : name.substr(dot + 1);
+}
+
+bool is_itk_volume_extension(const std::string& extension) {
+  return extension == "nii" || extension == "nii.gz" || extension == "mha" || extension == "mhd";
+}
+
+}  // namespace rvx

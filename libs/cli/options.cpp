@@ -1,0 +1,280 @@
+#include "cli/options.h"
+
+#include <cctype>
+#include <sstream>
+
+#include "cli/parse.h"
+
+namespace rvx {
+
+namespace {
+
+std::string set_number(double& field, const std::string& v, double lo, double hi, const char* what) {
+  const auto x = parse_number(v);
+  if (!x || *x < lo || *x > hi) {
+    std::ostringstream o;
+    o << "expected " << what << " between " << lo << " and " << hi << ", got '" << v << "'";
+    return o.str();
+  }
+  field = *x;
+  return {};
+}
+
+std::vector<OptionSpec> make_specs() {
+  std::vector<OptionSpec> s;
+  s.push_back({"--volume", "volume_path", "PATH", "volume: DICOM folder or file, NIfTI (.nii, .nii.gz) or MetaImage (.mha, .mhd)",
+               [](RenderJob& j, const std::string& v) {
+                 j.scene.volume_path = v;
+                 j.scene.demo = false;
+                 return std::string();
+               }});
+  s.push_back({"--series", "series_uid", "UID", "DICOM series of the --volume folder (see rvx series)",
+               [](RenderJob& j, const std::string& v) {
+                 if (v.empty()) return std::string("expected a SeriesInstanceUID");
+                 j.scene.series_uid = v;
+                 return std::string();
+               }});
+  s.push_back({"--mesh", "meshes.path", "PATH", "add a mesh (OFF, OBJ, STL, PLY) in patient mm; repeatable",
+               [](RenderJob& j, const std::string& v) {
+                 j.scene.demo = false;
+                 j.scene.meshes.push_back({v, std::nullopt, std::nullopt, {}});
+                 return std::string();
+               }});
+  s.push_back({"--mesh-color", "meshes.color", "#RRGGBB", "colour of the --mesh before it",
+               [](RenderJob& j, const std::string& v) {
+                 if (j.scene.meshes.empty()) return std::string("must follow a --mesh");
+                 auto c = parse_hex_color(v);
+                 if (!c) return "expected #RRGGBB, got '" + v + "'";
+                 j.scene.meshes.back().color = *c;
+                 return std::string();
+               }});
+  s.push_back({"--mesh-transform", "meshes.transform", "t=x,y,z;r=rx,ry,rz;s=k|FILE",
+               "place the --mesh before it: scale, rotate (deg, x then y then z), translate (mm); "
+               "or a file with a 4x4 matrix",
+               [](RenderJob& j, const std::string& v) {
+                 if (j.scene.meshes.empty()) return std::string("must follow a --mesh");
+                 if (v.empty()) return std::string("expected a placement");
+                 j.scene.meshes.back().transform = v;
+                 return std::string();
+               }});
+  s.push_back({"--mesh-opacity", "meshes.opacity", "A", "opacity 0..1 of the --mesh before it",
+               [](RenderJob& j, const std::string& v) {
+                 if (j.scene.meshes.empty()) return std::string("must follow a --mesh");
+                 double a = 1.0;
+                 if (auto why = set_number(a, v, 0.0, 1.0, "an opacity"); !why.empty()) return why;
+                 j.scene.meshes.back().opacity = float(a);
+                 return std::string();
+               }});
+  s.push_back({"--tf", "transfer_function_path", "PRESET|FILE.json",
+               "classification table: a preset (ct-bone, ct-soft-tissue, ct-skin, ct-lung, ct-vessels, "
+               "mr-brain, mr-skin) or a JSON file",
+               [](RenderJob& j, const std::string& v) {
+                 j.scene.transfer_function_path = v;
+                 return std::string();
+               }});
+  s.push_back({"--window", "window", "W", "window width: stretch the table's range onto [L-W/2, L+W/2] "
+               "(no --tf: greyscale ramp)",
+               [](RenderJob& j, const std::string& v) {
+                 double w = 0.0;
+                 if (auto why = set_number(w, v, 1e-6, 1e7, "a window width"); !why.empty()) return why;
+                 j.scene.window = w;
+                 return std::string();
+               }});
+  s.push_back({"--level", "level", "L", "window centre (level), in the volume's units (HU for CT)",
+               [](RenderJob& j, const std::string& v) {
+                 double l = 0.0;
+                 if (auto why = set_number(l, v, -1e7, 1e7, "a level"); !why.empty()) return why;
+                 j.scene.level = l;
+                 return std::string();
+               }});
+  s.push_back({"--labels", "labels_path", "PATH", "label volume (NIfTI) segmenting --volume; resampled onto its grid",
+               [](RenderJob& j, const std::string& v) {
+                 j.scene.labels_path = v;
+                 return std::string();
+               }});
+  s.push_back({"--label-table", "label_table_path", "FILE", "labels' names, colours, visibility: JSON, or mricron .txt/.lut",
+               [](RenderJob& j, const std::string& v) {
+                 j.scene.label_table_path = v;
+                 return std::string();
+               }});
+  s.push_back({"--background", "background", "#RRGGBB", "background colour (default #000000)",
+               [](RenderJob& j, const std::string& v) {
+                 auto c = parse_hex_color(v);
+                 if (!c) return "expected #RRGGBB, got '" + v + "'";
+                 j.scene.background = *c;
+                 return std::string();
+               }});
+  s.push_back({"--size", "camera.size", "WxH", "image size in pixels (default 512x512)",
+               [](RenderJob& j, const std::string& v) {
+                 const auto size = parse_size(v, 16384);
+                 if (!size) return "expected WxH with 1..16384 pixels per side, got '" + v + "'";
+                 j.camera.width = size->x;
+                 j.camera.height = size->y;
+                 return std::string();
+               }});
+  s.push_back({"--azimuth", "azimuth_deg", "DEG", "turn about the patient's superior axis (0: anterior view)",
+               [](RenderJob& j, const std::string& v) {
+                 return set_number(j.camera.azimuth_deg, v, -3600.0, 3600.0, "degrees");
+               }});
+  s.push_back({"--elevation", "elevation_deg", "DEG", "raise the camera toward superior",
+               [](RenderJob& j, const std::string& v) {
+                 return set_number(j.camera.elevation_deg, v, -90.0, 90.0, "degrees");
+               }});
+  s.push_back({"--zoom", "zoom", "F", "magnification (1: the scene fills the image)",
+               [](RenderJob& j, const std::string& v) {
+                 return set_number(j.camera.zoom, v, 1e-3, 1e3, "a zoom factor");
+               }});
+  s.push_back({"--projection", "projection", "parallel|perspective", "projection (default parallel)",
+               [](RenderJob& j, const std::string& v) {
+                 if (v == "parallel") j.camera.projection = Projection::parallel;
+                 else if (v == "perspective") j.camera.projection = Projection::perspective;
+                 else return "expected parallel or perspective, got '" + v + "'";
+                 return std::string();
+               }});
+  s.push_back({"--fov", "fov_deg", "DEG", "perspective field of view (default 30)",
+               [](RenderJob& j, const std::string& v) {
+                 return set_number(j.camera.fov_deg, v, 0.5, 179.0, "degrees");
+               }});
+  s.push_back({"--method", "method", "brute|rects|grid", "surface intersection method (default grid)",
+               [](RenderJob& j, const std::string& v) {
+                 if (v == "brute") j.settings.method = SurfaceMethod::brute;
+                 else if (v == "rects") j.settings.method = SurfaceMethod::rects;
+                 else if (v == "grid") j.settings.method = SurfaceMethod::grid;
+                 else return "expected brute, rects or grid, got '" + v + "'";
+                 return std::string();
+               }});
+  s.push_back({"--intersect", "intersect", "badouel|watertight",
+               "ray-triangle test (default badouel, as the seed paper; watertight: Woop et al. 2013)",
+               [](RenderJob& j, const std::string& v) {
+                 if (v == "badouel") j.settings.intersect = IntersectTest::badouel;
+                 else if (v == "watertight") j.settings.intersect = IntersectTest::watertight;
+                 else return "expected badouel or watertight, got '" + v + "'";
+                 return std::string();
+               }});
+  s.push_back({"--cells", "cells", "N", "viewport cells for --method grid (default: a cost model over the mean rectangle size and the objects' projected area, viewport_grid.h)",
+               [](RenderJob& j, const std::string& v) {
+                 const auto n = parse_int(v);
+                 if (!n || *n <= 0 || *n > 16777216) return "expected a positive cell count, got '" + v + "'";
+                 j.settings.cells = *n;
+                 return std::string();
+               }});
+  s.push_back({"--step", "step_mm", "MM", "volume sample step (default: half the smallest voxel spacing)",
+               [](RenderJob& j, const std::string& v) {
+                 return set_number(j.settings.step_mm, v, 1e-3, 100.0, "a step in mm");
+               }});
+  s.push_back({"--ert", "ert_threshold", "THRESHOLD", "early ray termination opacity (default 0.99; 1 switches it off)",
+               [](RenderJob& j, const std::string& v) {
+                 return set_number(j.settings.ert_threshold, v, 0.01, 1.0, "an opacity");
+               }});
+  s.push_back({"--no-opacity-correction", "opacity_correction", nullptr, "composite split samples whole (for comparison)",
+               [](RenderJob& j, const std::string&) {
+                 j.settings.opacity_correction = false;
+                 return std::string();
+               }});
+  s.push_back({"--no-ess", "empty_space_skipping", nullptr, "no empty-space skipping (same image, slower; for comparison)",
+               [](RenderJob& j, const std::string&) {
+                 j.settings.empty_space_skipping = false;
+                 return std::string();
+               }});
+  s.push_back({"--shading", "shading", nullptr, "Phong lighting: volume gradient normals, mesh face normals "
+               "(default: flat)",
+               [](RenderJob& j, const std::string&) {
+                 j.settings.shading = true;
+                 return std::string();
+               }});
+  s.push_back({"--threads", "threads", "N", "worker threads (default: all cores)",
+               [](RenderJob& j, const std::string& v) {
+                 const auto n = parse_int(v);
+                 if (!n || *n <= 0 || *n > 1024) return "expected a positive thread count, got '" + v + "'";
+                 j.settings.threads = *n;
+                 return std::string();
+               }});
+  s.push_back({"--stats", "stats_path", "FILE.json", "write the frame's counts and times as JSON",
+               [](RenderJob& j, const std::string& v) {
+                 j.stats_path = v;
+                 return std::string();
+               }});
+  s.push_back({"-o", "output_path", "OUT.png", "output image (required)",
+               [](RenderJob& j, const std::string& v) {
+                 j.output_path = v;
+                 return std::string();
+               }});
+  return s;
+}
+
+}  // namespace
+
+const std::vector<OptionSpec>& render_option_specs() {
+  static const std::vector<OptionSpec> specs = make_specs();
+  return specs;
+}
+
+Result<RenderJob> parse_render_args(const std::vector<std::string>& args) {
+  RenderJob job;
+  job.scene.demo = true;  // no scene arguments: the embedded demo
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    const OptionSpec* spec = find_option(arg);
+    if (!spec) return Error{arg + ": unknown option (see --help)"};
+    std::string value;
+    if (spec->value) {
+      if (i + 1 >= args.size()) return Error{arg + ": missing value " + spec->value};
+      value = args[++i];
+    }
+    if (auto why = spec->apply(job, value); !why.empty()) return Error{arg + ": " + why};
+  }
+  return job;
+}
+
+const OptionSpec* find_option(const std::string& name) {
+  for (const auto& s : render_option_specs())
+    if (name == s.name) return &s;
+  return nullptr;
+}
+
+const OptionSpec* option_for_field(const std::string& field) {
+  for (const auto& s : render_option_specs())
+    if (field == s.field) return &s;
+  return nullptr;
+}
+
+std::string flag_message(const Error& error) {
+  std::string text = error.message;
+  if (const OptionSpec* spec = error.field.empty() ? nullptr : option_for_field(error.field)) {
+    const std::string own = error.field + ": ";
+    if (text.rfind(own, 0) == 0) text.erase(0, own.size());
+    if (text.rfind(spec->name, 0) != 0) text = std::string(spec->name) + ": " + text;
+  }
+  // Other fields the message names, by their identifiers (with an underscore, which ordinary
+  // words never have).
+  const auto word_char = [&](std::size_t i) {
+    return i < text.size() && (std::isalnum(static_cast<unsigned char>(text[i])) || text[i] == '_' || text[i] == '.');
+  };
+  for (const auto& s : render_option_specs()) {
+    const std::string f = s.field;
+    if (f.find('_') == std::string::npos) continue;
+    for (std::size_t at = text.find(f); at != std::string::npos; at = text.find(f, at)) {
+      if ((at > 0 && word_char(at - 1)) || word_char(at + f.size())) {
+        at += f.size();
+        continue;
+      }
+      text.replace(at, f.size(), s.name);
+      at += std::string(s.name).size();
+    }
+  }
+  return text;
+}
+
+std::string render_options_usage() {
+  std::ostringstream o;
+  for (const auto& s : render_option_specs()) {
+    std::string left = std::string(s.name) + (s.value ? std::string(" ") + s.value : "");
+    o << "  " << left;
+    if (left.size() >= 34) o << "\n  " << std::string(34, ' ');  // long names: help on its own line
+    for (std::size_t pad = left.size(); pad < 34; ++pad) o << ' ';
+    o << s.help << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace rvx

@@ -1,0 +1,39 @@
+#include "render/volume/classification_lut.h"
+
+#include <cstring>
+
+namespace rvx {
+
+ClassificationLut::ClassificationLut(const TransferFunction& tf, double step_mm, int size) {
+  const double first = tf.points.empty() ? 0.0 : tf.points.front().value;
+  const double last = tf.points.empty() ? 1.0 : tf.points.back().value;
+  const double span = std::max(last - first, 1e-9);
+  lo = float(first);
+  scale = float((size - 1) / span);
+  rgba_step.resize(std::size_t(size));
+  last_index = float(size - 1);
+  const double exponent = step_mm / tf.opacity_unit_distance_mm;
+  for (int i = 0; i < size; ++i) {
+    glm::vec4 c = tf.evaluate(first + span * i / (size - 1));
+    c.a = float(1.0 - std::pow(1.0 - double(c.a), exponent));
+    rgba_step[std::size_t(i)] = c;
+  }
+  opaque_before.assign(std::size_t(size) + 1, 0);
+  for (int i = 0; i < size; ++i)
+    opaque_before[std::size_t(i) + 1] = opaque_before[std::size_t(i)] + (rgba_step[std::size_t(i)].a > 0.f);
+}
+
+std::uint64_t ClassificationLut::transparency_key() const {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](std::uint64_t x) { h = (h ^ x) * 1099511628211ull; };
+  std::uint32_t bits;
+  std::memcpy(&bits, &lo, 4);
+  mix(bits);
+  std::memcpy(&bits, &scale, 4);
+  mix(bits);
+  mix(rgba_step.size());
+  for (const auto& c : rgba_step) mix(c.a > 0.f);
+  return h;
+}
+
+}  // namespace rvx

@@ -1,0 +1,62 @@
+#pragma once
+// The classification table baked for one sample step: the transfer function sampled at `size`
+// values, opacity converted from "per unit distance" to "per step", read once per sample.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include <glm/glm.hpp>
+
+#include "scene/classification.h"
+
+namespace rvx {
+
+// Transfer function sampled at `size` values over its control-point range; alpha already
+// converted from "per unit distance" to "per sample step".
+struct ClassificationLut {
+  float lo = 0.f, scale = 0.f;
+  std::vector<glm::vec4> rgba_step;  // rgb, opacity of one full step
+  // opaque_before[i]: entries before i with opacity > 0; answers "transparent over a value range"
+  // in O(1) for empty-space skipping.
+  std::vector<std::uint32_t> opaque_before;
+  float last_index = 0.f;  // size - 1, the clamp bound of index()
+
+  ClassificationLut() = default;
+  ClassificationLut(const TransferFunction& tf, double step_mm, int size = 4096);
+
+  // min(max(.)) as in CellLocator::locate; the bound is kept since this runs per sample. f lies
+  // in [0, size - 1], so the 32-bit conversion is exact; float -> 64-bit unsigned needs a
+  // compare and branch per call on x86-64.
+  std::size_t index(float value) const {
+    const float f = std::min(std::max((value - lo) * scale + 0.5f, 0.f), last_index);
+    return std::size_t(std::uint32_t(std::int32_t(f)));
+  }
+  const glm::vec4& lookup(float value) const { return rgba_step[index(value)]; }
+#if defined(__SSE2__)
+  // index() of four values, lane by lane.
+  [[gnu::always_inline]] void index4(__m128 value, std::uint32_t out[4]) const {
+    const __m128 f = _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(_mm_sub_ps(value, _mm_set1_ps(lo)), _mm_set1_ps(scale)),
+                                                      _mm_set1_ps(0.5f)),
+                                           _mm_setzero_ps()),
+                                _mm_set1_ps(last_index));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_cvttps_epi32(f));
+  }
+#endif
+
+  // True when every value in [vlo, vhi] classifies to opacity 0. index() is monotone in the
+  // value, so the range maps onto the entries [index(vlo), index(vhi)]; the range is widened by
+  // a few float ulps because trilinear interpolation of float voxels can overshoot them by that.
+  bool transparent(float vlo, float vhi) const {
+    const float slack_lo = 4e-6f * std::abs(vlo) + 1e-30f, slack_hi = 4e-6f * std::abs(vhi) + 1e-30f;
+    const std::size_t a = index(vlo - slack_lo), b = index(vhi + slack_hi);
+    return opaque_before[b + 1] == opaque_before[a];
+  }
+  // Identifies what empty-space skipping depends on: where the table is transparent.
+  std::uint64_t transparency_key() const;
+};
+
+}  // namespace rvx

@@ -1,0 +1,117 @@
+#pragma once
+// Empty-space skipping: bricks of 4x4x4 cells that the current classification makes fully
+// transparent are passed over without sampling. The image is bitwise the same as without:
+// a skipped sample is one whose opacity would have been exactly 0.
+//
+// Two layers, so that a change of classification costs little:
+//   MinMaxBricks  per volume: each brick's intensity range (over all voxels its cells touch)
+//                 and the labels present there; built once per volume.
+//   EmptySpaceMap per classification: which bricks can give opacity > 0, from the ranges and
+//                 the baked tables (ClassificationLut::transparent). EmptySpaceCache keeps both
+//                 and rebuilds the map when the tables' transparency key changes.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "render/volume/label_classifier.h"
+#include "render/volume/volume_sampler.h"
+#include "scene/label_volume.h"
+#include "scene/volume.h"
+
+namespace rvx {
+
+// 4 cells per brick side. Measured on the paper bench's brain (0.5 mm steps through 1 mm voxels):
+// 8-cell bricks left 2.6M of its 4.4M classified samples at opacity 0 (brain edge, sulci);
+// 4-cell bricks classify 3.1M samples and the frame is ~9% faster; 2-cell bricks classify 2.5M
+// but pay it back in more brick visits (no faster).
+constexpr int kBrickShift = 2;
+constexpr int kBrickCells = 1 << kBrickShift;
+
+struct MinMaxBricks {
+  glm::ivec3 dims{0};   // voxels
+  glm::ivec3 count{0};  // bricks per axis
+  std::vector<float> lo, hi;
+  std::vector<std::uint32_t> label_begin;  // CSR: labels of brick b are label_values[begin[b]..begin[b+1])
+  std::vector<Label> label_values;
+  // What the bricks were built from, to notice a different volume: the buffers, and a
+  // fingerprint of their contents (another volume can be allocated where a freed one was).
+  const void* voxels = nullptr;
+  const void* labels = nullptr;
+  std::uint64_t fingerprint = 0;
+  std::size_t brick_count() const { return lo.size(); }
+};
+
+MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels);
+
+// A hash of the voxel type, count and 4,096 evenly spread voxels (and labels): cheap enough for
+// every frame, and different for a different volume at the same address.
+std::uint64_t volume_fingerprint(const Volume& volume, const LabelVolume* labels);
+
+struct EmptySpaceMap {
+  glm::ivec3 count{0};
+  std::vector<std::uint8_t> occupied;  // 1: some sample may be visible
+  // Chessboard distance, in bricks, to the nearest occupied brick (0: occupied; capped at 255):
+  // every brick within distance - 1 is empty too, so a ray can jump that whole cube at once.
+  std::vector<std::uint8_t> distance;
+  std::size_t empty_bricks = 0;
+};
+
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut);
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels);
+
+// One per render loop (e.g. the application's view): get() is called by render() before the
+// tiles start and is not safe against a second render() using the same cache at the same time.
+class EmptySpaceCache {
+ public:
+  // `labels` (with `label_classes`) when the scene is segmented, else null.
+  const EmptySpaceMap& get(const Volume& volume, const LabelVolume* labels, const ClassificationLut& lut,
+                           const LabelClassification* label_classes);
+  // Forgets the bricks: for voxels edited in place (the fingerprint samples 4,096 voxels, so a
+  // small edit may go unnoticed).
+  void invalidate() { bricks_ = {}; have_map_ = false; }
+  int brick_builds = 0;  // how often the min/max bricks were (re)built
+  int map_builds = 0;    // how often the occupancy was (re)computed
+
+ private:
+  MinMaxBricks bricks_;
+  EmptySpaceMap map_;
+  std::uint64_t key_ = 0;
+  bool have_map_ = false;
+};
+
+// What the per-sample loop reads.
+struct EmptySpaceView {
+  const std::uint8_t* distance = nullptr;
+  int cx = 0, cy = 0, cz = 0;
+
+  std::size_t brick_of(const SampleCell& c) const {
+    return (std::size_t(c.k >> kBrickShift) * std::size_t(cy) + std::size_t(c.j >> kBrickShift)) *
+               std::size_t(cx) + std::size_t(c.i >> kBrickShift);
+  }
+  bool empty(const SampleCell& c) const { return distance[brick_of(c)] != 0; }
+
+  // A ray parameter before which p(t) = o + t d stays in empty bricks (from where it is now, in
+  // the empty brick of cell `c`): the exit of the cube of bricks around it that its distance
+  // guarantees empty, pulled in by 0.01 voxel so that float rounding of sample positions never
+  // carries a skipped sample beyond it. Where the cube reaches a face of the volume it extends to
+  // infinity, as the clamped sampling does. inv_d: 1 / d (once per ray).
+  [[gnu::always_inline]] double exit_t(const SampleCell& c, const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& inv_d) const {
+    constexpr double margin = 0.01;
+    const int r = int(distance[brick_of(c)]) - 1;  // empty cube: bricks b - r .. b + r
+    const int b[3] = {c.i >> kBrickShift, c.j >> kBrickShift, c.k >> kBrickShift};
+    const int n[3] = {cx, cy, cz};
+    double t = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (d[a] > 0.0 && b[a] + r + 1 < n[a])
+        t = std::min(t, (double(b[a] + r + 1) * kBrickCells - margin - o[a]) * inv_d[a]);
+      if (d[a] < 0.0 && b[a] - r > 0) t = std::min(t, (double(b[a] - r) * kBrickCells + margin - o[a]) * inv_d[a]);
+    }
+    return t;
+  }
+};
+
+inline EmptySpaceView view_of(const EmptySpaceMap& m) {
+  return {m.distance.data(), m.count.x, m.count.y, m.count.z};
+}
+
+}  // namespace rvx

@@ -1,0 +1,211 @@
+#pragma once
+// Trilinear sampling of the voxels in index space: plain data read by the per-sample loop.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include <type_traits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include <glm/glm.hpp>
+
+#include "scene/volume.h"
+
+namespace rvx {
+
+// The cell (8 voxels) a continuous index position falls in, and the position inside it.
+// i, j, k: the cell's lowest voxel; base: its linear index. Positions outside [0, n-1] are
+// clamped to the edge, so every position has a cell.
+struct SampleCell {
+  std::size_t base;
+  int i, j, k;
+  float fx, fy, fz;
+};
+
+// Cell geometry of a grid, shared by the intensity sampler, the label lookup and the bricks.
+struct CellLocator {
+  int nx = 0, ny = 0, nz = 0;
+  std::size_t stride_y = 0, stride_z = 0;
+  std::size_t di = 0, dj = 0, dk = 0;  // offsets to the other corners (0 along a 1-voxel axis)
+  // The clamp bounds, kept rather than derived per sample: locate() runs for every sample and
+  // the conversions and selects were a good part of its instructions.
+  float x_max = 0.f, y_max = 0.f, z_max = 0.f;  // n - 1: the last voxel's index
+  int i_max = 0, j_max = 0, k_max = 0;          // max(n - 2, 0): the last cell's lowest voxel
+
+  CellLocator() = default;
+  explicit CellLocator(const glm::ivec3& dims)
+      : nx(dims.x), ny(dims.y), nz(dims.z), stride_y(std::size_t(nx)),
+        stride_z(std::size_t(nx) * std::size_t(ny)), di(nx > 1 ? 1 : 0),
+        dj(ny > 1 ? stride_y : 0), dk(nz > 1 ? stride_z : 0), x_max(float(nx - 1)),
+        y_max(float(ny - 1)), z_max(float(nz - 1)), i_max(std::max(nx - 2, 0)),
+        j_max(std::max(ny - 2, 0)), k_max(std::max(nz - 2, 0)) {}
+
+  // min(max(.)) is std::clamp for every non-NaN value and compiles to two select instructions.
+  [[gnu::always_inline]] SampleCell locate(const glm::vec3& p) const {
+    const float x = std::min(std::max(p.x, 0.f), x_max);
+    const float y = std::min(std::max(p.y, 0.f), y_max);
+    const float z = std::min(std::max(p.z, 0.f), z_max);
+    const int i = std::min(int(x), i_max);
+    const int j = std::min(int(y), j_max);
+    const int k = std::min(int(z), k_max);
+    return {std::size_t(k) * stride_z + std::size_t(j) * stride_y + std::size_t(i), i, j, k,
+            x - float(i), y - float(j), z - float(k)};
+  }
+};
+
+#if defined(__SSE2__)
+// Four samples located at once, one per lane: the positions o + mid_l d with
+// mid_l = t0 + float(k + l) s + 0.5 s. Each lane does exactly the arithmetic of the scalar
+// sample position and CellLocator::locate (same bits); the scalar loop spent a third of its
+// instructions there.
+struct Cells4 {
+  std::size_t base[4];
+  int i0, j0, k0;  // lane 0's cell (for its brick)
+  __m128 fx, fy, fz;
+};
+
+[[gnu::always_inline]] inline Cells4 locate4(const CellLocator& c, const glm::vec3& o, const glm::vec3& d,
+                                             float t0, float s, int k) {
+  const __m128 kf = _mm_cvtepi32_ps(_mm_setr_epi32(k, k + 1, k + 2, k + 3));
+  const __m128 mid = _mm_add_ps(_mm_add_ps(_mm_set1_ps(t0), _mm_mul_ps(kf, _mm_set1_ps(s))), _mm_set1_ps(0.5f * s));
+  const __m128 zero = _mm_setzero_ps();
+  auto axis = [&](float oa, float da, float max_index, int max_cell, __m128& frac) {
+    const __m128 p = _mm_add_ps(_mm_set1_ps(oa), _mm_mul_ps(mid, _mm_set1_ps(da)));
+    const __m128 x = _mm_min_ps(_mm_max_ps(p, zero), _mm_set1_ps(max_index));
+    // min(int(x), max_cell) = int(min(x, max_cell)) for x >= 0: one conversion, no integer min
+    // (SSE2 has none for 32-bit lanes).
+    const __m128i i = _mm_cvttps_epi32(_mm_min_ps(x, _mm_set1_ps(float(max_cell))));
+    frac = _mm_sub_ps(x, _mm_cvtepi32_ps(i));
+    return i;
+  };
+  Cells4 r;
+  const __m128i i = axis(o.x, d.x, c.x_max, c.i_max, r.fx);
+  const __m128i j = axis(o.y, d.y, c.y_max, c.j_max, r.fy);
+  const __m128i kk = axis(o.z, d.z, c.z_max, c.k_max, r.fz);
+  alignas(16) int iv[4], jv[4], kv[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(iv), i);
+  _mm_store_si128(reinterpret_cast<__m128i*>(jv), j);
+  _mm_store_si128(reinterpret_cast<__m128i*>(kv), kk);
+  for (int l = 0; l < 4; ++l)
+    r.base[l] = std::size_t(kv[l]) * c.stride_z + std::size_t(jv[l]) * c.stride_y + std::size_t(iv[l]);
+  r.i0 = iv[0];
+  r.j0 = jv[0];
+  r.k0 = kv[0];
+  return r;
+}
+#endif
+
+// Voxel types with the four-lane sampling path. Float volumes keep the scalar one, which is
+// also the reference the four-lane path is tested against (bit for bit, same voxel values).
+template <class Voxel>
+inline constexpr bool kFourLaneVoxel = std::is_same_v<Voxel, std::uint8_t> || std::is_same_v<Voxel, std::int16_t> ||
+                                       std::is_same_v<Voxel, std::uint16_t>;
+
+template <class Voxel>
+struct VolumeSampler {
+  const Voxel* data = nullptr;
+  CellLocator cells;
+
+  explicit VolumeSampler(const Volume& v)
+      : data(std::get<std::vector<Voxel>>(v.voxels).data()), cells(v.geometry.dims) {}
+
+  [[gnu::always_inline]] float interpolate(const SampleCell& c) const {
+    const std::size_t di = cells.di, dj = cells.dj, dk = cells.dk;
+    const Voxel* b = data + c.base;
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<Voxel, std::uint8_t>)
+      if (di == 1) return interpolate_u8_sse2(b, c, dj, dk);
+#endif
+    const float c00 = float(b[0]) + (float(b[di]) - float(b[0])) * c.fx;
+    const float c10 = float(b[dj]) + (float(b[dj + di]) - float(b[dj])) * c.fx;
+    const float c01 = float(b[dk]) + (float(b[dk + di]) - float(b[dk])) * c.fx;
+    const float c11 = float(b[dk + dj]) + (float(b[dk + dj + di]) - float(b[dk + dj])) * c.fx;
+    const float c0 = c00 + (c10 - c00) * c.fy;
+    const float c1 = c01 + (c11 - c01) * c.fy;
+    return c0 + (c1 - c0) * c.fz;
+  }
+
+#if defined(__SSE2__)
+  // The same arithmetic as the scalar code (each lerp a - b, * f, + b, in the same order, so the
+  // same bits), four x-lerps at once. 8-bit voxels are the common MRI case; the scalar code
+  // spent 16 instructions converting the corners one by one. With di == 1 the x-neighbours are
+  // adjacent: four 16-bit loads fetch all 8 corners, widened and converted in one vector.
+  [[gnu::always_inline]] static float interpolate_u8_sse2(const std::uint8_t* b, const SampleCell& c,
+                                                          std::size_t dj, std::size_t dk) {
+    auto pair = [](const std::uint8_t* q) {
+      std::uint16_t v;
+      std::memcpy(&v, q, 2);
+      return int(v);
+    };
+    __m128i v = _mm_cvtsi32_si128(pair(b) | (pair(b + dj) << 16));
+    v = _mm_insert_epi16(v, pair(b + dk), 2);
+    v = _mm_insert_epi16(v, pair(b + dk + dj), 3);
+    const __m128i zero = _mm_setzero_si128();
+    v = _mm_unpacklo_epi8(v, zero);  // b0 b1 | bj bj1 | bk bk1 | bkj bkj1, 16-bit
+    const __m128 f0 = _mm_cvtepi32_ps(_mm_unpacklo_epi16(v, zero));  // b0 b1 bj bj1
+    const __m128 f1 = _mm_cvtepi32_ps(_mm_unpackhi_epi16(v, zero));  // bk bk1 bkj bkj1
+    const __m128 lo = _mm_shuffle_ps(f0, f1, _MM_SHUFFLE(2, 0, 2, 0));  // b0 bj bk bkj
+    const __m128 hi = _mm_shuffle_ps(f0, f1, _MM_SHUFFLE(3, 1, 3, 1));  // their +x neighbours
+    // c00 c10 c01 c11
+    const __m128 x = _mm_add_ps(lo, _mm_mul_ps(_mm_sub_ps(hi, lo), _mm_set1_ps(c.fx)));
+    const __m128 y0 = _mm_shuffle_ps(x, x, _MM_SHUFFLE(2, 0, 2, 0));  // c00 c01
+    const __m128 y1 = _mm_shuffle_ps(x, x, _MM_SHUFFLE(3, 1, 3, 1));  // c10 c11
+    const __m128 y = _mm_add_ps(y0, _mm_mul_ps(_mm_sub_ps(y1, y0), _mm_set1_ps(c.fy)));  // c0 c1
+    const float c0 = _mm_cvtss_f32(y), c1 = _mm_cvtss_f32(_mm_shuffle_ps(y, y, _MM_SHUFFLE(1, 1, 1, 1)));
+    return c0 + (c1 - c0) * c.fz;
+  }
+#endif
+
+#if defined(__SSE2__)
+  // interpolate() of four located samples, lane by lane with the same arithmetic (8- and 16-bit
+  // voxels with di == 1): per corner pair (a voxel and its +x neighbour, adjacent in memory),
+  // the four samples' pairs in one vector of 32-bit lanes, split into the two voxels.
+  [[gnu::always_inline]] __m128 interpolate4(const Cells4& c) const
+    requires kFourLaneVoxel<Voxel>
+  {
+    const std::size_t dj = cells.dj, dk = cells.dk;
+    using Pair = std::conditional_t<sizeof(Voxel) == 1, std::uint16_t, std::uint32_t>;
+    auto pair = [&](int l, std::size_t offset) {
+      Pair v;
+      std::memcpy(&v, data + c.base[l] + offset, sizeof(Pair));
+      return int(v);
+    };
+    auto lerp_x = [&](std::size_t offset) {
+      const __m128i v = _mm_setr_epi32(pair(0, offset), pair(1, offset), pair(2, offset), pair(3, offset));
+      __m128i lo_i, hi_i;
+      if constexpr (std::is_same_v<Voxel, std::uint8_t>) {
+        lo_i = _mm_and_si128(v, _mm_set1_epi32(0xff));
+        hi_i = _mm_srli_epi32(v, 8);
+      } else if constexpr (std::is_same_v<Voxel, std::uint16_t>) {
+        lo_i = _mm_and_si128(v, _mm_set1_epi32(0xffff));
+        hi_i = _mm_srli_epi32(v, 16);
+      } else {  // int16: sign-extended halves
+        lo_i = _mm_srai_epi32(_mm_slli_epi32(v, 16), 16);
+        hi_i = _mm_srai_epi32(v, 16);
+      }
+      const __m128 lo = _mm_cvtepi32_ps(lo_i), hi = _mm_cvtepi32_ps(hi_i);
+      return _mm_add_ps(lo, _mm_mul_ps(_mm_sub_ps(hi, lo), c.fx));
+    };
+    const __m128 c00 = lerp_x(0), c10 = lerp_x(dj), c01 = lerp_x(dk), c11 = lerp_x(dk + dj);
+    const __m128 c0 = _mm_add_ps(c00, _mm_mul_ps(_mm_sub_ps(c10, c00), c.fy));
+    const __m128 c1 = _mm_add_ps(c01, _mm_mul_ps(_mm_sub_ps(c11, c01), c.fy));
+    return _mm_add_ps(c0, _mm_mul_ps(_mm_sub_ps(c1, c0), c.fz));
+  }
+#endif
+
+  // Value at continuous index p; clamped to the edge voxels outside [0, n-1].
+  float sample(const glm::vec3& p) const { return interpolate(cells.locate(p)); }
+
+  // Central differences of the interpolated field, one voxel either side, per index unit.
+  glm::vec3 gradient(const glm::vec3& p) const {
+    return 0.5f * glm::vec3(sample(p + glm::vec3(1, 0, 0)) - sample(p - glm::vec3(1, 0, 0)),
+                            sample(p + glm::vec3(0, 1, 0)) - sample(p - glm::vec3(0, 1, 0)),
+                            sample(p + glm::vec3(0, 0, 1)) - sample(p - glm::vec3(0, 0, 1)));
+  }
+};
+
+}  // namespace rvx

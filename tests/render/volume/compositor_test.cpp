@@ -1,0 +1,152 @@
+// Compositing of a translucent triangle with a homogeneous slab, against values worked out by
+// hand from the front-to-back rule C += (1 - A) a c, A += (1 - A) a and the volume's opacity over
+// a length l, 1 - (1 - a)^(l / unit).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/caster.h"
+#include "render/volume/compositor.h"
+
+namespace rvx {
+namespace {
+
+constexpr double kSlabOpacityPerMm = 0.1;
+const glm::vec3 kSlabColor(1.f, 0.5f, 0.25f);
+constexpr double kMeshOpacity = 0.4;
+const glm::vec3 kMeshColor(0.2f, 0.6f, 1.f);
+
+// 8 x 20 x 8 voxels of 1 mm, value 100: along +y (the anterior view's rays) the slab spans
+// y in [-0.5, 19.5], 20 mm.
+Scene slab_scene(double triangle_y_mm) {
+  Scene scene;
+  Volume v;
+  v.geometry.dims = {8, 20, 8};
+  v.voxels = std::vector<float>(v.geometry.voxel_count(), 100.f);
+  scene.volume = std::move(v);
+  scene.transfer_function.opacity_unit_distance_mm = 1.0;
+  scene.transfer_function.points = {{0.0, {0.f, 0.f, 0.f, 0.f}},
+                                    {100.0, {kSlabColor.r, kSlabColor.g, kSlabColor.b, float(kSlabOpacityPerMm)}}};
+  TriangleMesh tri;
+  tri.name = "triangle";
+  tri.vertices = {{-20.f, float(triangle_y_mm), -20.f}, {30.f, float(triangle_y_mm), -20.f},
+                  {3.5f, float(triangle_y_mm), 30.f}};
+  tri.triangles = {{0, 1, 2}};
+  tri.rgba = glm::vec4(kMeshColor, float(kMeshOpacity));
+  scene.meshes.push_back(tri);
+  return scene;
+}
+
+glm::vec4 centre_pixel(const Scene& scene, RenderSettings settings) {
+  Camera cam;
+  cam.width = cam.height = 33;
+  Image image;
+  settings.ert_threshold = 1.0;
+  auto stats = render(scene, cam, settings, image);
+  EXPECT_TRUE(stats.ok()) << (stats.ok() ? "" : stats.error());
+  return image.at(16, 16);
+}
+
+double volume_alpha(double length_mm) { return 1.0 - std::pow(1.0 - kSlabOpacityPerMm, length_mm); }
+
+// Expected pixel for the slab with the triangle `depth_mm` behind the slab's front face
+// (negative: in front of the slab; beyond 20: behind it).
+glm::dvec4 expected(double depth_mm) {
+  const double L = 20.0;
+  const double before = std::clamp(depth_mm, 0.0, L), after = L - before;
+  glm::dvec3 c(0.0);
+  double a = 0.0;
+  auto add = [&](const glm::vec3& rgb, double alpha) {
+    c += (1.0 - a) * alpha * glm::dvec3(rgb);
+    a += (1.0 - a) * alpha;
+  };
+  add(kSlabColor, volume_alpha(before));
+  add(kMeshColor, kMeshOpacity);
+  add(kSlabColor, volume_alpha(after));
+  return glm::dvec4(c, a);  // black background
+}
+
+void expect_pixel(const glm::vec4& got, const glm::dvec4& want) {
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(got[i], want[i], 2e-5) << "channel " << i;
+}
+
+TEST(Compositing, TriangleInFrontOfSlab) {
+  expect_pixel(centre_pixel(slab_scene(-5.0), {}), expected(-5.5));
+}
+
+TEST(Compositing, TriangleInsideSlab) {
+  // y = 7.3 mm is 7.8 mm behind the slab's front face at y = -0.5.
+  expect_pixel(centre_pixel(slab_scene(7.3), {}), expected(7.8));
+}
+
+TEST(Compositing, TriangleBehindSlab) {
+  expect_pixel(centre_pixel(slab_scene(25.0), {}), expected(25.5));
+}
+
+TEST(Compositing, CorrectedResultDoesNotDependOnStep) {
+  for (double step : {0.5, 0.7, 1.3, 3.0}) {
+    RenderSettings s;
+    s.step_mm = step;
+    expect_pixel(centre_pixel(slab_scene(7.3), s), expected(7.8));
+  }
+}
+
+TEST(Compositing, WithoutCorrectionTheSplitSampleIsCompositedWhole) {
+  // Step 0.5: the hit at 7.8 mm lies in the segment [7.5, 8.0) whose midpoint 7.75 is in front of
+  // it, so the naive merge composites 8.0 mm of slab before the triangle and 12 mm after.
+  RenderSettings s;
+  s.step_mm = 0.5;
+  s.opacity_correction = false;
+  expect_pixel(centre_pixel(slab_scene(7.3), s), expected(8.0));
+}
+
+TEST(Compositing, OpacityCorrectionFormula) {
+  // O' = 1 - (1 - O)^(t / |s|)
+  EXPECT_FLOAT_EQ(corrected_opacity(0.5f, 1.f), 0.5f);
+  EXPECT_FLOAT_EQ(corrected_opacity(0.5f, 0.5f), float(1.0 - std::sqrt(0.5)));
+  EXPECT_FLOAT_EQ(corrected_opacity(0.3f, 0.f), 0.f);
+  // Two parts of a split sample transmit what the whole sample does.
+  const float o = 0.37f, f = 0.28f;
+  EXPECT_NEAR((1.f - corrected_opacity(o, f)) * (1.f - corrected_opacity(o, 1.f - f)), 1.f - o, 1e-6f);
+}
+
+TEST(Compositing, EarlyTerminationStopsAtThreshold) {
+  // An opaque-ish slab: 20 mm at 0.5/mm reaches 0.99 well inside; ERT must stop there and the
+  // opacity error stays below 1 - threshold.
+  Scene scene = slab_scene(-5.0);
+  scene.meshes.clear();
+  scene.transfer_function.points.back().rgba.a = 0.5f;
+  Camera cam;
+  cam.width = cam.height = 9;
+  Image with, without;
+  RenderSettings s;
+  s.ert_threshold = 0.99;
+  auto st = render(scene, cam, s, with);
+  ASSERT_TRUE(st.ok());
+  EXPECT_GT(st->rays_terminated_early, 0u);
+  s.ert_threshold = 1.0;
+  auto full = render(scene, cam, s, without);
+  ASSERT_TRUE(full.ok());
+  EXPECT_EQ(full->rays_terminated_early, 0u);
+  EXPECT_LT(st->samples, full->samples);
+  const float exact = float(1.0 - std::pow(0.5, 20.0));
+  EXPECT_NEAR(without.at(4, 4).a, exact, 1e-5f);
+  EXPECT_GE(with.at(4, 4).a, 0.99f);
+  EXPECT_LE(exact - with.at(4, 4).a, 0.01f);
+}
+
+TEST(HitList, KeepsNearestSortedAndCountsDropped) {
+  HitList list;
+  for (int i = HitList::capacity + 10; i > 0; --i) list.insert({float(i), std::uint32_t(i)});
+  EXPECT_EQ(list.count, HitList::capacity);
+  EXPECT_EQ(list.dropped, 10u);
+  for (int i = 0; i < list.count; ++i) EXPECT_EQ(list.hits[i].t, float(i + 1));
+  // Ties break by face index, so the order does not depend on the order of insertion.
+  HitList ties;
+  ties.insert({1.f, 7});
+  ties.insert({1.f, 3});
+  EXPECT_EQ(ties.hits[0].face, 3u);
+}
+
+}  // namespace
+}  // namespace rvx

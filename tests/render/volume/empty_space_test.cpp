@@ -1,0 +1,235 @@
+// Empty-space skipping leaves the image bitwise identical; early ray termination changes a
+// pixel by at most 1 - threshold; the bricks are rebuilt when (and only when) the classification's
+// transparency changes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include <cstring>
+
+#include "render/caster.h"
+#include "render/frame_cache.h"
+#include "render/volume/empty_space.h"
+#include "scene/demo_scene.h"
+#include "render/test_scenes.h"
+
+namespace rvx {
+namespace {
+
+bool bitwise_equal(const Image& a, const Image& b) {
+  return a.pixels.size() == b.pixels.size() &&
+         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)) == 0;
+}
+
+struct Pair {
+  Image on, off;
+  RenderStats on_stats, off_stats;
+};
+
+Pair render_both(const Scene& scene, const Camera& cam, RenderSettings rs) {
+  Pair p;
+  rs.empty_space_skipping = true;
+  auto a = render(scene, cam, rs, p.on);
+  rs.empty_space_skipping = false;
+  auto b = render(scene, cam, rs, p.off);
+  EXPECT_TRUE(a.ok() && b.ok());
+  if (a.ok()) p.on_stats = *a;
+  if (b.ok()) p.off_stats = *b;
+  return p;
+}
+
+TEST(EmptySpace, DemoSceneBitwiseIdenticalAcrossViewsStepsAndModes) {
+  const Scene scene = make_demo_scene();
+  int checked = 0;
+  for (auto proj : {Projection::parallel, Projection::perspective})
+    for (double az : {0.0, 37.0, 200.0})
+      for (double el : {0.0, -60.0})
+        for (double step : {0.0, 0.37, 2.1})
+          for (bool oc : {true, false}) {
+            Camera cam;
+            cam.width = cam.height = 40;
+            cam.projection = proj;
+            cam.azimuth_deg = az;
+            cam.elevation_deg = el;
+            RenderSettings rs;
+            rs.step_mm = step;
+            rs.opacity_correction = oc;
+            const Pair p = render_both(scene, cam, rs);
+            SCOPED_TRACE("az " + std::to_string(az) + " el " + std::to_string(el) + " step " + std::to_string(step));
+            EXPECT_TRUE(bitwise_equal(p.on, p.off));
+            EXPECT_EQ(p.on_stats.samples + p.on_stats.samples_skipped, p.off_stats.samples);
+            EXPECT_GT(p.on_stats.samples_skipped, 0u);
+            EXPECT_EQ(p.off_stats.samples_skipped, 0u);
+            EXPECT_EQ(p.on_stats.rays_terminated_early, p.off_stats.rays_terminated_early);
+            ++checked;
+          }
+  EXPECT_EQ(checked, 72);
+}
+
+TEST(EmptySpace, SegmentedSceneBitwiseIdentical) {
+  Scene scene;
+  scene.volume = testing::field_volume(40, [](const glm::dvec3& p) { return float(50.0 + p.x); });
+  scene.transfer_function = testing::inside_table(0.1f);
+  LabelVolume labels;
+  labels.geometry = scene.volume->geometry;
+  labels.labels.resize(labels.geometry.voxel_count());
+  for (int k = 0; k < 40; ++k)
+    for (int j = 0; j < 40; ++j)
+      for (int i = 0; i < 40; ++i) {
+        const glm::dvec3 p = labels.geometry.index_to_world({double(i), double(j), double(k)});
+        labels.labels[labels.geometry.linear_index(i, j, k)] =
+            glm::length(p - glm::dvec3(4, 0, 0)) < 9 ? 1 : glm::length(p + glm::dvec3(6, 2, 0)) < 7 ? 2 : 0;
+      }
+  labels.table.labels = {{1, "a", {1.f, 0.f, 0.f, 0.2f}, true, std::nullopt, false},
+                         {2, "b", {0.f, 1.f, 0.f, 0.5f}, true, std::nullopt, true}};
+  scene.labels = labels;
+  Camera cam;
+  cam.width = cam.height = 48;
+  cam.azimuth_deg = 33;
+  cam.elevation_deg = 21;
+  const Pair p = render_both(scene, cam, RenderSettings{});
+  EXPECT_TRUE(bitwise_equal(p.on, p.off));
+  EXPECT_GT(p.on_stats.samples_skipped, p.on_stats.samples);  // most of the box is hidden label 0
+  EXPECT_EQ(p.on_stats.samples + p.on_stats.samples_skipped, p.off_stats.samples);
+}
+
+// A square view rendering through one kept FrameCache, as an application's view does.
+struct CachedView {
+  FrameCache frame_cache;
+  RenderSettings rs;
+  Camera cam;
+  explicit CachedView(int size) {
+    rs.cache = &frame_cache;
+    cam.width = cam.height = size;
+  }
+};
+
+// Another volume in the same buffer (same address, same dims: what a freed and reallocated one
+// can look like) must not reuse the old bricks; the image equals a fresh one.
+TEST(EmptySpace, CacheNoticesNewContentsAtTheSameAddress) {
+  Scene scene = make_demo_scene();
+  CachedView view(40);
+  FrameCache& frame_cache = view.frame_cache;
+  const RenderSettings& rs = view.rs;
+  const Camera& cam = view.cam;
+  Image img;
+  ASSERT_TRUE(render(scene, cam, rs, img).ok());
+  auto& hu = std::get<std::vector<std::int16_t>>(scene.volume->voxels);
+  const void* address = hu.data();
+  // Turn the head upside down in place (reversed voxel order): the same values, elsewhere (the
+  // phantom is left-right symmetric, not top-bottom).
+  std::reverse(hu.begin(), hu.end());
+  ASSERT_EQ(address, static_cast<const void*>(hu.data()));
+  Image cached, fresh;
+  ASSERT_TRUE(render(scene, cam, rs, cached).ok());
+  EXPECT_EQ(frame_cache.brick_builds(), 2);
+  ASSERT_TRUE(render(scene, cam, RenderSettings{}, fresh).ok());
+  EXPECT_EQ(std::memcmp(cached.pixels.data(), fresh.pixels.data(), cached.pixels.size() * sizeof(glm::vec4)), 0);
+  // An explicit invalidate() rebuilds too.
+  frame_cache.invalidate_volume();
+  ASSERT_TRUE(render(scene, cam, rs, cached).ok());
+  EXPECT_EQ(frame_cache.brick_builds(), 3);
+}
+
+TEST(EmptySpace, CacheRebuildsMapOnlyWhenTransparencyChanges) {
+  const Scene scene = make_demo_scene();
+  CachedView view(24);
+  const FrameCache& cache = view.frame_cache;
+  const RenderSettings& rs = view.rs;
+  const Camera& cam = view.cam;
+  Image img;
+  ASSERT_TRUE(render(scene, cam, rs, img).ok());
+  ASSERT_TRUE(render(scene, cam, rs, img).ok());
+  EXPECT_EQ(cache.brick_builds(), 1);
+  EXPECT_EQ(cache.occupancy_builds(), 1);
+
+  Scene recoloured = scene;  // a copy of the voxels: new bricks, and a map for them
+  recoloured.transfer_function.points[5].rgba.r = 0.1f;
+  ASSERT_TRUE(render(recoloured, cam, rs, img).ok());
+  EXPECT_EQ(cache.brick_builds(), 2);
+  EXPECT_EQ(cache.occupancy_builds(), 2);
+  ASSERT_TRUE(render(recoloured, cam, rs, img).ok());  // colour only changed: nothing rebuilt
+  EXPECT_EQ(cache.occupancy_builds(), 2);
+  recoloured.transfer_function.points[1].rgba.r = 0.5f;
+  ASSERT_TRUE(render(recoloured, cam, rs, img).ok());
+  EXPECT_EQ(cache.occupancy_builds(), 2);
+  // Making air visible changes which bricks are empty: the map is rebuilt, the bricks are not.
+  recoloured.transfer_function.points[0].rgba.a = 0.01f;
+  RenderStats st = *render(recoloured, cam, rs, img);
+  EXPECT_EQ(cache.brick_builds(), 2);
+  EXPECT_EQ(cache.occupancy_builds(), 3);
+  Image off;
+  RenderSettings no = rs;
+  no.empty_space_skipping = false;
+  ASSERT_TRUE(render(recoloured, cam, no, off).ok());
+  EXPECT_TRUE(bitwise_equal(img, off));
+  EXPECT_EQ(st.samples_skipped, 0u);  // nothing is empty any more
+}
+
+TEST(EmptySpace, BricksHoldTheRangeOfTheVoxelsTheirCellsTouch) {
+  Volume v;
+  constexpr int B = kBrickCells;
+  v.geometry.dims = {2 * B + 1, B + 1, 3};  // 2 x 1 x 1 bricks of B cells
+  std::vector<std::int16_t> voxels(v.geometry.voxel_count(), 0);
+  voxels[v.geometry.linear_index(B, B / 2, 1)] = 500;  // shared by both bricks (last voxel of brick 0)
+  voxels[v.geometry.linear_index(2 * B, 0, 0)] = -7;   // only brick 1
+  v.voxels = voxels;
+  const MinMaxBricks b = build_minmax_bricks(v, nullptr);
+  ASSERT_EQ(b.count, glm::ivec3(2, 1, 1));
+  EXPECT_EQ(b.lo[0], 0.f);
+  EXPECT_EQ(b.hi[0], 500.f);
+  EXPECT_EQ(b.lo[1], -7.f);
+  EXPECT_EQ(b.hi[1], 500.f);
+}
+
+TEST(EarlyTermination, ErrorWithinThreshold) {
+  const Scene scene = make_demo_scene();
+  Camera cam;
+  cam.width = cam.height = 64;
+  cam.azimuth_deg = 20;
+  RenderSettings rs;
+  rs.ert_threshold = 1.0;
+  Image full;
+  auto full_stats = render(scene, cam, rs, full);
+  ASSERT_TRUE(full_stats.ok());
+  EXPECT_EQ(full_stats->rays_terminated_early, 0u);
+  for (double t : {0.5, 0.9, 0.99}) {
+    rs.ert_threshold = t;
+    Image img;
+    auto st = render(scene, cam, rs, img);
+    ASSERT_TRUE(st.ok());
+    EXPECT_GT(st->rays_terminated_early, 0u) << t;
+    EXPECT_LT(st->samples, full_stats->samples) << t;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < img.pixels.size(); ++i)
+      for (int c = 0; c < 4; ++c) worst = std::max(worst, double(std::abs(img.pixels[i][c] - full.pixels[i][c])));
+    EXPECT_LE(worst, 1.0 - t + 1e-5) << t;
+    EXPECT_GT(worst, 0.0) << t;
+  }
+}
+
+}  // namespace
+}  // namespace rvx
+
+namespace rvx {
+namespace {
+
+TEST(EmptySpace, DistanceCountsBricksToTheNearestOccupiedOne) {
+  Volume v;
+  constexpr int B = kBrickCells;
+  v.geometry.dims = {5 * B + 1, B + 1, B + 1};  // 5 x 1 x 1 bricks
+  std::vector<std::uint8_t> voxels(v.geometry.voxel_count(), 0);
+  voxels[v.geometry.linear_index(B - 1, B - 1, B - 1)] = 200;  // only brick 0 holds visible values
+  v.voxels = voxels;
+  TransferFunction tf;
+  tf.points = {{100.0, {1.f, 1.f, 1.f, 0.f}}, {150.0, {1.f, 1.f, 1.f, 0.5f}}};
+  const EmptySpaceMap m = classify_bricks(build_minmax_bricks(v, nullptr), ClassificationLut(tf, 1.0));
+  EXPECT_EQ(m.distance, (std::vector<std::uint8_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(m.empty_bricks, 4u);
+  tf.points[1].rgba.a = 0.f;  // nothing visible: no occupied brick, distance saturates
+  const EmptySpaceMap none = classify_bricks(build_minmax_bricks(v, nullptr), ClassificationLut(tf, 1.0));
+  EXPECT_EQ(none.distance, (std::vector<std::uint8_t>(5, 255)));
+}
+
+}  // namespace
+}  // namespace rvx

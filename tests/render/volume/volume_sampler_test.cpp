@@ -1,0 +1,155 @@
+// Trilinear sampling and the classification table lookup, against independently computed values.
+// The 8-bit sampler has a vectorised path (volume_sampler.h); the float sampler is plain scalar
+// code, so on the same voxel values the two must agree bit for bit.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "render/volume/classification_lut.h"
+#include "render/volume/volume_sampler.h"
+
+namespace rvx {
+namespace {
+
+Volume u8_volume(glm::ivec3 dims, std::mt19937& rng) {
+  Volume v;
+  v.geometry.dims = dims;
+  std::vector<std::uint8_t> voxels(v.geometry.voxel_count());
+  std::uniform_int_distribution<int> value(0, 255);
+  for (auto& x : voxels) x = std::uint8_t(value(rng));
+  v.voxels = std::move(voxels);
+  return v;
+}
+
+Volume as_float(const Volume& v) {
+  Volume f;
+  f.geometry = v.geometry;
+  const auto& src = std::get<std::vector<std::uint8_t>>(v.voxels);
+  f.voxels = std::vector<float>(src.begin(), src.end());
+  return f;
+}
+
+// Trilinear interpolation in double from the definition: weights (1 - f, f) per axis over the
+// clamped cell.
+double reference(const Volume& v, glm::dvec3 p) {
+  const glm::ivec3 n = v.geometry.dims;
+  double value = 0.0;
+  int base[3];
+  double frac[3];
+  for (int a = 0; a < 3; ++a) {
+    const double x = std::clamp(p[a], 0.0, double(n[a] - 1));
+    base[a] = std::min(int(x), std::max(n[a] - 2, 0));
+    frac[a] = x - base[a];
+  }
+  for (int c = 0; c < 8; ++c) {
+    double w = 1.0;
+    int idx[3];
+    for (int a = 0; a < 3; ++a) {
+      const int up = (c >> a) & 1;
+      idx[a] = std::min(base[a] + up, n[a] - 1);
+      w *= up ? frac[a] : 1.0 - frac[a];
+    }
+    value += w * v.value(idx[0], idx[1], idx[2]);
+  }
+  return value;
+}
+
+TEST(VolumeSampler, EightBitAgreesBitwiseWithFloatAndWithTheDefinition) {
+  std::mt19937 rng(7);
+  // Includes one-voxel axes (no neighbour along them) and a one-voxel-wide x (the scalar path).
+  for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(9, 1, 4),
+                                glm::ivec3(5, 6, 1), glm::ivec3(1, 4, 3), glm::ivec3(1, 1, 1)}) {
+    const Volume u8 = u8_volume(dims, rng);
+    const Volume f32 = as_float(u8);
+    const VolumeSampler<std::uint8_t> a(u8);
+    const VolumeSampler<float> b(f32);
+    std::uniform_real_distribution<float> coord(-1.5f, 1.5f);
+    for (int i = 0; i < 2000; ++i) {
+      const glm::vec3 p(coord(rng) * float(dims.x), coord(rng) * float(dims.y), coord(rng) * float(dims.z));
+      const float va = a.sample(p), vb = b.sample(p);
+      std::uint32_t ba, bb;
+      std::memcpy(&ba, &va, 4);
+      std::memcpy(&bb, &vb, 4);
+      ASSERT_EQ(ba, bb) << dims.x << "x" << dims.y << "x" << dims.z << " at " << p.x << "," << p.y << "," << p.z;
+      ASSERT_NEAR(va, reference(u8, glm::dvec3(p)), 1e-3) << dims.x << "x" << dims.y << "x" << dims.z;
+    }
+  }
+}
+
+#if defined(__SSE2__)
+// The four-lane path of the compositor (locate4, interpolate4, index4) against the scalar
+// sample position, locate(), interpolate() and index(), lane by lane, bit for bit.
+TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
+  std::mt19937 rng(5);
+  TransferFunction tf;
+  tf.points = {{20.0, {0, 0, 0, 0}}, {90.0, {1, 0.5f, 0.2f, 0.4f}}, {240.0, {1, 1, 1, 0.9f}}};
+  const ClassificationLut lut(tf, 0.5);
+  for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(9, 1, 4), glm::ivec3(30, 20, 25)})
+    for (int type = 0; type < 3; ++type) {
+    Volume volume = u8_volume(dims, rng);
+    const auto& bytes = std::get<std::vector<std::uint8_t>>(volume.voxels);
+    // The same grid as 16-bit voxels, signed (values -32000 .. 32000) and unsigned.
+    if (type == 1) {
+      std::vector<std::int16_t> v(bytes.size());
+      for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::int16_t((int(bytes[i]) - 128) * 250);
+      volume.voxels = std::move(v);
+    } else if (type == 2) {
+      std::vector<std::uint16_t> v(bytes.size());
+      for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::uint16_t(int(bytes[i]) * 257);
+      volume.voxels = std::move(v);
+    }
+    auto check = [&](const auto& sampler) {
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    for (int i = 0; i < 2000; ++i) {
+      // Rays starting around the volume (some samples fall outside and are clamped).
+      const glm::vec3 o(u(rng) * 1.5f * float(dims.x), u(rng) * 1.5f * float(dims.y), u(rng) * 1.5f * float(dims.z));
+      const glm::vec3 d(u(rng), u(rng), u(rng));
+      const float t0 = u(rng) * 3.f, s = 0.05f + std::abs(u(rng));
+      const int k = int(std::abs(u(rng)) * 40.f);
+      const Cells4 c4 = locate4(sampler.cells, o, d, t0, s, k);
+      alignas(16) float values[4];
+      _mm_store_ps(values, sampler.interpolate4(c4));
+      std::uint32_t index[4];
+      lut.index4(_mm_load_ps(values), index);
+      for (int l = 0; l < 4; ++l) {
+        const float seg_start = t0 + float(k + l) * s;
+        const float mid = seg_start + 0.5f * s;
+        const SampleCell cell = sampler.cells.locate(o + mid * d);
+        ASSERT_EQ(c4.base[l], cell.base) << "lane " << l;
+        const float v = sampler.interpolate(cell);
+        std::uint32_t a, b;
+        std::memcpy(&a, &values[l], 4);
+        std::memcpy(&b, &v, 4);
+        ASSERT_EQ(a, b) << "type " << type << " lane " << l << " value " << values[l] << " vs " << v;
+        ASSERT_EQ(index[l], lut.index(v)) << "lane " << l;
+      }
+    }
+    };
+    if (type == 0) check(VolumeSampler<std::uint8_t>(volume));
+    if (type == 1) check(VolumeSampler<std::int16_t>(volume));
+    if (type == 2) check(VolumeSampler<std::uint16_t>(volume));
+    }
+}
+#endif
+
+TEST(ClassificationLut, IndexRoundsAndClampsToTheTable) {
+  TransferFunction tf;
+  tf.points = {{10.0, {0.f, 0.f, 0.f, 0.f}}, {20.0, {1.f, 1.f, 1.f, 1.f}}};
+  const ClassificationLut lut(tf, 1.0, 11);  // entries at 10, 11, ..., 20
+  EXPECT_EQ(lut.index(-1e30f), 0u);
+  EXPECT_EQ(lut.index(9.f), 0u);
+  EXPECT_EQ(lut.index(10.f), 0u);
+  EXPECT_EQ(lut.index(10.49f), 0u);
+  EXPECT_EQ(lut.index(10.51f), 1u);
+  EXPECT_EQ(lut.index(15.f), 5u);
+  EXPECT_EQ(lut.index(19.6f), 10u);
+  EXPECT_EQ(lut.index(20.f), 10u);
+  EXPECT_EQ(lut.index(1e30f), 10u);
+}
+
+}  // namespace
+}  // namespace rvx
