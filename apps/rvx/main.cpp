@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 
+#include "cli/options.h"
 #include "commands.h"
 
 namespace {
@@ -19,6 +20,7 @@ const Command kCommands[] = {
     {"series", "list the DICOM series in a folder and their problems", rvx::cmd::series},
     {"info", "geometry and value range of a volume (DICOM, NIfTI, MetaImage)", rvx::cmd::info},
     {"convert", "write a volume (e.g. a DICOM series) as NIfTI", rvx::cmd::convert},
+    {"plan", "list the beams of an RT Plan (IEC 61217 angles, jaws, MLC, control points)", rvx::cmd::plan},
     {"chart", "speed-accuracy chart (SVG + CSV) of the sampling settings", rvx::cmd::chart},
     {"bench", "benchmarks: 'rvx bench paper' reproduces the seed paper's tables", rvx::cmd::bench},
 };
@@ -36,6 +38,7 @@ int fail(const std::string& message) {
   std::cerr << "rvx: " << message << "\n";
   return 1;
 }
+int fail(const Error& error) { return fail(flag_message(error)); }
 }  // namespace rvx::cmd
 
 int main(int argc, char** argv) {

@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scene/beam.h"
@@ -57,7 +58,9 @@ struct SceneRequest {
   std::string beam_filter;        // beams of the plan to show (names or numbers); empty: all
   bool arc = false;               // dynamic beams swept through all control points
   std::vector<ManualBeam> beams;  // beams given by their numbers
-  BeamStyle beam_style;           // for every beam (a manual beam's own style wins)
+  // Styles for the beams named first ("" or a name: every beam or that one, in this order; a
+  // manual beam's own style wins).
+  std::vector<std::pair<std::string, BeamStyle>> beam_styles;
   std::vector<TargetSphere> spheres;
   std::string rtstruct_path;      // RT Structure Set drawn on the volume's grid
   std::string roi_filter;         // ROIs to draw (names or numbers); empty: all but EXTERNAL

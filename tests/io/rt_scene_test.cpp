@@ -56,7 +56,9 @@ TEST(RtScene, PlanStructuresAndSphereOnTheCt) {
   SceneRequest r;
   r.volume_path = ct_series("ct");
   r.rtplan_path = plan_file("two_beams", two_beam_plan());
-  r.beam_style.tint_strength = 0.5f;
+  BeamStyle tint;
+  tint.tint_strength = 0.5f;
+  r.beam_styles.push_back({"", tint});
   test::StructSpec structures;
   test::StructRoi ptv;
   ptv.name = "PTV";
@@ -110,8 +112,10 @@ TEST(RtScene, ManualBeamsTakeTheirOwnStyleOverTheScenes) {
   m.beam.control_points = {cp};
   m.style.color = glm::vec3(1, 0, 1);
   r.beams = {m};
-  r.beam_style.color = glm::vec3(0, 0, 1);
-  r.beam_style.surface = false;
+  BeamStyle all;
+  all.color = glm::vec3(0, 0, 1);
+  all.surface = false;
+  r.beam_styles.push_back({"", all});
   auto scene = load_scene(r);
   ASSERT_TRUE(scene) << scene.error();
   ASSERT_EQ(scene->beams.size(), 1u);
@@ -142,6 +146,7 @@ TEST(RtScene, RefusalsNameTheFileAndTheProblem) {
   EXPECT_NE(e.find(far), std::string::npos) << e;
   EXPECT_NE(e.find("outside the volume"), std::string::npos) << e;
 
+  // The structure set in another frame of reference, and one of its ROIs in another.
   test::StructSpec rs;
   rs.frame_of_reference_uid = "9.9.9";
   test::StructRoi roi;
@@ -152,13 +157,20 @@ TEST(RtScene, RefusalsNameTheFileAndTheProblem) {
   test::write_rt_struct(rs_path.string(), rs);
   e = error_of([&](SceneRequest& r) { r.rtstruct_path = rs_path.string(); });
   EXPECT_NE(e.find(rs_path.string()), std::string::npos) << e;
-  EXPECT_NE(e.find("ROI 'GTV' is in frame of reference 9.9.9"), std::string::npos) << e;
+  EXPECT_NE(e.find("the structure set is in frame of reference 9.9.9"), std::string::npos) << e;
+  rs.frame_of_reference_uid = kFrame;
+  rs.rois[0].frame_of_reference_uid = "9.9.8";
+  const fs::path roi_path = fs::temp_directory_path() / "rvx_rt_scene_test" / "roi_other.dcm";
+  test::write_rt_struct(roi_path.string(), rs);
+  e = error_of([&](SceneRequest& r) { r.rtstruct_path = roi_path.string(); });
+  EXPECT_NE(e.find("ROI 'GTV' is in frame of reference 9.9.8"), std::string::npos) << e;
 
   SceneRequest no_volume;
   no_volume.rtstruct_path = rs_path.string();
   auto s = load_scene(no_volume);
   ASSERT_FALSE(s);
-  EXPECT_NE(s.error().find("no volume"), std::string::npos);
+  EXPECT_NE(s.error().find("there is none (volume_path)"), std::string::npos) << s.error();
+  EXPECT_EQ(s.error_value().field, "rtstruct_path");
 
   e = error_of([&](SceneRequest& r) {
     ManualBeam m;
