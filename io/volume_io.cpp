@@ -268,8 +268,11 @@ Result<Volume> read_volume_file(const std::string& path) {
       case C::USHORT: vol = read_as<std::uint16_t>(path, io); break;
       default: vol = read_as<float>(path, io); break;
     }
-    if (vol.ok())
+    if (vol.ok()) {
       if (auto why = vol->geometry.validate(); !why.empty()) return Error{path + ": " + why};
+      // Scaled integers (read as float above) and float files of whole numbers keep 16 or 8 bits.
+      store_in_smallest_exact_type(*vol);
+    }
     return vol;
   } catch (const itk::ExceptionObject& e) {
     return Error{path + ": cannot read volume (" + std::string(e.GetDescription()) + ")"};

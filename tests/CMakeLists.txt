@@ -44,7 +44,7 @@ rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp
          LIBS rvx_io rvx_render)
 rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp
          LIBS rvx_io rvx_dicom_test_writer)
-rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp
+rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/volume_exact_type_test.cpp
          LIBS rvx_io ZLIB::ZLIB)
 # Peak RSS of loading a 512x512x600 CT series; generates ~300 MB in the temp folder first.
 add_executable(dicom_load_memory io/dicom_load_memory.cpp)

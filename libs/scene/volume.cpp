@@ -88,4 +88,28 @@ const char* Volume::datatype_name() const {
   return names[voxels.index()];
 }
 
+bool store_in_smallest_exact_type(Volume& volume) {
+  auto* f = std::get_if<std::vector<float>>(&volume.voxels);
+  if (!f || f->empty()) return false;
+  // One pass: every value whole and within [-32768, 65535] (NaN fails the range test first, so
+  // the conversion below never sees it), and the range.
+  float lo = (*f)[0], hi = (*f)[0];
+  for (const float v : *f) {
+    if (!(v >= -32768.f && v <= 65535.f) || float(std::int32_t(v)) != v) return false;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  auto move_to = [&](auto type) {
+    using T = decltype(type);
+    std::vector<T> out(f->size());
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = T(std::int32_t((*f)[i]));
+    volume.voxels = std::move(out);
+  };
+  if (lo >= 0.f && hi <= 255.f) move_to(std::uint8_t{});
+  else if (lo >= -32768.f && hi <= 32767.f) move_to(std::int16_t{});
+  else if (lo >= 0.f) move_to(std::uint16_t{});
+  else return false;
+  return true;
+}
+
 }  // namespace rvx

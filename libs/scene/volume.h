@@ -56,4 +56,11 @@ struct Volume {
   const char* datatype_name() const;  // "uint8", "int16", "uint16", "float32"
 };
 
+// Float voxels that are all whole numbers within the range of uint8, int16 or uint16 are moved
+// into the smallest of those: the same values (so the same images), a half or a quarter of the
+// memory, and the renderer's integer sample paths. A file's scaling (NIfTI scl_slope/scl_inter,
+// e.g. dcm2niix CTs in HU with intercept -1024) or a float file written from integer data gives
+// such volumes. Returns true when it changed the type; other volumes are left as they are.
+bool store_in_smallest_exact_type(Volume& volume);
+
 }  // namespace rvx

@@ -87,5 +87,37 @@ TEST(Volume, ValueRangeAndTypes) {
   EXPECT_DOUBLE_EQ(v.value(1, 0, 0), 1200.0);
 }
 
+// The boundaries of each integer type, values kept exactly; anything not whole, out of range or
+// NaN leaves the float storage alone.
+TEST(Volume, SmallestExactTypeKeepsEveryValue) {
+  auto stored = [](std::vector<float> values) {
+    Volume v;
+    v.geometry.dims = {int(values.size()), 1, 1};
+    v.voxels = values;
+    const bool changed = store_in_smallest_exact_type(v);
+    for (std::size_t i = 0; i < values.size(); ++i) EXPECT_EQ(v.value(int(i), 0, 0), double(values[i])) << i;
+    EXPECT_EQ(changed, v.voxels.index() != 3);
+    return std::string(v.datatype_name());
+  };
+  EXPECT_EQ(stored({0.f, 255.f, -0.f}), "uint8");
+  EXPECT_EQ(stored({0.f, 256.f}), "int16");
+  EXPECT_EQ(stored({-32768.f, 32767.f}), "int16");
+  EXPECT_EQ(stored({0.f, 32768.f, 65535.f}), "uint16");
+  EXPECT_EQ(stored({-1.f, 32768.f}), "float32");
+  EXPECT_EQ(stored({0.f, 65536.f}), "float32");
+  EXPECT_EQ(stored({-32769.f, 0.f}), "float32");
+  EXPECT_EQ(stored({1.f, 2.5f}), "float32");
+  EXPECT_EQ(stored({1.f, 1e-7f}), "float32");
+  const float nan = std::nanf("");
+  Volume v;
+  v.geometry.dims = {2, 1, 1};
+  v.voxels = std::vector<float>{1.f, nan};
+  EXPECT_FALSE(store_in_smallest_exact_type(v));
+  EXPECT_STREQ(v.datatype_name(), "float32");
+  v.voxels = std::vector<std::int16_t>{1, 2};  // integer volumes are left as they are
+  EXPECT_FALSE(store_in_smallest_exact_type(v));
+  EXPECT_STREQ(v.datatype_name(), "int16");
+}
+
 }  // namespace
 }  // namespace rvx
