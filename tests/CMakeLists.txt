@@ -57,7 +57,7 @@ rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp
          LIBS rvx_bench)
 
 # The rvx executable as a user runs it: options, bad input, DICOM, classification, bench.
-rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_io rvx_render)
+rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_io rvx_render nlohmann_json::nlohmann_json)
 rvx_test(dicom_cli_tests SOURCES apps/rvx_dicom_cli_test.cpp
          LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 rvx_test(classify_cli_tests SOURCES apps/rvx_classify_cli_test.cpp LIBS rvx_io rvx_render)

@@ -1,15 +1,31 @@
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <vector>
 
+#include "cli/options.h"
 #include "commands.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
 #include "io/scene_loader.h"
 #include "progress.h"
 #include "render/caster.h"
-#include "cli/options.h"
+#include "render/frame_cache.h"
+#include "render/surface/prepared_faces.h"
+#include "render/timing.h"
 
 namespace rvx::cmd {
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
 
 int render(const Args& args) {
   for (const auto& a : args)
@@ -26,24 +42,77 @@ int render(const Args& args) {
   if (!job->stats_path.empty())
     if (auto why = check_output_path(job->stats_path, "json"); !why.empty()) return fail("--stats: " + why);
 
+  const auto load_start = Clock::now();
   Result<Scene> scene = Error{""};
   {
     ProgressBar bar;  // a DICOM series can take a while
     scene = load_scene(job->scene, bar.control());
   }
   if (!scene) return fail(scene.error_value());
+  const double load_ms = ms_since(load_start);
 
-  Image image;
-  auto stats = rvx::render(*scene, job->camera, job->settings, image);
-  if (!stats) return fail(stats.error_value());
+  // The frames of one view, as the application renders them: faces prepared once (they do not
+  // depend on the view), one FrameCache. The first frame's time includes the faces' preparation
+  // and whatever one-time work the caster does in it (bricks, occupancy, tables).
+  RenderSettings settings = job->settings;
+  FrameCache cache;
+  settings.cache = &cache;
+  Camera camera = job->camera;
+  Image image, first_image;
+  RenderStats first;
+  std::vector<double> frame_ms;
+  PreparedFaces faces;
+  double faces_prepare_ms = 0.0;
+  for (int n = 0; n < job->repeat; ++n) {
+    const auto frame_start = Clock::now();
+    if (n == 0 && !scene->meshes.empty()) {
+      if (auto why = scene->validate(); !why.empty()) return fail(why);
+      faces = prepare_faces(scene->meshes);
+      settings.prepared_faces = &faces;
+      faces_prepare_ms = ms_since(frame_start);
+    }
+    camera.azimuth_deg = job->camera.azimuth_deg + double(n) * job->turn_deg;
+    auto stats = rvx::render(*scene, camera, settings, image);
+    if (!stats) return fail(stats.error_value());
+    frame_ms.push_back(ms_since(frame_start));
+    if (n == 0) {
+      first = *stats;
+      first.faces_prepare_ms = faces_prepare_ms;
+      if (job->repeat > 1) first_image = image;
+    }
+  }
+  if (job->repeat > 1) image = std::move(first_image);
 
   Rgb8Image out{image.width, image.height, image.to_rgb8()};
   if (auto st = write_png(job->output_path, out); !st) return fail(st.error_value());
-  if (!job->stats_path.empty())
-    if (auto st = write_text_atomically(job->stats_path, stats->to_json()); !st) return fail(st.error_value());
-  std::cout << "wrote " << std::filesystem::absolute(job->output_path).string() << " (" << image.width
-            << "x" << image.height << ", " << stats->method << ", " << stats->rays << " rays, "
-            << stats->render_ms << " ms)\n";
+  if (!job->stats_path.empty()) {
+    // The first frame's counts and times (what a single render reports, same text), then the run's.
+    std::string text = first.to_json();
+    text.erase(text.find_last_not_of(" \n}") + 1);
+    auto add = [&](const char* key, const nlohmann::json& value) { text += ",\n  \"" + std::string(key) + "\": " + value.dump(); };
+    add("load_ms", load_ms);
+    add("frames", job->repeat);
+    add("turn_deg", job->turn_deg);
+    add("first_frame_ms", frame_ms.front());
+    add("one_time_ms", first.faces_prepare_ms + first.bricks_ms + first.occupancy_ms + first.lut_ms);
+    if (frame_ms.size() > 1) {
+      const std::vector<double> warm(frame_ms.begin() + 1, frame_ms.end());
+      add("warm_median_ms", median(warm));
+      add("warm_min_ms", *std::min_element(warm.begin(), warm.end()));
+    } else {
+      add("warm_median_ms", nullptr);
+      add("warm_min_ms", nullptr);
+    }
+    add("frame_ms", frame_ms);
+    text += "\n}\n";
+    if (auto st = write_text_atomically(job->stats_path, text); !st) return fail(st.error_value());
+  }
+  std::cout << "wrote " << std::filesystem::absolute(job->output_path).string() << " (" << image.width << "x"
+            << image.height << ", " << first.method << ", " << first.rays << " rays, " << frame_ms.front() << " ms";
+  if (frame_ms.size() > 1)
+    std::cout << "; " << frame_ms.size() - 1 << " warm frames, median "
+              << median(std::vector<double>(frame_ms.begin() + 1, frame_ms.end())) << " ms";
+  std::cout << ")\n";
   return 0;
 }
 

@@ -194,6 +194,17 @@ std::vector<OptionSpec> make_specs() {
                  j.stats_path = v;
                  return std::string();
                }});
+  s.push_back({"--repeat", "repeat", "N",
+               "render the frame N times in one process (default 1); --stats then adds first_frame_ms, "
+               "warm_median_ms, warm_min_ms; the image is the first frame's",
+               [](RenderJob& j, const std::string& v) {
+                 const auto n = parse_int(v);
+                 if (!n || *n <= 0 || *n > 100000) return "expected a frame count 1..100000, got '" + v + "'";
+                 j.repeat = *n;
+                 return std::string();
+               }});
+  s.push_back({"--turn", "turn_deg", "DEG", "with --repeat: turn the view by DEG of azimuth from frame to frame (default 0)",
+               [](RenderJob& j, const std::string& v) { return set_number(j.turn_deg, v, -360.0, 360.0, "degrees"); }});
   s.push_back({"-o", "output_path", "OUT.png", "output image (required)",
                [](RenderJob& j, const std::string& v) {
                  j.output_path = v;

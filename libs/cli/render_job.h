@@ -15,6 +15,10 @@ struct RenderJob {
   RenderSettings settings;
   std::string output_path;  // the image; empty: none asked for
   std::string stats_path;   // the frame's counts and times as JSON; empty: none
+  // Frames rendered in one process (the first cold, the rest warm), the view turned by
+  // turn_deg of azimuth from one to the next: what --stats' first_frame_ms and warm_* measure.
+  int repeat = 1;
+  double turn_deg = 0.0;
 };
 
 }  // namespace rvx

@@ -221,7 +221,9 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   if (use_prepared) {
     frame.faces = settings.prepared_faces;
   } else {
+    const auto faces_start = Clock::now();
     frame.owned_faces = prepare_faces(scene.meshes);
+    stats.faces_prepare_ms = ms_since(faces_start);
   }
   stats.faces = frame.faces->size();
   // From the prepared mesh boxes: a million-vertex mesh is not walked again for its bounds.
@@ -232,6 +234,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   const double step = effective_step_mm(scene, settings);
   stats.step_mm = step;
   if (scene.volume) {
+    const auto lut_start = Clock::now();
     frame.lut = ClassificationLut(scene.transfer_function, step);
     frame.world_to_index = scene.volume->geometry.world_to_index_matrix();
     frame.box_hi = glm::dvec3(scene.volume->geometry.dims) - 0.5;
@@ -240,10 +243,13 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
       frame.label_lookup = {scene.labels->labels.data(), frame.label_classes.classes.data(),
                             std::uint32_t(frame.label_classes.classes.size())};
     }
+    stats.lut_ms = ms_since(lut_start);
     if (settings.empty_space_skipping) {
-      const EmptySpaceMap& map =
-          frame.cache->parts().empty_space.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
-                    scene.labels ? &frame.label_classes : nullptr);
+      EmptySpaceCache& ess = frame.cache->parts().empty_space;
+      const EmptySpaceMap& map = ess.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
+                                         scene.labels ? &frame.label_classes : nullptr);
+      stats.bricks_ms = ess.last_bricks_ms;
+      stats.occupancy_ms = ess.last_map_ms;
       frame.ess_view = view_of(map);
       frame.params.ess = &frame.ess_view;
     }
@@ -272,6 +278,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   const std::vector<Tile> tiles =
       centre_out_tiles(scene_rect, camera.width, camera.height, settings.tile_px);
 
+  const auto surface_start = Clock::now();
   BruteForce brute;
   BoundingRects& rects = frame.cache->parts().rects;
   ViewportGrid& grid = frame.cache->parts().grid;
@@ -283,6 +290,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
       stats.cells = grid.cell_count();
       break;
   }
+  stats.surface_prepare_ms = ms_since(surface_start);
   stats.preprocess_ms = ms_since(frame_start);
 
   tbb::enumerable_thread_specific<ThreadState> states;

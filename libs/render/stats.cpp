@@ -30,6 +30,11 @@ std::string RenderStats::to_json() const {
   u("intercepted_faces", intercepted_faces);
   u("hits_dropped", hits_dropped);
   d("preprocess_ms", preprocess_ms);
+  d("faces_prepare_ms", faces_prepare_ms);
+  d("bricks_ms", bricks_ms);
+  d("occupancy_ms", occupancy_ms);
+  d("lut_ms", lut_ms);
+  d("surface_prepare_ms", surface_prepare_ms);
   d("geometry_ms", geometry_ms);
   o << "  \"render_ms\": " << render_ms << "\n}\n";
   return o.str();

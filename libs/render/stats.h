@@ -21,7 +21,16 @@ struct RenderStats {
   std::string method;
   std::string intersect;
   double step_mm = 0.0;
-  double preprocess_ms = 0.0;  // projection, rectangles, cell lists, classification tables
+  double preprocess_ms = 0.0;  // everything before the rays: the parts below and the view
+  // One-time work, done in this frame only when nothing kept it from an earlier one (0 when
+  // reused): the faces prepared (no RenderSettings::prepared_faces), the empty-space bricks (per
+  // volume), their occupancy and distances (per classification transparency), the classification
+  // table baked for the step.
+  double faces_prepare_ms = 0.0;
+  double bricks_ms = 0.0;
+  double occupancy_ms = 0.0;
+  double lut_ms = 0.0;
+  double surface_prepare_ms = 0.0;  // per frame: projection, rectangles, cell lists
   double geometry_ms = 0.0;    // intersection work, summed over threads (CPU time)
   double render_ms = 0.0;      // wall time of the whole frame, pre-processing included
   int threads = 0;

@@ -12,6 +12,8 @@
 #include <unistd.h>
 #include <algorithm>
 
+#include <nlohmann/json.hpp>
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -151,6 +153,52 @@ TEST(RvxRender, DemoWritesPngAndStats) {
     EXPECT_NE(stats.find(key), std::string::npos) << key;
   EXPECT_NE(stats.find("\"width\": 64"), std::string::npos);
   EXPECT_NE(stats.find("\"height\": 48"), std::string::npos);
+}
+
+// --repeat renders one view N times in one process: the stats carry the first frame's keys and
+// the run's (first frame, warm median and minimum of the others, each frame's time, the one-time
+// work done in the first), and the image is the first frame's, whatever --turn does after it.
+TEST(RvxRender, RepeatReportsFirstAndWarmFrames) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("rvx_repeat_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string one = (dir / "one.png").string(), many = (dir / "many.png").string(),
+                    json_path = (dir / "many.json").string();
+  ASSERT_EQ(run_rvx("render --size 48x40 -o " + one).exit_code, 0);
+  const RunResult r = run_rvx("render --size 48x40 --repeat 4 --turn 15 --stats " + json_path + " -o " + many);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 warm frames"), std::string::npos) << r.out;
+  EXPECT_EQ(slurp(one), slurp(many));  // the first frame is the view the options describe
+  const nlohmann::json j = nlohmann::json::parse(slurp(json_path));
+  EXPECT_EQ(j["width"], 48);
+  EXPECT_EQ(j["frames"], 4);
+  EXPECT_EQ(j["turn_deg"], 15.0);
+  ASSERT_EQ(j["frame_ms"].size(), 4u);
+  std::vector<double> frames = j["frame_ms"].get<std::vector<double>>();
+  EXPECT_EQ(j["first_frame_ms"].get<double>(), frames[0]);
+  std::vector<double> warm(frames.begin() + 1, frames.end());
+  std::sort(warm.begin(), warm.end());
+  EXPECT_EQ(j["warm_min_ms"].get<double>(), warm[0]);
+  EXPECT_EQ(j["warm_median_ms"].get<double>(), warm[1]);
+  // The demo's bricks and tables are built in the first frame; the faces are prepared before it.
+  EXPECT_GT(j["bricks_ms"].get<double>(), 0.0);
+  EXPECT_GT(j["occupancy_ms"].get<double>(), 0.0);
+  EXPECT_GT(j["lut_ms"].get<double>(), 0.0);
+  EXPECT_GT(j["faces_prepare_ms"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(j["one_time_ms"].get<double>(), j["faces_prepare_ms"].get<double>() + j["bricks_ms"].get<double>() +
+                                                        j["occupancy_ms"].get<double>() + j["lut_ms"].get<double>());
+  EXPECT_GE(frames[0], j["render_ms"].get<double>());  // the first frame's render plus its faces
+  // One frame: the warm keys are there, empty.
+  ASSERT_EQ(run_rvx("render --size 16x16 --stats " + json_path + " -o " + many).exit_code, 0);
+  const nlohmann::json single = nlohmann::json::parse(slurp(json_path));
+  EXPECT_EQ(single["frames"], 1);
+  EXPECT_TRUE(single["warm_median_ms"].is_null());
+  fs::remove_all(dir);
+}
+
+TEST_F(RvxBadInput, BadRepeatAndTurn) {
+  expect_clean_failure("render --repeat 0", "--repeat");
+  expect_clean_failure("render --repeat two", "--repeat");
+  expect_clean_failure("render --turn 400", "--turn");
 }
 
 }  // namespace

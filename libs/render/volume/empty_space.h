@@ -71,6 +71,8 @@ class EmptySpaceCache {
   void invalidate() { bricks_ = {}; have_map_ = false; }
   int brick_builds = 0;  // how often the min/max bricks were (re)built
   int map_builds = 0;    // how often the occupancy was (re)computed
+  // What the last get() spent on each (0 when it reused them).
+  double last_bricks_ms = 0.0, last_map_ms = 0.0;
 
  private:
   MinMaxBricks bricks_;

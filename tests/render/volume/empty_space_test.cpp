@@ -6,6 +6,8 @@
 #include <algorithm>
 
 #include <cstring>
+#include <limits>
+#include <type_traits>
 
 #include "render/caster.h"
 #include "render/frame_cache.h"
@@ -229,6 +231,123 @@ TEST(EmptySpace, DistanceCountsBricksToTheNearestOccupiedOne) {
   tf.points[1].rgba.a = 0.f;  // nothing visible: no occupied brick, distance saturates
   const EmptySpaceMap none = classify_bricks(build_minmax_bricks(v, nullptr), ClassificationLut(tf, 1.0));
   EXPECT_EQ(none.distance, (std::vector<std::uint8_t>(5, 255)));
+}
+
+}  // namespace
+}  // namespace rvx
+
+namespace rvx {
+namespace {
+
+// The brick ranges against a plain fold over each brick's voxels (std::min / std::max, so a NaN
+// voxel leaves a bound alone), for every voxel type, with extreme values and sizes that end in
+// partial bricks and partial vector widths.
+template <class T>
+std::vector<T> random_voxels(std::size_t n, std::uint32_t seed) {
+  std::uint32_t x = seed;
+  auto next = [&] {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    return x;
+  };
+  std::vector<T> v(n);
+  for (auto& e : v) {
+    const std::uint32_t r = next();
+    if constexpr (std::is_same_v<T, float>) {
+      e = (r % 97 == 0) ? std::numeric_limits<float>::quiet_NaN() : float(std::int32_t(r % 20001) - 10000) * 0.37f;
+    } else {
+      // A quarter at the type's extremes (the signed/unsigned orderings differ there).
+      e = (r % 8 == 0) ? std::numeric_limits<T>::max() : (r % 8 == 1) ? std::numeric_limits<T>::lowest() : T(r >> 7);
+    }
+  }
+  return v;
+}
+
+template <class T>
+void expect_ranges_match_fold(const glm::ivec3& dims, std::uint32_t seed) {
+  Volume v;
+  v.geometry.dims = dims;
+  const std::vector<T> voxels = random_voxels<T>(v.geometry.voxel_count(), seed);
+  v.voxels = voxels;
+  const MinMaxBricks b = build_minmax_bricks(v, nullptr);
+  const glm::ivec3 count = b.count;
+  ASSERT_EQ(b.brick_count(), std::size_t(count.x) * count.y * count.z);
+  std::size_t checked = 0;
+  for (int bz = 0; bz < count.z; ++bz)
+    for (int by = 0; by < count.y; ++by)
+      for (int bx = 0; bx < count.x; ++bx) {
+        float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+        for (int k = bz * kBrickCells; k <= std::min(bz * kBrickCells + kBrickCells, dims.z - 1); ++k)
+          for (int j = by * kBrickCells; j <= std::min(by * kBrickCells + kBrickCells, dims.y - 1); ++j)
+            for (int i = bx * kBrickCells; i <= std::min(bx * kBrickCells + kBrickCells, dims.x - 1); ++i) {
+              const float x = float(voxels[v.geometry.linear_index(i, j, k)]);
+              lo = std::min(lo, x);
+              hi = std::max(hi, x);
+            }
+        const std::size_t at = (std::size_t(bz) * count.y + std::size_t(by)) * count.x + std::size_t(bx);
+        ASSERT_EQ(b.lo[at], lo) << bx << " " << by << " " << bz;
+        ASSERT_EQ(b.hi[at], hi) << bx << " " << by << " " << bz;
+        ++checked;
+      }
+  EXPECT_EQ(checked, b.brick_count());
+}
+
+TEST(EmptySpace, BrickRangesEqualAPlainFoldForEveryVoxelType) {
+  for (const glm::ivec3 dims : {glm::ivec3(1, 1, 1), glm::ivec3(2, 1, 3), glm::ivec3(5, 9, 2), glm::ivec3(17, 33, 13),
+                                glm::ivec3(41, 6, 9), glm::ivec3(70, 21, 5)}) {
+    SCOPED_TRACE(std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z));
+    expect_ranges_match_fold<std::uint8_t>(dims, 1);
+    expect_ranges_match_fold<std::int16_t>(dims, 2);
+    expect_ranges_match_fold<std::uint16_t>(dims, 3);
+    expect_ranges_match_fold<float>(dims, 4);
+  }
+}
+
+// The distances against the definition: the chessboard distance to the nearest occupied brick,
+// capped at 255, on random occupancies (rows wider than 64 bricks included) and on a long row
+// whose far end saturates.
+TEST(EmptySpace, DistanceEqualsTheChessboardDistanceToTheNearestOccupiedBrick) {
+  TransferFunction tf;
+  tf.points = {{0.0, {1.f, 1.f, 1.f, 0.f}}, {0.4, {1.f, 1.f, 1.f, 0.f}}, {0.6, {1.f, 1.f, 1.f, 0.5f}}, {1.0, {1.f, 1.f, 1.f, 0.5f}}};
+  const ClassificationLut lut(tf, 1.0);
+  struct Case {
+    glm::ivec3 count;
+    int one_in;  // occupied bricks: about one in this many
+  };
+  std::uint32_t x = 12345;
+  for (const Case c : {Case{{70, 9, 13}, 150}, Case{{5, 5, 5}, 40}, Case{{130, 3, 4}, 400}, Case{{300, 1, 1}, 0},
+                       Case{{64, 64, 1}, 900}}) {
+    MinMaxBricks b;
+    b.count = c.count;
+    const std::size_t n = std::size_t(c.count.x) * c.count.y * c.count.z;
+    b.lo.assign(n, 0.f);
+    b.hi.assign(n, 0.f);
+    std::vector<glm::ivec3> occupied;
+    for (std::size_t i = 0; i < n; ++i) {
+      x ^= x << 13;
+      x ^= x >> 17;
+      x ^= x << 5;
+      const bool on = c.one_in == 0 ? i == 0 : x % std::uint32_t(c.one_in) == 0;
+      if (!on) continue;
+      b.lo[i] = b.hi[i] = 1.f;
+      occupied.push_back({int(i % std::size_t(c.count.x)), int(i / std::size_t(c.count.x) % std::size_t(c.count.y)),
+                          int(i / (std::size_t(c.count.x) * c.count.y))});
+    }
+    const EmptySpaceMap m = classify_bricks(b, lut);
+    ASSERT_EQ(m.distance.size(), n);
+    EXPECT_EQ(m.empty_bricks, n - occupied.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      const glm::ivec3 p(int(i % std::size_t(c.count.x)), int(i / std::size_t(c.count.x) % std::size_t(c.count.y)),
+                         int(i / (std::size_t(c.count.x) * c.count.y)));
+      int best = 255;
+      for (const glm::ivec3& o : occupied) {
+        const glm::ivec3 d = glm::abs(o - p);
+        best = std::min(best, std::max({d.x, d.y, d.z}));
+      }
+      ASSERT_EQ(int(m.distance[i]), best) << p.x << " " << p.y << " " << p.z;
+    }
+  }
 }
 
 }  // namespace
