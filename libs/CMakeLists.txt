@@ -30,12 +30,16 @@ add_library(rvx_render
   render/surface/brute.h render/surface/brute.cpp
   render/surface/bounding_rects.h render/surface/bounding_rects.cpp
   render/surface/viewport_grid.h render/surface/viewport_grid.cpp
+  render/surface/dispatch.h render/surface/dispatch.cpp
   render/volume/volume_sampler.h
   render/volume/classification_lut.h render/volume/classification_lut.cpp
   render/volume/label_classifier.h render/volume/label_classifier.cpp
   render/volume/empty_space.h render/volume/empty_space.cpp
   render/volume/shading.h
+  render/volume/accumulator.h
+  render/volume/four_samples.h
   render/volume/compositor.h
+  render/volume/dispatch.h
 )
 target_include_directories(rvx_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rvx_render PUBLIC rvx_scene PRIVATE TBB::tbb Threads::Threads)

@@ -11,10 +11,11 @@
 #include <memory>
 
 #include "render/frame_cache_parts.h"
-#include "render/surface/brute.h"
+#include "render/surface/dispatch.h"
 #include "render/surface/prepared_faces.h"
 #include "render/timing.h"
 #include "render/volume/compositor.h"
+#include "render/volume/dispatch.h"
 
 namespace rvx {
 namespace {
@@ -30,12 +31,8 @@ inline std::uint64_t ticks() {
 }
 #endif
 
-// Rays of one tile row handed to the surface method at once (see ViewportGrid::collect_row).
-constexpr int kRowRays = 32;
-
 struct ThreadState {
-  HitList hits[kRowRays];
-  GeometryCounters geometry;
+  RowHits row;
   CompositeCounters composite;
   std::uint64_t geometry_ticks = 0;
   std::uint64_t rays = 0;
@@ -86,7 +83,7 @@ VolumeSpan volume_span(const Frame& f, const Ray& ray) {
   return span;
 }
 
-template <class Method, IntersectTest Test, class Voxel>
+template <IntersectTest Test, class Voxel, class Method>
 void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile>& tiles,
                 const RenderSettings& settings, Image& image,
                 tbb::enumerable_thread_specific<ThreadState>& states, std::atomic<bool>& cancelled) {
@@ -122,11 +119,11 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
               for (int i = 0; i < n; ++i) {
                 rays[i] = frame.view.pixel_ray(x0 + i, y);
                 frays[i] = {glm::vec3(rays[i].origin), glm::vec3(rays[i].dir), float(rays[i].t_min)};
-                st.hits[i].clear();
+                st.row.hits[i].clear();
               }
               if (has_faces) {
                 const std::uint64_t g0 = ticks();
-                method.template collect_row<Test>(x0, y, n, frays, st.hits, st.geometry);
+                method.template collect_row<Test>(x0, y, n, frays, st.row.hits, st.row.counters);
                 st.geometry_ticks += ticks() - g0;
               }
               for (int i = 0; i < n; ++i) {
@@ -134,8 +131,8 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
                 if (sampler) span = volume_span(frame, rays[i]);
                 else span.dir_world = glm::vec3(rays[i].dir);
                 const RayAccumulator acc =
-                    label_model ? composite_volume(label_model.get(), span, st.hits[i], frame.params, st.composite)
-                                : composite_volume(table_model.get(), span, st.hits[i], frame.params, st.composite);
+                    label_model ? composite_volume(label_model.get(), span, st.row.hits[i], frame.params, st.composite)
+                                : composite_volume(table_model.get(), span, st.row.hits[i], frame.params, st.composite);
                 const glm::vec3 bg = frame.scene->background;
                 image.at(x0 + i, y) = glm::vec4(acc.color + (1.f - acc.alpha) * bg, acc.alpha);
                 ++st.rays;
@@ -145,33 +142,6 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
         }
       },
       tbb::simple_partitioner());
-}
-
-template <class Method, IntersectTest Test>
-void cast_with_voxels(const Frame& frame, const Method& method, const std::vector<Tile>& tiles,
-                      const RenderSettings& settings, Image& image,
-                      tbb::enumerable_thread_specific<ThreadState>& states,
-                      std::atomic<bool>& cancelled) {
-  const std::size_t type = frame.scene->volume ? frame.scene->volume->voxels.index() : 0;
-  switch (type) {
-    case 0: return cast_tiles<Method, Test, std::uint8_t>(frame, method, tiles, settings, image, states, cancelled);
-    case 1: return cast_tiles<Method, Test, std::int16_t>(frame, method, tiles, settings, image, states, cancelled);
-    case 2: return cast_tiles<Method, Test, std::uint16_t>(frame, method, tiles, settings, image, states, cancelled);
-    default: return cast_tiles<Method, Test, float>(frame, method, tiles, settings, image, states, cancelled);
-  }
-}
-
-template <class Method>
-void cast_with_test(const Frame& frame, const Method& method, const std::vector<Tile>& tiles,
-                    const RenderSettings& settings, Image& image,
-                    tbb::enumerable_thread_specific<ThreadState>& states,
-                    std::atomic<bool>& cancelled) {
-  if (settings.intersect == IntersectTest::watertight)
-    cast_with_voxels<Method, IntersectTest::watertight>(frame, method, tiles, settings, image, states,
-                                                        cancelled);
-  else
-    cast_with_voxels<Method, IntersectTest::badouel>(frame, method, tiles, settings, image, states,
-                                                     cancelled);
 }
 
 }  // namespace
@@ -272,17 +242,8 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   const std::vector<Tile> tiles =
       centre_out_tiles(scene_rect, camera.width, camera.height, settings.tile_px);
 
-  BruteForce brute;
-  BoundingRects& rects = frame.cache->parts().rects;
-  ViewportGrid& grid = frame.cache->parts().grid;
-  switch (settings.method) {
-    case SurfaceMethod::brute: brute.prepare(*frame.faces); break;
-    case SurfaceMethod::rects: rects.prepare(*frame.faces, frame.view); break;
-    case SurfaceMethod::grid:
-      grid.prepare(*frame.faces, frame.view, settings.cells);
-      stats.cells = grid.cell_count();
-      break;
-  }
+  SurfaceMethodSet methods{{}, frame.cache->parts().rects, frame.cache->parts().grid};
+  stats.cells = methods.prepare(settings.method, *frame.faces, frame.view, settings.cells);
   stats.preprocess_ms = ms_since(frame_start);
 
   tbb::enumerable_thread_specific<ThreadState> states;
@@ -291,11 +252,14 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   stats.threads = threads;
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    switch (settings.method) {
-      case SurfaceMethod::brute: cast_with_test(frame, brute, tiles, settings, image, states, cancelled); break;
-      case SurfaceMethod::rects: cast_with_test(frame, rects, tiles, settings, image, states, cancelled); break;
-      case SurfaceMethod::grid: cast_with_test(frame, grid, tiles, settings, image, states, cancelled); break;
-    }
+    methods.visit(settings.method, [&](const auto& method) {
+      with_intersect_test(settings.intersect, [&](auto test) {
+        with_voxel_type(scene.volume ? &*scene.volume : nullptr, [&](auto voxel) {
+          cast_tiles<decltype(test)::value, typename decltype(voxel)::type>(frame, method, tiles, settings, image,
+                                                                            states, cancelled);
+        });
+      });
+    });
   });
   if (cancelled) return Error{"rendering was cancelled"};
 
@@ -305,10 +269,10 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
     stats.samples += st.composite.samples;
     stats.samples_skipped += st.composite.samples_skipped;
     stats.rays_terminated_early += st.composite.rays_terminated_early;
-    stats.pixel_rect_tests += st.geometry.pixel_rect_tests;
-    stats.ray_face_tests += st.geometry.ray_face_tests;
-    stats.intercepted_faces += st.geometry.intercepted_faces;
-    for (const HitList& h : st.hits) stats.hits_dropped += h.dropped;
+    stats.pixel_rect_tests += st.row.counters.pixel_rect_tests;
+    stats.ray_face_tests += st.row.counters.ray_face_tests;
+    stats.intercepted_faces += st.row.counters.intercepted_faces;
+    stats.hits_dropped += st.row.dropped();
     geometry_ticks += st.geometry_ticks;
   }
   stats.rays_skipped = stats.width * stats.height - stats.rays;

@@ -5,36 +5,24 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <chrono>
-
 #include "render/frame_cache_parts.h"
-#include "render/surface/brute.h"
+#include "render/surface/dispatch.h"
 #include "render/tiles.h"
+#include "render/timing.h"
 
 namespace rvx {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
-constexpr int kRunRays = 32;  // neighbouring rays of a row handed to collect_row at once, as the caster does
-
-struct PassState {
-  HitList hits[kRunRays];
-  GeometryCounters counters;
-};
-
+// Neighbouring rays of a row go to collect_row together, as the caster hands them.
 template <IntersectTest Test, class Method>
-void trace(const Method& method, const FrameRays& fr, tbb::enumerable_thread_specific<PassState>& states) {
+void trace(const Method& method, const FrameRays& fr, tbb::enumerable_thread_specific<RowHits>& states) {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, fr.rays.size(), 256),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-                      PassState& st = states.local();
+                      RowHits& st = states.local();
                       for (std::size_t i = r.begin(); i != r.end();) {
                         // A run of neighbouring pixels of one row (a single ray when sampled).
                         std::size_t n = 1;
-                        while (n < kRunRays && i + n != r.end() && fr.pixels[i + n].y == fr.pixels[i].y &&
+                        while (n < kRowRays && i + n != r.end() && fr.pixels[i + n].y == fr.pixels[i].y &&
                                fr.pixels[i + n].x == fr.pixels[i].x + int(n))
                           ++n;
                         for (std::size_t k = 0; k < n; ++k) st.hits[k].clear();
@@ -43,13 +31,6 @@ void trace(const Method& method, const FrameRays& fr, tbb::enumerable_thread_spe
                         i += n;
                       }
                     });
-}
-
-template <class Method>
-void trace_with(IntersectTest test, const Method& method, const FrameRays& fr,
-                tbb::enumerable_thread_specific<PassState>& states) {
-  if (test == IntersectTest::watertight) trace<IntersectTest::watertight>(method, fr, states);
-  else trace<IntersectTest::badouel>(method, fr, states);
 }
 
 }  // namespace
@@ -86,33 +67,21 @@ SurfacePassResult surface_pass(const Scene& scene, const FrameRays& fr, SurfaceM
       res.faces_ms = ms_since(t0);
     }
     const PreparedFaces& faces = prepared ? *prepared : owned;
-    tbb::enumerable_thread_specific<PassState> states;
-    BruteForce brute;
+    tbb::enumerable_thread_specific<RowHits> states;
     FrameCache own;
-    BoundingRects& rects = cache ? cache->parts().rects : own.parts().rects;
-    ViewportGrid& grid = cache ? cache->parts().grid : own.parts().grid;
+    FrameCache::Parts& parts = cache ? cache->parts() : own.parts();
+    SurfaceMethodSet methods{{}, parts.rects, parts.grid};
     t0 = Clock::now();
-    switch (method) {
-      case SurfaceMethod::brute: brute.prepare(faces); break;
-      case SurfaceMethod::rects: rects.prepare(faces, fr.view); break;
-      case SurfaceMethod::grid:
-        grid.prepare(faces, fr.view, cells);
-        res.cells = grid.cell_count();
-        break;
-    }
+    res.cells = methods.prepare(method, faces, fr.view, cells);
     res.preprocess_ms = ms_since(t0);
     t0 = Clock::now();
-    switch (method) {
-      case SurfaceMethod::brute: trace_with(test, brute, fr, states); break;
-      case SurfaceMethod::rects: trace_with(test, rects, fr, states); break;
-      case SurfaceMethod::grid: trace_with(test, grid, fr, states); break;
-    }
+    methods.visit(method, [&](const auto& m) {
+      with_intersect_test(test, [&](auto t) { trace<decltype(t)::value>(m, fr, states); });
+    });
     res.trace_ms = ms_since(t0);
-    for (const PassState& st : states) {
-      res.counters.pixel_rect_tests += st.counters.pixel_rect_tests;
-      res.counters.ray_face_tests += st.counters.ray_face_tests;
-      res.counters.intercepted_faces += st.counters.intercepted_faces;
-      for (const HitList& h : st.hits) res.hits_dropped += h.dropped;
+    for (const RowHits& st : states) {
+      res.counters += st.counters;
+      res.hits_dropped += st.dropped();
     }
   });
   res.rays = fr.rays.size();

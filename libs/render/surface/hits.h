@@ -43,6 +43,27 @@ struct GeometryCounters {
   std::uint64_t pixel_rect_tests = 0;
   std::uint64_t ray_face_tests = 0;
   std::uint64_t intercepted_faces = 0;
+  GeometryCounters& operator+=(const GeometryCounters& o) {
+    pixel_rect_tests += o.pixel_rect_tests;
+    ray_face_tests += o.ray_face_tests;
+    intercepted_faces += o.intercepted_faces;
+    return *this;
+  }
+};
+
+// Rays of one tile row handed to a surface method at once (ViewportGrid::collect_row gathers
+// all their candidate faces before testing any).
+inline constexpr int kRowRays = 32;
+
+// One thread's hit lists for such a run of rays, and its counts over the frame.
+struct RowHits {
+  HitList hits[kRowRays];
+  GeometryCounters counters;
+  std::uint64_t dropped() const {
+    std::uint64_t n = 0;
+    for (const HitList& h : hits) n += h.dropped;
+    return n;
+  }
 };
 
 }  // namespace rvx

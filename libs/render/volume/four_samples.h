@@ -1,0 +1,52 @@
+#pragma once
+// Four consecutive samples of a ray located, interpolated and looked up at once: with SSE2,
+// one lane per sample doing exactly the scalar path's arithmetic (locate4, interpolate4, index4:
+// the same bits), for 8- and 16-bit voxels whose x-neighbours are adjacent in memory. Where the
+// target has no SSE2, `available` is false and the compositor keeps to one sample at a time.
+#include <cstdint>
+#include <type_traits>
+
+#include "render/volume/classification_lut.h"
+#include "render/volume/volume_sampler.h"
+
+namespace rvx {
+
+#if defined(__SSE2__)
+struct FourSamples {
+  static constexpr bool available = true;
+
+  template <class Voxel>
+  static bool takes(const VolumeSampler<Voxel>& sampler) {
+    return kFourLaneVoxel<Voxel> && sampler.cells.di == 1;  // the pair loads of interpolate4
+  }
+
+  // Samples k..k+3 of segments of length s from t0: mid_l = t0 + float(k + l) s + 0.5 s.
+  [[gnu::always_inline]] FourSamples(const CellLocator& c, const glm::vec3& o, const glm::vec3& d, float t0,
+                                     float s, int k)
+      : cells(locate4(c, o, d, t0, s, k)) {}
+
+  // The first sample's cell, for its brick (the position inside the cell is not filled in).
+  SampleCell first_brick_cell() const { return {cells.base[0], cells.i0, cells.j0, cells.k0, 0.f, 0.f, 0.f}; }
+
+  // The four samples' entries in the classification table.
+  template <class Voxel>
+  [[gnu::always_inline]] void lookup(const VolumeSampler<Voxel>& sampler, const ClassificationLut& lut,
+                                     std::uint32_t index[4]) const {
+    if constexpr (kFourLaneVoxel<Voxel>) lut.index4(sampler.interpolate4(cells), index);
+  }
+
+  Cells4 cells;
+};
+#else
+struct FourSamples {
+  static constexpr bool available = false;
+  template <class Voxel>
+  static bool takes(const VolumeSampler<Voxel>&) { return false; }
+  FourSamples(const CellLocator&, const glm::vec3&, const glm::vec3&, float, float, int) {}
+  SampleCell first_brick_cell() const { return {}; }
+  template <class Voxel>
+  void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4]) const {}
+};
+#endif
+
+}  // namespace rvx
