@@ -148,5 +148,57 @@ TEST(HitList, KeepsNearestSortedAndCountsDropped) {
   EXPECT_EQ(ties.hits[0].face, 3u);
 }
 
+// The register-resident accumulator of hit-free runs adds exactly what RayAccumulator adds
+// (the four-lane path's results are tested against the scalar path through whole renders; this
+// pins the accumulator itself), and says when the opacity reaches the threshold.
+TEST(Compositor, RunAccumulatorAddsBitwiseAsRayAccumulator) {
+  std::uint32_t state = 12345u;
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) / float(1u << 24);
+  };
+  for (int ray = 0; ray < 200; ++ray) {
+    RayAccumulator ref;
+    ref.color = {next() * 0.1f, next() * 0.1f, next() * 0.1f};
+    ref.alpha = next() * 0.2f;
+    RunAccumulator run(ref);
+    const float stop_at = 0.5f + 0.5f * next();
+    for (int sample = 0; sample < 40; ++sample) {
+      const glm::vec4 c(next(), next(), next(), next() * 0.3f);
+      ref.add(glm::vec3(c), c.a);
+      const bool stopped = run.add(c, stop_at);
+      const RayAccumulator got = run.result();
+      ASSERT_EQ(got.color.r, ref.color.r);
+      ASSERT_EQ(got.color.g, ref.color.g);
+      ASSERT_EQ(got.color.b, ref.color.b);
+      ASSERT_EQ(got.alpha, ref.alpha);
+      ASSERT_EQ(stopped, !(ref.alpha < stop_at));
+    }
+  }
+}
+
+// Early termination closes a ray with its mean colour: colour / alpha, alpha 1.
+TEST(Compositor, TerminationClosesWithTheMeanColour) {
+  CompositeParams p;
+  p.ert_threshold = 0.9f;
+  RayAccumulator acc;
+  acc.color = {0.45f, 0.3f, 0.15f};
+  acc.alpha = 0.6f;
+  EXPECT_FALSE(compositing::terminates(acc, p));
+  EXPECT_EQ(acc.alpha, 0.6f);
+  acc.alpha = 0.9f;
+  acc.color = {0.45f, 0.3f, 0.18f};
+  ASSERT_TRUE(compositing::terminates(acc, p));
+  EXPECT_FLOAT_EQ(acc.color.r, 0.5f);
+  EXPECT_FLOAT_EQ(acc.color.g, 0.3f / 0.9f);
+  EXPECT_FLOAT_EQ(acc.color.b, 0.2f);
+  EXPECT_EQ(acc.alpha, 1.f);
+  p.ert_mean_fill = false;
+  acc.color = {0.45f, 0.3f, 0.18f};
+  acc.alpha = 0.95f;
+  ASSERT_TRUE(compositing::terminates(acc, p));
+  EXPECT_EQ(acc.alpha, 0.95f);  // left as it is
+}
+
 }  // namespace
 }  // namespace rvx
