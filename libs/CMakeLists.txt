@@ -35,6 +35,7 @@ add_library(rvx_render
   render/volume/label_classifier.h render/volume/label_classifier.cpp
   render/volume/empty_space.h render/volume/empty_space.cpp
   render/volume/shading.h
+  render/volume/preintegration.h render/volume/preintegration.cpp
   render/volume/compositor.h
 )
 target_include_directories(rvx_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -34,6 +34,7 @@ rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/cam
 rvx_test(render_tests SOURCES render/caster_test.cpp render/tiles_test.cpp
          render/volume/compositor_test.cpp render/volume/volume_sampler_test.cpp render/volume/accuracy_test.cpp
          render/volume/empty_space_test.cpp render/volume/label_render_test.cpp render/volume/shading_test.cpp
+         render/volume/preintegration_test.cpp
          LIBS rvx_render TBB::tbb)
 rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/surface/intersect_test.cpp
          render/surface/bounding_rects_test.cpp
@@ -53,7 +54,7 @@ add_test(NAME dicom_load_memory COMMAND dicom_load_memory)
 set_tests_properties(dicom_load_memory PROPERTIES LABELS slow TIMEOUT 900)
 
 # apps/rvx/bench: the studies' own parts (head-mesh extraction, chart).
-rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp
+rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp bench/stability_test.cpp
          LIBS rvx_bench)
 
 # The rvx executable as a user runs it: options, bad input, DICOM, classification, bench.

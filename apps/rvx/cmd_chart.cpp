@@ -1,5 +1,5 @@
-// rvx chart speed-accuracy: the speed-accuracy study (libs/render/speed_accuracy) on the paper
-// scene and the CT-like demo, written as SVG and CSV. Argument handling and file writing only.
+// rvx chart speed-accuracy: the speed-accuracy study (apps/rvx/bench/speed_accuracy) on the
+// paper scene, the CT-like demo and the generated head CT, written as SVG and CSV. Argument handling and file writing only.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "io/atomic_file.h"
+#include "bench/ct_phantom.h"
 #include "bench/paper_scene.h"
 #include "cli/parse.h"
 #include "bench/speed_accuracy.h"
@@ -22,7 +23,8 @@ const char* kUsage =
     "skipping on/off and ERT 1.0/0.99/0.9, times each (median of --repeat), compares it with a\n"
     "reference at 1/16 voxel and writes the chart (FILE.svg) and the table (FILE.csv beside it).\n\n"
     "  -o FILE.svg          output chart; FILE.csv is written next to it\n"
-    "  --scenes LIST        comma-separated: paper, demo (default paper,demo)\n"
+    "  --scenes LIST        comma-separated: paper, demo, ct (default paper,demo,ct; ct: a generated\n"
+    "                       head CT with thin shells, 0.9 mm voxels, ct-bone table)\n"
     "  --size WxH           image size (default 256x256)\n"
     "  --repeat N           renders per configuration, median reported (default 3)\n"
     "  --threads N          worker threads (default all cores)\n"
@@ -39,7 +41,7 @@ int chart(const Args& args) {
     return args.empty() ? 2 : 0;
   }
   if (args[0] != "speed-accuracy") return fail("chart: unknown chart '" + args[0] + "' (expected speed-accuracy)");
-  std::string out_svg, scenes = "paper,demo", brain = kColinBrain, head = kColinHead;
+  std::string out_svg, scenes = "paper,demo,ct", brain = kColinBrain, head = kColinHead;
   SpeedAccuracyOptions opt;
   opt.camera.width = opt.camera.height = 256;
   opt.camera.azimuth_deg = 30.0;
@@ -91,8 +93,10 @@ int chart(const Args& args) {
       todo.emplace_back("paper (Colin27 + head mesh)", std::move(s.value()));
     } else if (name == "demo") {
       todo.emplace_back("demo (CT phantom + instrument)", make_demo_scene());
+    } else if (name == "ct") {
+      todo.emplace_back("head CT phantom (thin shells, ct-bone)", make_head_ct_phantom());
     } else {
-      return fail("--scenes: unknown scene '" + name + "' (expected paper, demo)");
+      return fail("--scenes: unknown scene '" + name + "' (expected paper, demo, ct)");
     }
   }
   if (todo.empty()) return fail("--scenes: no scene given");

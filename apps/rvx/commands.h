@@ -15,6 +15,7 @@ int info(const Args& args);
 int convert(const Args& args);
 int chart(const Args& args);
 int bench(const Args& args);
+int bench_stability(const Args& args);  // rvx bench stability
 
 // Prints "rvx: <message>" on stderr and returns 1: every failure is one clear line.
 int fail(const std::string& message);

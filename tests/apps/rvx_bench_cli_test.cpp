@@ -41,6 +41,19 @@ TEST(RvxBench, UsageAndBadOptions) {
   EXPECT_NE(folder.output.find("does not exist"), std::string::npos);
 }
 
+TEST(RvxBench, StabilityOptions) {
+  EXPECT_EQ(rvx("bench stability --help").rc, 0);
+  const CommandRun opt = rvx("bench stability --bogus");
+  EXPECT_EQ(opt.rc, 1);
+  EXPECT_NE(opt.output.find("--bogus"), std::string::npos) << opt.output;
+  const CommandRun ext = rvx("bench stability --json out.txt");
+  EXPECT_EQ(ext.rc, 1);
+  EXPECT_NE(ext.output.find("must end in .json"), std::string::npos) << ext.output;
+  const CommandRun threads = rvx("bench stability --threads 0");
+  EXPECT_EQ(threads.rc, 1);
+  EXPECT_NE(threads.output.find("--threads"), std::string::npos) << threads.output;
+}
+
 TEST(RvxBench, MissingDataNamesTheFileAndWritesNoJson) {
   const auto json = std::filesystem::temp_directory_path() / "rvx_bench_cli_test.json";
   std::filesystem::remove(json);

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <mutex>
 
 #include "render/caster.h"
@@ -165,6 +166,34 @@ TEST(Caster, TilesStartFromTheCentre) {
     return dx * dx + dy * dy;
   };
   for (std::size_t i = 1; i < order.size(); ++i) EXPECT_LE(dist2(order[i - 1]), dist2(order[i]));
+}
+
+// A float volume may hold NaN and infinities (readers keep them): the classification reads
+// them as the table's first entry (NaN) or its ends (+-Inf), never outside the table, and no
+// pixel becomes NaN, with or without shading and skipping.
+TEST(Caster, NonFiniteVoxelsGiveFinitePixels) {
+  Scene scene = make_demo_scene();
+  auto& shorts = std::get<std::vector<std::int16_t>>(scene.volume->voxels);
+  std::vector<float> voxels(shorts.begin(), shorts.end());
+  const float bad[3] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                        -std::numeric_limits<float>::infinity()};
+  for (std::size_t i = 0; i < voxels.size(); i += 53) voxels[i] = bad[(i / 53) % 3];
+  scene.volume->voxels = std::move(voxels);
+  for (const bool shading : {false, true})
+    for (const bool ess : {false, true}) {
+      RenderSettings s;
+      s.shading = shading;
+      s.empty_space_skipping = ess;
+      Image img;
+      ASSERT_TRUE(render(scene, demo_camera(48), s, img).ok());
+      std::size_t bad_pixels = 0, lit = 0;
+      for (const auto& p : img.pixels) {
+        bad_pixels += !(std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b) && std::isfinite(p.a));
+        lit += p.a > 0.1f;
+      }
+      EXPECT_EQ(bad_pixels, 0u) << "shading " << shading << " ess " << ess;
+      EXPECT_GT(lit, 500u);  // the head is still there
+    }
 }
 
 TEST(Caster, RejectsBadScenes) {

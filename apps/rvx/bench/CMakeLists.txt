@@ -18,6 +18,8 @@ add_library(rvx_bench
   closed_mesh_rays.h closed_mesh_rays.cpp
   speed_accuracy.h speed_accuracy.cpp
   chart_svg.h chart_svg.cpp
+  stability.h stability.cpp
+  ct_phantom.h ct_phantom.cpp
 )
 target_include_directories(rvx_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_bench PUBLIC rvx_render rvx_io PRIVATE TBB::tbb ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools

@@ -1,6 +1,7 @@
 #include "render/volume/classification_lut.h"
 
 #include <cstring>
+#include <limits>
 
 namespace rvx {
 
@@ -15,7 +16,11 @@ ClassificationLut::ClassificationLut(const TransferFunction& tf, double step_mm,
   const double exponent = step_mm / tf.opacity_unit_distance_mm;
   for (int i = 0; i < size; ++i) {
     glm::vec4 c = tf.evaluate(first + span * i / (size - 1));
-    c.a = float(1.0 - std::pow(1.0 - double(c.a), exponent));
+    const double a = double(c.a);
+    c.a = float(1.0 - std::pow(1.0 - a, exponent));
+    // Opacity 0 exactly where the table's is (a tiny opacity must not round to 0 here): the
+    // empty-space map and the pre-integrated table agree on which entries are transparent.
+    if (a > 0.0 && !(c.a > 0.f)) c.a = std::numeric_limits<float>::denorm_min();
     rgba_step[std::size_t(i)] = c;
   }
   opaque_before.assign(std::size_t(size) + 1, 0);

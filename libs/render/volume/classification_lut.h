@@ -31,8 +31,10 @@ struct ClassificationLut {
   // min(max(.)) as in CellLocator::locate; the bound is kept since this runs per sample. f lies
   // in [0, size - 1], so the 32-bit conversion is exact; float -> 64-bit unsigned needs a
   // compare and branch per call on x86-64.
+  // max(0, x) returns 0 for a NaN x (a float volume may hold NaN): entry 0, never an index
+  // outside the table.
   std::size_t index(float value) const {
-    const float f = std::min(std::max((value - lo) * scale + 0.5f, 0.f), last_index);
+    const float f = std::min(std::max(0.f, (value - lo) * scale + 0.5f), last_index);
     return std::size_t(std::uint32_t(std::int32_t(f)));
   }
   const glm::vec4& lookup(float value) const { return rgba_step[index(value)]; }
@@ -47,12 +49,19 @@ struct ClassificationLut {
   }
 #endif
 
-  // True when every value in [vlo, vhi] classifies to opacity 0. index() is monotone in the
-  // value, so the range maps onto the entries [index(vlo), index(vhi)]; the range is widened by
-  // a few float ulps because trilinear interpolation of float voxels can overshoot them by that.
+  // True when every value in [vlo, vhi] classifies to opacity 0, both point-sampled (the
+  // nearest entry) and pre-integrated (the two entries around a value, see preintegration.h):
+  // the range maps onto the entries [floor(f(vlo)), ceil(f(vhi))], f the continuous index. The
+  // range is widened by a few float ulps because trilinear interpolation of float voxels can
+  // overshoot them by that.
   bool transparent(float vlo, float vhi) const {
     const float slack_lo = 4e-6f * std::abs(vlo) + 1e-30f, slack_hi = 4e-6f * std::abs(vhi) + 1e-30f;
-    const std::size_t a = index(vlo - slack_lo), b = index(vhi + slack_hi);
+    auto continuous = [&](float v) { return std::min(std::max((v - lo) * scale, 0.f), last_index); };
+    const float flo = continuous(vlo - slack_lo), fhi = continuous(vhi + slack_hi);
+    if (!(flo <= fhi)) return false;  // NaN in the range: nothing is known
+    const std::uint32_t a = std::uint32_t(flo);
+    std::uint32_t b = std::uint32_t(fhi);
+    b += float(b) < fhi;
     return opaque_before[b + 1] == opaque_before[a];
   }
   // Identifies what empty-space skipping depends on: where the table is transparent.
