@@ -37,6 +37,7 @@ rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/cam
 rvx_test(render_tests SOURCES render/caster_test.cpp render/tiles_test.cpp
          render/volume/compositor_test.cpp render/volume/volume_sampler_test.cpp render/volume/accuracy_test.cpp
          render/volume/empty_space_test.cpp render/volume/label_render_test.cpp render/volume/shading_test.cpp
+         render/volume/preintegration_test.cpp
          LIBS rvx_render TBB::tbb)
 rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/surface/intersect_test.cpp
          render/surface/bounding_rects_test.cpp
@@ -50,7 +51,7 @@ rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp
          LIBS rvx_io rvx_render)
 rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp
          LIBS rvx_io rvx_dicom_test_writer)
-rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp
+rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/volume_exact_type_test.cpp
          LIBS rvx_io ZLIB::ZLIB)
 # Radiotherapy files: RT Plan, RT Structure Set, and the scenes they make.
 rvx_test(rt_tests SOURCES io/rt_plan_test.cpp io/rt_struct_test.cpp io/rt_scene_test.cpp
@@ -62,11 +63,11 @@ add_test(NAME dicom_load_memory COMMAND dicom_load_memory)
 set_tests_properties(dicom_load_memory PROPERTIES LABELS slow TIMEOUT 900)
 
 # apps/rvx/bench: the studies' own parts (head-mesh extraction, chart).
-rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp
+rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp bench/stability_test.cpp
          LIBS rvx_bench)
 
 # The rvx executable as a user runs it: options, bad input, DICOM, classification, bench.
-rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_io rvx_render)
+rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_io rvx_render nlohmann_json::nlohmann_json)
 rvx_test(dicom_cli_tests SOURCES apps/rvx_dicom_cli_test.cpp
          LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 rvx_test(classify_cli_tests SOURCES apps/rvx_classify_cli_test.cpp LIBS rvx_io rvx_render)
