@@ -12,6 +12,10 @@ find_package(OpenMesh REQUIRED)
 add_library(rvx_bench
   paper_bench.h paper_bench.cpp
   paper_scene.h paper_scene.cpp
+  paper_measurements.h paper_measurements.cpp
+  paper_report.h paper_report.cpp
+  method_run.h method_run.cpp
+  table_text.h table_text.cpp
   head_mesh.h head_mesh.cpp
   embree_all_hits.h embree_all_hits.cpp
   surface_pass.h surface_pass.cpp

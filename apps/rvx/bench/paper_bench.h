@@ -4,12 +4,13 @@
 // 9,184 faces, 360x360 viewport, 1,024 cells: Table 1 and Table 2 beside the paper's numbers;
 // then beyond the paper (36k, 150k, 1M faces; 720x720 and 1440x1440), Embree 3 all-hits on the
 // same rays, and odd-intersection counts of Badouel vs the watertight test.
+//
+// In parts: bench/paper_scene (the data and the scene), bench/paper_measurements (the timed
+// experiments, on bench/method_run), bench/paper_report (text tables and JSON).
 #include <iosfwd>
 #include <string>
 
-#include "scene/camera.h"
 #include "scene/result.h"
-#include "scene/scene.h"
 
 namespace rvx {
 
@@ -18,13 +19,6 @@ struct PaperBenchOptions {
   std::string data_dir = "/usr/share/mricron/templates";
   int threads = 0;     // 0: all cores
 };
-
-// The bench's scene parts, shared with the Google Benchmark of the whole frame.
-Volume crop_to_nonzero(const Volume& volume);  // the smallest box holding every non-zero voxel
-// The cropped brain with `head` as a translucent surface and the bench's T1 table.
-Scene paper_bench_scene(const Volume& brain, const TriangleMesh& head);
-// 360x360, zoomed so a frame of `scene` casts about the paper's implied 113,616 rays.
-Camera paper_bench_camera(const Scene& scene);
 
 // Prints the tables to `out` (progress lines to `log`) and returns the results as JSON text.
 Result<std::string> run_paper_bench(const PaperBenchOptions& options, std::ostream& out, std::ostream& log);

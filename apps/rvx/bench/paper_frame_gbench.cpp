@@ -5,7 +5,6 @@
 
 #include <map>
 
-#include "bench/paper_bench.h"
 #include "bench/head_mesh.h"
 #include "bench/paper_scene.h"
 #include "io/volume_io.h"
