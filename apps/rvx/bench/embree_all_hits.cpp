@@ -5,10 +5,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <chrono>
 #include <limits>
 
 #include "render/surface/ray_tester.h"
+#include "render/timing.h"
 
 #ifdef RVX_HAVE_EMBREE
 #include <embree3/rtcore.h>
@@ -18,8 +18,6 @@ namespace rvx {
 
 #ifdef RVX_HAVE_EMBREE
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 // Embree hands the context back to the filter: ours carries the ray's hit list.
 struct AllHitsContext {
@@ -75,7 +73,7 @@ EmbreeAllHitsResult embree_all_hits(const std::vector<TriangleMesh>& meshes,
     }
     auto t0 = Clock::now();
     rtcCommitScene(scene);
-    res.build_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    res.build_ms = ms_since(t0);
 
     tbb::enumerable_thread_specific<std::pair<HitList, std::uint64_t>> states;
     t0 = Clock::now();
@@ -107,7 +105,7 @@ EmbreeAllHitsResult embree_all_hits(const std::vector<TriangleMesh>& meshes,
                         }
                         st.second += ctx.count;
                       });
-    res.trace_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    res.trace_ms = ms_since(t0);
     for (const auto& st : states) res.hits += st.second;
     rtcReleaseScene(scene);
     rtcReleaseDevice(device);

@@ -1,7 +1,6 @@
 #include "bench/speed_accuracy.h"
 
 #include <algorithm>
-#include <chrono>
 #include <ctime>
 #include <cmath>
 #include <cstring>
@@ -10,6 +9,7 @@
 
 #include "render/caster.h"
 #include "render/frame_cache_parts.h"
+#include "render/timing.h"
 #include "render/volume/label_classifier.h"
 
 namespace rvx {
@@ -117,12 +117,12 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
   FrameCache cache;
   double ess_build_ms = 0.0;
   {
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = Clock::now();
     const ClassificationLut lut(scene.transfer_function, 0.5 * voxel);
     LabelClassification labels;
     if (scene.labels) labels = make_label_classification(scene.labels->table, lut, 0.5 * voxel);
     cache.parts().empty_space.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, lut, scene.labels ? &labels : nullptr);
-    ess_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ess_build_ms = ms_since(t0);
   }
   std::vector<SpeedAccuracyRow> rows;
   // Images kept for the within-study checks, keyed by (step, oc, ess, ert).

@@ -5,19 +5,13 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <chrono>
-
 #include "render/frame_cache_parts.h"
 #include "render/surface/brute.h"
 #include "render/tiles.h"
+#include "render/timing.h"
 
 namespace rvx {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
 
 constexpr int kRunRays = 32;  // neighbouring rays of a row handed to collect_row at once, as the caster does
 
