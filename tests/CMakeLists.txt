@@ -20,6 +20,12 @@ target_link_libraries(rvx_test_support PUBLIC rvx_io rvx_render GTest::gtest)
 target_include_directories(rvx_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rvx_test_support PUBLIC RVX_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/testdata")
 
+# The rvx executable run from a shell, its output captured: shared by the CLI process tests.
+add_library(rvx_run_support STATIC apps/rvx_run.h apps/rvx_run.cpp)
+target_link_libraries(rvx_run_support PUBLIC rvx_test_support GTest::gtest)
+target_include_directories(rvx_run_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps)
+target_compile_definitions(rvx_run_support PRIVATE RVX_RVX_EXE="$<TARGET_FILE:rvx>")
+
 # DICOM files written at test time (series with chosen geometry, values and defects).
 add_library(rvx_dicom_test_writer STATIC io/dicom_test_writer.h io/dicom_test_writer.cpp)
 target_link_libraries(rvx_dicom_test_writer PUBLIC glm::glm DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls)
@@ -57,11 +63,11 @@ rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp
          LIBS rvx_bench)
 
 # The rvx executable as a user runs it: options, bad input, DICOM, classification, bench.
-rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_io rvx_render)
+rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_run_support)
 rvx_test(dicom_cli_tests SOURCES apps/rvx_dicom_cli_test.cpp
-         LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)
-rvx_test(classify_cli_tests SOURCES apps/rvx_classify_cli_test.cpp LIBS rvx_io rvx_render)
-rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_render)
+         LIBS rvx_run_support rvx_dicom_test_writer nlohmann_json::nlohmann_json)
+rvx_test(classify_cli_tests SOURCES apps/rvx_classify_cli_test.cpp LIBS rvx_run_support)
+rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_run_support)
 add_dependencies(cli_tests rvx)
 add_dependencies(dicom_cli_tests rvx)
 add_dependencies(classify_cli_tests rvx)

@@ -1,5 +1,11 @@
 #include "test_support.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
 #include "io/png.h"
 
 namespace rvx {
@@ -26,4 +32,35 @@ void expect_matches_golden(const Image& image, const std::string& name) {
   }
 }
 
+namespace test {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+ScratchDir::ScratchDir(const std::string& prefix) {
+  std::string name = prefix;
+  if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info())
+    name += std::string("_") + info->test_suite_name() + "_" + info->name();
+  std::replace(name.begin(), name.end(), '/', '_');  // parameterised tests: "Suite/Name/0"
+  path_ = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(path_);
+  std::filesystem::create_directories(path_);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+std::string ScratchDir::write(const std::string& name, const std::string& content) const {
+  const std::string p = *this / name;
+  std::ofstream(p, std::ios::binary) << content;
+  return p;
+}
+
+}  // namespace test
 }  // namespace rvx

@@ -2,62 +2,53 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "rvx_run.h"
+#include "test_support.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-CliRun rvx(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() / ("rvx_classify_cli_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = std::string(RVX_RVX_EXE) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  fs::remove(log);
-  return {WEXITSTATUS(status), text.str()};
-}
+using rvx::test::run_rvx;
+using rvx::test::RvxRun;
 
 class ClassifyCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("rvx_classify_cli_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
+  std::string at(const std::string& name) const { return dir / name; }
+
+  // `command` failed with one line that holds `expect`, and `output` was not written.
+  void expect_clean_failure(const std::string& command, const std::string& expect, const std::string& output) {
+    const RvxRun r = run_rvx(command);
+    const std::string printed = r.output();
+    EXPECT_NE(r.exit_code, 0) << command;
+    EXPECT_NE(printed.find(expect), std::string::npos) << command << " -> " << printed;
+    EXPECT_EQ(std::count(printed.begin(), printed.end(), '\n'), 1) << printed;
+    EXPECT_FALSE(fs::exists(output)) << command;
   }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string at(const std::string& name) const { return (dir / name).string(); }
-  fs::path dir;
+
+  rvx::test::ScratchDir dir{"rvx_classify_cli"};
 };
 
 TEST_F(ClassifyCli, RenderWithPresetWindowShadingAndSamplingOptions) {
-  const CliRun r = rvx("render --tf ct-bone --window 1000 --level 600 --shading --no-ess --ert 0.9 --step 1 "
+  const RvxRun r = run_rvx("render --tf ct-bone --window 1000 --level 600 --shading --no-ess --ert 0.9 --step 1 "
                     "--size 32x32 --stats " + at("s.json") + " -o " + at("a.png"));
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.exit_code, 0) << r.output();
   EXPECT_TRUE(fs::exists(at("a.png")));
-  std::ifstream in(at("s.json"));
-  std::stringstream json;
-  json << in.rdbuf();
-  EXPECT_NE(json.str().find("\"samples_skipped\": 0,"), std::string::npos) << json.str();
-  EXPECT_NE(json.str().find("\"rays_terminated_early\": "), std::string::npos);
-  EXPECT_NE(json.str().find("\"step_mm\": 1.000000"), std::string::npos);
+  const std::string json = rvx::test::read_file(at("s.json"));
+  EXPECT_NE(json.find("\"samples_skipped\": 0,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"rays_terminated_early\": "), std::string::npos);
+  EXPECT_NE(json.find("\"step_mm\": 1.000000"), std::string::npos);
 }
 
 TEST_F(ClassifyCli, RenderAalAtlasOnColin27) {
   const std::string t = "/usr/share/mricron/templates/";
-  const CliRun r = rvx("render --volume " + t + "ch2bet.nii.gz --labels " + t + "aal.nii.gz --label-table " + t +
+  const RvxRun r = run_rvx("render --volume " + t + "ch2bet.nii.gz --labels " + t + "aal.nii.gz --label-table " + t +
                     "aal.nii.txt --size 24x24 --stats " + at("s.json") + " -o " + at("aal.png"));
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.exit_code, 0) << r.output();
   EXPECT_TRUE(fs::exists(at("aal.png")));
 }
 
@@ -78,18 +69,13 @@ TEST_F(ClassifyCli, BadOptionsFailWithOneLineAndNoOutput) {
       {"--series 1.2.3", "--series: '1.2.3' needs a DICOM folder in --volume"},
       {"--step 0x10", "--step: expected a step in mm"},
   };
-  for (const auto& c : cases) {
-    const CliRun r = rvx("render " + c.args + " --size 8x8 -o " + at("x.png"));
-    EXPECT_NE(r.code, 0) << c.args;
-    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << " -> " << r.out;
-    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
-    EXPECT_FALSE(fs::exists(at("x.png"))) << c.args;
-  }
+  for (const auto& c : cases)
+    expect_clean_failure("render " + c.args + " --size 8x8 -o " + at("x.png"), c.expect, at("x.png"));
 }
 
 TEST_F(ClassifyCli, ChartWritesSvgAndCsv) {
-  const CliRun r = rvx("chart speed-accuracy --scenes demo --size 16x16 --repeat 1 -o " + at("c.svg"));
-  ASSERT_EQ(r.code, 0) << r.out;
+  const RvxRun r = run_rvx("chart speed-accuracy --scenes demo --size 16x16 --repeat 1 -o " + at("c.svg"));
+  ASSERT_EQ(r.exit_code, 0) << r.output();
   std::ifstream svg(at("c.svg")), csv(at("c.csv"));
   ASSERT_TRUE(svg && csv);
   std::stringstream s, c;
@@ -100,21 +86,21 @@ TEST_F(ClassifyCli, ChartWritesSvgAndCsv) {
   EXPECT_NE(s.str().find("Pareto"), std::string::npos);
   const std::string table = c.str();
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 61);  // header + 60 configurations
-  EXPECT_NE(r.out.find("bitwise identical"), std::string::npos) << r.out;
+  EXPECT_NE(r.output().find("bitwise identical"), std::string::npos) << r.output();
 }
 
 TEST_F(ClassifyCli, ChartBadArguments) {
-  CliRun r = rvx("chart speed-accuracy -o " + at("c.png"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.out.find("must end in .svg"), std::string::npos);
-  r = rvx("chart speed-accuracy --scenes nope -o " + at("c.svg"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.out.find("unknown scene 'nope'"), std::string::npos);
+  RvxRun r = run_rvx("chart speed-accuracy -o " + at("c.png"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output().find("must end in .svg"), std::string::npos);
+  r = run_rvx("chart speed-accuracy --scenes nope -o " + at("c.svg"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output().find("unknown scene 'nope'"), std::string::npos);
   EXPECT_FALSE(fs::exists(at("c.svg")));
   EXPECT_FALSE(fs::exists(at("c.csv")));
-  r = rvx("chart pie -o " + at("c.svg"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.out.find("unknown chart 'pie'"), std::string::npos);
+  r = run_rvx("chart pie -o " + at("c.svg"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output().find("unknown chart 'pie'"), std::string::npos);
 }
 
 }  // namespace

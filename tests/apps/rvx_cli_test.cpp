@@ -2,67 +2,27 @@
 // file, no crash.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <unistd.h>
-#include <algorithm>
+
+#include "rvx_run.h"
+#include "test_support.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct RunResult {
-  int exit_code = -1;
-  bool crashed = false;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-RunResult run_rvx(const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  // Per-process names: ctest -j runs several of these tests at once.
-  const std::string tag = std::to_string(::getpid());
-  const std::string out = dir + "/rvx_stdout_" + tag + ".txt", err = dir + "/rvx_stderr_" + tag + ".txt";
-  const std::string cmd = std::string(RVX_RVX_EXE) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) r.crashed = true;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+using rvx::test::run_rvx;
+using rvx::test::RvxRun;
 
 class RvxBadInput : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("rvx_cli_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-    output_ = (dir_ / "out.png").string();
-    fs::remove(output_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& content) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << content;
-    return path;
-  }
+  std::string write(const std::string& name, const std::string& content) { return dir_.write(name, content); }
 
   // The run failed cleanly with a single line that mentions `needle`, and wrote nothing.
   void expect_clean_failure(const std::string& args, const std::string& needle) {
-    const RunResult r = run_rvx(args + " -o " + output_);
+    const RvxRun r = run_rvx(args + " -o " + output_);
     EXPECT_FALSE(r.crashed) << args;
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr: " << r.err;
@@ -70,8 +30,8 @@ class RvxBadInput : public ::testing::Test {
     EXPECT_FALSE(fs::exists(output_)) << args;
   }
 
-  fs::path dir_;
-  std::string output_;
+  rvx::test::ScratchDir dir_{"rvx_cli"};
+  std::string output_ = dir_ / "out.png";
 };
 
 TEST_F(RvxBadInput, MissingVolumeFile) {
@@ -129,10 +89,10 @@ TEST_F(RvxBadInput, BadOptionsAndOutput) {
   expect_clean_failure("render --method fastest", "--method");
   expect_clean_failure("render --bogus", "--bogus");
   expect_clean_failure("render --zoom", "--zoom");
-  const RunResult r = run_rvx("render -o " + (dir_ / "missing_dir" / "x.png").string());
+  const RvxRun r = run_rvx("render -o " + (dir_.path() / "missing_dir" / "x.png").string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
-  const RunResult jpg = run_rvx("render -o " + (dir_ / "x.jpg").string());
+  const RvxRun jpg = run_rvx("render -o " + dir_ / "x.jpg");
   EXPECT_NE(jpg.exit_code, 0);
   EXPECT_FALSE(fs::exists(dir_ / "x.jpg"));
 }
@@ -142,11 +102,11 @@ TEST(RvxRender, DemoWritesPngAndStats) {
   const std::string png = (dir / "demo_cli.png").string(), json = (dir / "demo_cli.json").string();
   fs::remove(png);
   fs::remove(json);
-  const RunResult r = run_rvx("render --size 64x48 --stats " + json + " -o " + png);
+  const RvxRun r = run_rvx("render --size 64x48 --stats " + json + " -o " + png);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("demo_cli.png"), std::string::npos);
   ASSERT_TRUE(fs::exists(png));
-  const std::string stats = slurp(json);
+  const std::string stats = rvx::test::read_file(json);
   for (const char* key : {"\"rays\"", "\"samples\"", "\"ray_face_tests\"", "\"intercepted_faces\"", "\"render_ms\""})
     EXPECT_NE(stats.find(key), std::string::npos) << key;
   EXPECT_NE(stats.find("\"width\": 64"), std::string::npos);

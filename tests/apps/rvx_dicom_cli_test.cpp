@@ -1,45 +1,20 @@
 // rvx series / info / convert and render --volume DIR --series on generated DICOM series.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdio>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "dicom_test_writer.h"
+#include "rvx_run.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace rvx::test;
 
 namespace {
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-// Runs rvx with stdout and stderr captured separately.
-CliRun run_rvx(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path();
-  const std::string out = (dir / ("rvx_cli_out_" + std::to_string(getpid()))).string();
-  const std::string err = out + ".err";
-  const std::string cmd = std::string(RVX_RVX_EXE) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
 
 const std::string kCt = "1.2.826.0.1.3680043.9.8888.1";
 const std::string kMr = "1.2.826.0.1.3680043.9.8888.2";
@@ -49,8 +24,6 @@ const std::string kMr = "1.2.826.0.1.3680043.9.8888.2";
 class DicomCli : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("rvx_dicom_cli_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
     fs::create_directories(dir_ / "ct");
     fs::create_directories(dir_ / "mr");
     for (int s = 0; s < 4; ++s) {
@@ -80,17 +53,17 @@ class DicomCli : public testing::Test {
     }
     std::ofstream(dir_ / "notes.txt") << "exported by a workstation\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string dir() const { return dir_.string(); }
-  fs::path dir_;
+  std::string dir() const { return scratch_.str(); }
+  rvx::test::ScratchDir scratch_{"rvx_dicom_cli"};
+  const fs::path& dir_ = scratch_.path();
   int lo_ = 1 << 30, hi_ = -(1 << 30);
 };
 
 }  // namespace
 
 TEST_F(DicomCli, SeriesJsonListsBothSeriesAndTheProblems) {
-  const CliRun r = run_rvx("series " + dir() + " --json");
-  ASSERT_EQ(r.code, 0) << r.err;
+  const RvxRun r = run_rvx("series " + dir() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(r.out);
   ASSERT_EQ(j["series"].size(), 2u);
   const json& ct = j["series"][0];
@@ -110,16 +83,16 @@ TEST_F(DicomCli, SeriesJsonListsBothSeriesAndTheProblems) {
 }
 
 TEST_F(DicomCli, SeriesTextSaysWhatCannotLoad) {
-  const CliRun r = run_rvx("series " + dir());
-  ASSERT_EQ(r.code, 0) << r.err;
+  const RvxRun r = run_rvx("series " + dir());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find(dir() + ": 2 series, 1 file(s) skipped"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("cannot load: missing slices"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("5x6x4"), std::string::npos) << r.out;
 }
 
 TEST_F(DicomCli, InfoJsonOfTheCtSeries) {
-  const CliRun r = run_rvx("info " + dir() + " --series " + kCt + " --json");
-  ASSERT_EQ(r.code, 0) << r.err;
+  const RvxRun r = run_rvx("info " + dir() + " --series " + kCt + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(j["dims"], json({5, 6, 4}));
   EXPECT_NEAR(j["spacing_mm"][0].get<double>(), 0.6, 1e-9);  // PixelSpacing[1]: between columns
@@ -135,24 +108,24 @@ TEST_F(DicomCli, InfoJsonOfTheCtSeries) {
 }
 
 TEST_F(DicomCli, InfoWithoutSeriesChoiceFailsWithOneLine) {
-  const CliRun r = run_rvx("info " + dir() + " --json");
-  EXPECT_EQ(r.code, 1);
+  const RvxRun r = run_rvx("info " + dir() + " --json");
+  EXPECT_EQ(r.exit_code, 1);
   EXPECT_TRUE(r.out.empty());
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("2 series; choose one with --series"), std::string::npos) << r.err;
-  const CliRun mr = run_rvx("info " + dir() + " --series " + kMr);
-  EXPECT_EQ(mr.code, 1);
+  const RvxRun mr = run_rvx("info " + dir() + " --series " + kMr);
+  EXPECT_EQ(mr.exit_code, 1);
   EXPECT_NE(mr.err.find("missing slices"), std::string::npos) << mr.err;
 }
 
 TEST_F(DicomCli, ConvertWritesNiftiThatReadsBackTheSame) {
   const std::string out = (dir_ / "ct.nii.gz").string();
-  const CliRun c = run_rvx("convert " + dir() + " --series " + kCt + " " + out);
-  ASSERT_EQ(c.code, 0) << c.err;
+  const RvxRun c = run_rvx("convert " + dir() + " --series " + kCt + " " + out);
+  ASSERT_EQ(c.exit_code, 0) << c.err;
   ASSERT_TRUE(fs::exists(out));
   const json a = json::parse(run_rvx("info " + dir() + " --series " + kCt + " --json").out);
-  const CliRun r = run_rvx("info " + out + " --json");
-  ASSERT_EQ(r.code, 0) << r.err;
+  const RvxRun r = run_rvx("info " + out + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const json b = json::parse(r.out);
   EXPECT_EQ(b["dims"], a["dims"]);
   EXPECT_EQ(b["datatype"], "int16");
@@ -167,21 +140,21 @@ TEST_F(DicomCli, ConvertWritesNiftiThatReadsBackTheSame) {
 }
 
 TEST_F(DicomCli, ConvertRefusesBadOutputAndWritesNothing) {
-  const CliRun r = run_rvx("convert " + dir() + " --series " + kCt + " " + (dir_ / "ct.png").string());
-  EXPECT_EQ(r.code, 1);
+  const RvxRun r = run_rvx("convert " + dir() + " --series " + kCt + " " + (dir_ / "ct.png").string());
+  EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("output must end in .nii"), std::string::npos);
-  const CliRun bad = run_rvx("convert " + dir() + " --series " + kMr + " " + (dir_ / "mr.nii.gz").string());
-  EXPECT_EQ(bad.code, 1);
+  const RvxRun bad = run_rvx("convert " + dir() + " --series " + kMr + " " + (dir_ / "mr.nii.gz").string());
+  EXPECT_EQ(bad.exit_code, 1);
   EXPECT_FALSE(fs::exists(dir_ / "mr.nii.gz"));
 }
 
 TEST_F(DicomCli, RenderLoadsADicomSeries) {
   const std::string png = (dir_ / "ct.png").string();
-  const CliRun r = run_rvx("render --volume " + dir() + " --series " + kCt + " --size 24x16 -o " + png);
-  ASSERT_EQ(r.code, 0) << r.err;
+  const RvxRun r = run_rvx("render --volume " + dir() + " --series " + kCt + " --size 24x16 -o " + png);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(png));
-  const CliRun bad = run_rvx("render --volume " + dir() + " --size 24x16 -o " + (dir_ / "two.png").string());
-  EXPECT_EQ(bad.code, 1);
+  const RvxRun bad = run_rvx("render --volume " + dir() + " --size 24x16 -o " + (dir_ / "two.png").string());
+  EXPECT_EQ(bad.exit_code, 1);
   EXPECT_FALSE(fs::exists(dir_ / "two.png"));
 }
 
@@ -189,12 +162,12 @@ TEST_F(DicomCli, RenderRejectsABadMeshTransform) {
   const std::string off = (dir_ / "tri.off").string();
   std::ofstream(off) << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   const std::string png = (dir_ / "mesh.png").string();
-  const CliRun r = run_rvx("render --mesh " + off + " --mesh-transform \"t=1,2\" -o " + png);
-  EXPECT_EQ(r.code, 1);
+  const RvxRun r = run_rvx("render --mesh " + off + " --mesh-transform \"t=1,2\" -o " + png);
+  EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("'t=' needs three numbers"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(png));
-  const CliRun ok = run_rvx("render --mesh " + off + " --mesh-transform \"t=10,0,0;r=0,0,45;s=20\" --size 16x16 -o " + png);
-  EXPECT_EQ(ok.code, 0) << ok.err;
-  const CliRun early = run_rvx("render --mesh-transform \"s=2\" -o " + png);
+  const RvxRun ok = run_rvx("render --mesh " + off + " --mesh-transform \"t=10,0,0;r=0,0,45;s=20\" --size 16x16 -o " + png);
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  const RvxRun early = run_rvx("render --mesh-transform \"s=2\" -o " + png);
   EXPECT_NE(early.err.find("--mesh-transform: must follow a --mesh"), std::string::npos);
 }

@@ -15,6 +15,7 @@
 #include "dicom_test_writer.h"
 #include "io/dicom_series.h"
 #include "io/volume_io.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace rvx;
@@ -26,21 +27,8 @@ namespace {
 const std::string kPydicom = "/usr/lib/python3/dist-packages/pydicom/data/test_files";
 
 // A fresh folder per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("rvx_dicom_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" + std::to_string(getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  std::string str() const { return path_.string(); }
-
- private:
-  fs::path path_;
+struct TempDir : rvx::test::ScratchDir {
+  TempDir() : ScratchDir("rvx_dicom") {}
 };
 
 // The stack the tests write: slice s at origin + s*dz*normal (+ shear), pixels test_pixel.

@@ -1,4 +1,4 @@
-// Label tables (own JSON, mricron .txt/.lut), label volumes, and the scene loader's new fields.
+// Label tables (own JSON, mricron .txt/.lut), label volumes, and the scene loader's label fields.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,6 +9,7 @@
 #include "io/scene_loader.h"
 #include "io/transfer_function_io.h"
 #include "io/volume_io.h"
+#include "test_support.h"
 
 namespace rvx {
 namespace {
@@ -17,19 +18,9 @@ namespace fs = std::filesystem;
 
 class TempDir : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("rvx_label_io_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) {
-    const std::string p = (dir / name).string();
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-  fs::path dir;
+  std::string write(const std::string& name, const std::string& text) { return scratch.write(name, text); }
+  test::ScratchDir scratch{"rvx_label_io"};
+  const fs::path& dir = scratch.path();
 };
 
 TEST(LabelTableJson, ReadsColoursVisibilityAndTables) {
