@@ -42,8 +42,14 @@ Status write_text_atomically(const std::string& path, const std::string& text) {
 }
 
 std::string check_output_path(const std::string& path, const char* extension) {
+  return check_output_path(path, std::span<const char* const>(&extension, 1));
+}
+
+std::string check_output_path(const std::string& path, std::span<const char* const> extensions) {
   namespace fs = std::filesystem;
-  if (file_extension(path) != extension) return "'" + path + "' must end in ." + extension;
+  const std::string ext = file_extension(path);
+  if (std::find(extensions.begin(), extensions.end(), ext) == extensions.end())
+    return "must end in " + extension_list(extensions) + ", not '" + path + "'";
   const fs::path parent = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(parent, ec)) return "folder '" + parent.string() + "' does not exist";

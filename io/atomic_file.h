@@ -2,6 +2,7 @@
 // Writers go through a temporary file renamed into place, so a failed write never leaves a
 // partial output file behind.
 #include <functional>
+#include <span>
 #include <string>
 
 #include "scene/result.h"
@@ -15,8 +16,11 @@ Status write_atomically(const std::string& path,
 // Writes `text` to `path` through write_atomically.
 Status write_text_atomically(const std::string& path, const std::string& text);
 
-// Checked before any work, so that a bad output path fails fast and nothing is written: empty,
-// or what is wrong ("'x.jpg' must end in .png", "folder 'y' does not exist").
+// The one check of an output path, made before any work so that a bad path fails fast and
+// nothing is written: empty, or what is wrong, worded to follow the flag or the word "output"
+// ("must end in .png, not 'x.jpg'", "folder 'y' does not exist").
 std::string check_output_path(const std::string& path, const char* extension);
+// The same for a file that may end in any of `extensions` ("nii", "nii.gz", ...).
+std::string check_output_path(const std::string& path, std::span<const char* const> extensions);
 
 }  // namespace rvx

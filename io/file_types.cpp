@@ -16,7 +16,17 @@ std::string file_extension(const std::string& path) {
 }
 
 bool is_itk_volume_extension(const std::string& extension) {
-  return extension == "nii" || extension == "nii.gz" || extension == "mha" || extension == "mhd";
+  return std::find(kItkVolumeExtensionList.begin(), kItkVolumeExtensionList.end(), extension) !=
+         kItkVolumeExtensionList.end();
+}
+
+std::string extension_list(std::span<const char* const> extensions) {
+  std::string text;
+  for (std::size_t i = 0; i < extensions.size(); ++i) {
+    if (i > 0) text += i + 1 == extensions.size() ? " or " : ", ";
+    text += std::string(".") + extensions[i];
+  }
+  return text;
 }
 
 }  // namespace rvx

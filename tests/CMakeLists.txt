@@ -46,7 +46,7 @@ rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/su
          LIBS rvx_render rvx_bench TBB::tbb)
 
 # io/
-rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp
+rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp io/atomic_file_test.cpp
          LIBS rvx_io rvx_render)
 rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp
          LIBS rvx_io rvx_dicom_test_writer)

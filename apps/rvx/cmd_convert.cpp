@@ -29,12 +29,8 @@ int convert(const Args& args) {
   }
   if (paths.size() != 2) return fail("convert: expected INPUT and OUT.nii.gz");
   const std::string& out = paths[1];
-  const std::string ext = file_extension(out);
-  if (!is_itk_volume_extension(ext)) return fail(out + ": output must end in " + kItkVolumeExtensions);
+  if (auto why = check_output_path(out, kItkVolumeExtensionList); !why.empty()) return fail("output " + why);
   namespace fs = std::filesystem;
-  const fs::path parent = fs::path(out).has_parent_path() ? fs::path(out).parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(parent, ec)) return fail(out + ": folder '" + parent.string() + "' does not exist");
 
   Result<Volume> volume = Error{""};
   {

@@ -148,6 +148,16 @@ TEST_F(DicomCli, ConvertRefusesBadOutputAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "mr.nii.gz"));
 }
 
+TEST_F(DicomCli, ConvertRefusesAMissingOutputFolderBeforeLoading) {
+  const std::string out = (dir_ / "no_such_folder" / "ct.nii.gz").string();
+  const RvxRun r = run_rvx("convert " + dir() + " --series " + kCt + " " + out);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("output folder '" + (dir_ / "no_such_folder").string() + "' does not exist"),
+            std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "no_such_folder"));
+}
+
 TEST_F(DicomCli, RenderLoadsADicomSeries) {
   const std::string png = (dir_ / "ct.png").string();
   const RvxRun r = run_rvx("render --volume " + dir() + " --series " + kCt + " --size 24x16 -o " + png);
