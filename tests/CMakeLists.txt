@@ -54,7 +54,7 @@ rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_place
          LIBS rvx_io ZLIB::ZLIB)
 # Peak RSS of loading a 512x512x600 CT series; generates ~300 MB in the temp folder first.
 add_executable(dicom_load_memory io/dicom_load_memory.cpp)
-target_link_libraries(dicom_load_memory PRIVATE rvx_io rvx_dicom_test_writer)
+target_link_libraries(dicom_load_memory PRIVATE rvx_io rvx_cli rvx_dicom_test_writer)
 add_test(NAME dicom_load_memory COMMAND dicom_load_memory)
 set_tests_properties(dicom_load_memory PROPERTIES LABELS slow TIMEOUT 900)
 

@@ -1,4 +1,4 @@
-// rvx chart speed-accuracy: the speed-accuracy study (libs/render/speed_accuracy) on the paper
+// rvx chart speed-accuracy: the speed-accuracy study (bench/speed_accuracy) on the paper
 // scene and the CT-like demo, written as SVG and CSV. Argument handling and file writing only.
 #include <filesystem>
 #include <fstream>
@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "io/atomic_file.h"
 #include "bench/paper_scene.h"
+#include "cli/options.h"
 #include "cli/parse.h"
 #include "bench/speed_accuracy.h"
 #include "scene/demo_scene.h"
@@ -44,6 +45,8 @@ int chart(const Args& args) {
   opt.camera.width = opt.camera.height = 256;
   opt.camera.azimuth_deg = 30.0;
   opt.camera.elevation_deg = 15.0;
+  RenderJob view;  // the view options, parsed by the render option table
+  view.camera = opt.camera;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
@@ -60,23 +63,19 @@ int chart(const Args& args) {
       if (v != "wall" && v != "cpu") return fail("--time: expected wall or cpu, got '" + v + "'");
       opt.cpu_time = v == "cpu";
     }
-    else if (a == "--size") {
-      const auto size = parse_size(v, 4096);
-      if (!size) return fail("--size: expected WxH with 1..4096 pixels per side, got '" + v + "'");
-      opt.camera.width = size->x;
-      opt.camera.height = size->y;
-    } else if (a == "--repeat" || a == "--threads") {
+    else if (a == "--size" || a == "--threads" || a == "--azimuth" || a == "--elevation") {
+      // As `rvx render` takes them: the same limits and messages.
+      if (auto why = find_option(a)->apply(view, v); !why.empty()) return fail(a + ": " + why);
+    } else if (a == "--repeat") {
       const auto n = parse_int(v);
       if (!n || *n <= 0 || *n > 1000) return fail(a + ": expected a positive count, got '" + v + "'");
-      (a == "--repeat" ? opt.repeats : opt.threads) = *n;
-    } else if (a == "--azimuth" || a == "--elevation") {
-      const auto d = parse_number(v);
-      if (!d || std::abs(*d) > 360.0) return fail(a + ": expected degrees, got '" + v + "'");
-      (a == "--azimuth" ? opt.camera.azimuth_deg : opt.camera.elevation_deg) = *d;
+      opt.repeats = *n;
     } else {
       return fail(a + ": unknown option (see rvx chart --help)");
     }
   }
+  opt.camera = view.camera;
+  opt.threads = view.settings.threads;
   if (out_svg.empty()) return fail("-o: an output file is required");
   if (auto why = check_output_path(out_svg, "svg"); !why.empty()) return fail("-o: " + why);
   namespace fs = std::filesystem;

@@ -37,4 +37,14 @@ TEST(RvxBench, MissingDataNamesTheFileAndWritesNoJson) {
   EXPECT_FALSE(std::filesystem::exists(json));
 }
 
+// Counts are whole decimal numbers: trailing junk, signs, hexadecimal and fractions are refused
+// before any work.
+TEST(RvxBench, StrictThreadCount) {
+  for (const char* threads : {"4x", "0x4", "+4", "2.5", "0", "-1", ""}) {
+    const RvxRun r = run_rvx(std::string("bench paper --quick --data /nonexistent/templates --threads '") + threads + "'");
+    EXPECT_EQ(r.exit_code, 1) << threads;
+    EXPECT_NE(r.err.find("--threads: expected a positive thread count"), std::string::npos) << threads << ": " << r.err;
+  }
+}
+
 }  // namespace

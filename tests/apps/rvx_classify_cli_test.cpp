@@ -103,4 +103,23 @@ TEST_F(ClassifyCli, ChartBadArguments) {
   EXPECT_NE(r.output().find("unknown chart 'pie'"), std::string::npos);
 }
 
+// The view options take the values `rvx render` takes, with its limits and messages; the
+// repetition count is a whole decimal number.
+TEST_F(ClassifyCli, ChartStrictNumbers) {
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"--threads 4x", "--threads: expected a positive thread count, got '4x'"},
+      {"--threads 0x4", "--threads: expected a positive thread count"},
+      {"--repeat 2.5", "--repeat: expected a positive count, got '2.5'"},
+      {"--repeat 3x", "--repeat: expected a positive count"},
+      {"--size 16x16x", "--size: expected WxH with 1..16384 pixels per side, got '16x16x'"},
+      {"--azimuth 1e", "--azimuth: expected degrees"},
+      {"--elevation 120", "--elevation: expected degrees between -90 and 90, got '120'"},
+  };
+  for (const auto& c : cases)
+    expect_clean_failure("chart speed-accuracy --scenes demo " + c.args + " -o " + at("c.svg"), c.expect, at("c.svg"));
+}
+
 }  // namespace

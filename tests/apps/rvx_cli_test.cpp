@@ -85,6 +85,21 @@ TEST_F(RvxBadInput, BadSize) {
     expect_clean_failure(std::string("render --size ") + size, "--size");
 }
 
+// Values are whole decimal strings: trailing junk, hexadecimal, signs, spaces and non-finite
+// numbers are refused, naming the option.
+TEST_F(RvxBadInput, StrictNumbers) {
+  for (const char* v : {"4x", "0x4", "+4", "2.5", " 4", ""})
+    expect_clean_failure(std::string("render --threads '") + v + "'", "--threads: expected a positive thread count");
+  for (const char* v : {"12abc", "0x10", "1e3"})
+    expect_clean_failure(std::string("render --cells '") + v + "'", "--cells: expected a positive cell count");
+  for (const char* v : {"0x10", "1mm", "inf", "nan", ".5.5", "+1"})
+    expect_clean_failure(std::string("render --step '") + v + "'", "--step: expected a step in mm");
+  for (const char* v : {"16x16x", "16x 16", "16X16", "+16x16", "0x10", "16x0x10"})
+    expect_clean_failure(std::string("render --size '") + v + "'", "--size: expected WxH");
+  for (const char* v : {"#12345", "#1234567", "#12345g", "123456"})
+    expect_clean_failure(std::string("render --background '") + v + "'", "--background: expected #RRGGBB");
+}
+
 TEST_F(RvxBadInput, BadOptionsAndOutput) {
   expect_clean_failure("render --method fastest", "--method");
   expect_clean_failure("render --bogus", "--bogus");

@@ -1,4 +1,4 @@
-// Peak memory of loading a 512x512x600 16-bit CT series (issue 5: peak RSS <= 1.3x the voxel
+// Peak memory of loading a 512x512x600 16-bit CT series (the target: peak RSS <= 1.3x the voxel
 // bytes + 100 MB). Generates the series once into a folder (slow: ~300 MB of files), then
 // loads it in a fresh process so the generation does not count, and reports VmHWM.
 //
@@ -7,7 +7,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -15,8 +14,10 @@
 #include <iostream>
 #include <string>
 
+#include "cli/parse.h"
 #include "dicom_test_writer.h"
 #include "io/volume_io.h"
+#include "render/timing.h"
 
 namespace fs = std::filesystem;
 
@@ -33,9 +34,9 @@ long status_kib(const char* field) {
 
 int load(const std::string& dir) {
   const long rss_before = status_kib("VmRSS");
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = rvx::Clock::now();
   auto v = rvx::read_volume(dir);
-  const auto t1 = std::chrono::steady_clock::now();
+  const double load_ms = rvx::ms_since(t0);
   if (!v) {
     std::cerr << v.error() << "\n";
     return 2;
@@ -46,7 +47,7 @@ int load(const std::string& dir) {
   std::printf("{\"dims\": [%d, %d, %d], \"datatype\": \"%s\", \"voxel_mb\": %.1f, \"rss_before_load_mb\": %.1f, "
               "\"peak_rss_mb\": %.1f, \"limit_mb\": %.1f, \"load_s\": %.2f, \"within_target\": %s}\n",
               v->geometry.dims.x, v->geometry.dims.y, v->geometry.dims.z, v->datatype_name(), voxel_mb,
-              double(rss_before) * 1024.0 / 1e6, peak_mb, limit_mb, std::chrono::duration<double>(t1 - t0).count(),
+              double(rss_before) * 1024.0 / 1e6, peak_mb, limit_mb, load_ms / 1000.0,
               peak_mb <= limit_mb ? "true" : "false");
   return peak_mb <= limit_mb ? 0 : 1;
 }
@@ -82,9 +83,14 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--dir" && i + 1 < argc) dir = argv[++i];
-    else if (a == "--size" && i + 1 < argc) size = std::stoi(argv[++i]);
-    else if (a == "--slices" && i + 1 < argc) slices = std::stoi(argv[++i]);
-    else if (a == "--load-only") child = true;
+    else if ((a == "--size" || a == "--slices") && i + 1 < argc) {
+      const auto n = rvx::parse_int(argv[++i]);
+      if (!n || *n <= 0) {
+        std::cerr << a << ": expected a positive count, got '" << argv[i] << "'\n";
+        return 2;
+      }
+      (a == "--size" ? size : slices) = *n;
+    } else if (a == "--load-only") child = true;
     else {
       std::cerr << "usage: dicom_load_memory [--dir DIR] [--size N] [--slices K]\n";
       return 2;
