@@ -1,6 +1,6 @@
 #pragma once
-// Label volumes (segmentations) from the same files as intensity volumes (NIfTI now, through
-// io/volume_io), kept as integer labels.
+// Label volumes (segmentations) from the same files as intensity volumes (through io/volume_io),
+// kept as integer labels.
 #include <string>
 
 #include "scene/label_volume.h"

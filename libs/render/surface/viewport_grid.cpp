@@ -68,8 +68,8 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
     LiveFace* out = live_.data() + chunk_begin(c);
     std::size_t n = 0;
     FaceRectSums s;
-    // A copy of its own: the stores through `out` could alias a shared projector, whose
-    // constants were then reloaded for every face (2.3x the time).
+    // A copy of its own: the stores through `out` could alias a shared projector, and the
+    // compiler would reload its constants for every face (docs/measurements.md).
     const FaceRectProjector proj = projector;
     for (std::size_t f = chunk_begin(c), end = chunk_begin(c + 1); f != end; ++f) {
       out[n].face = std::uint32_t(f);
@@ -119,7 +119,7 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
     for (std::size_t c = 0; c < chunks; ++c) {
       std::uint32_t& slot = chunk_cursor_[c * ncells + cell];
       const std::uint32_t n = slot;
-      slot = total;  // now chunk c's write cursor in this cell
+      slot = total;  // from here on: chunk c's write cursor in this cell
       total += n;
     }
   }

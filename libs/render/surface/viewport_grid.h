@@ -26,7 +26,7 @@ class ViewportGrid {
   // tests of as many rays as the candidate buffer surely holds go first, gathering each ray's
   // candidate faces (branch-free); then all their face data is prefetched at once, then tested.
   // At a million faces the face data is mostly not in cache (each face is met by a ray or two
-  // per frame), and these misses now overlap instead of each waiting on its own.
+  // per frame), so these misses overlap instead of each waiting on its own.
   template <IntersectTest Test>
   void collect_row(int x0, int y, int n, const FloatRay* rays, HitList* out, GeometryCounters& counters) const {
     const std::size_t row = std::size_t(row_of_y_[std::size_t(y)]) * std::size_t(cols_);
@@ -156,9 +156,9 @@ class ViewportGrid {
 //           + kInsertPerTest n (1 + w / c)(1 + h / c)  list insertions of the n rectangles
 // With square rectangles of side s the optimum is c ~ (kInsertPerTest s)^(1/3): cells grow far
 // slower than rectangles, since small cells mean short lists but many insertions.
-// kInsertPerTest (one insertion costs as much as this many pixel-rectangle tests) was measured
-// by sweeping cell sizes over the head meshes (564 to 1M faces, 360 to 1440 px): the side this
-// gives stays within a few percent of the best one measured.
+// kInsertPerTest (one insertion costs as much as this many pixel-rectangle tests) comes from
+// sweeping cell sizes over the head meshes (564 to 1M faces, 360 to 1440 px): the side it gives
+// stays within a few percent of the best side of the sweep.
 inline constexpr double kInsertPerTest = 20.0;
 int cell_size_heuristic(const std::vector<FaceRect>& rects, int width, int height);
 

@@ -20,10 +20,9 @@
 
 namespace rvx {
 
-// 4 cells per brick side. Measured on the paper bench's brain (0.5 mm steps through 1 mm voxels):
-// 8-cell bricks left 2.6M of its 4.4M classified samples at opacity 0 (brain edge, sulci);
-// 4-cell bricks classify 3.1M samples and the frame is ~9% faster; 2-cell bricks classify 2.5M
-// but pay it back in more brick visits (no faster).
+// 4 cells per brick side: larger bricks leave many samples of opacity 0 classified (brain edge,
+// sulci), smaller ones classify fewer samples but pay it back in more brick visits
+// (docs/measurements.md).
 constexpr int kBrickShift = 2;
 constexpr int kBrickCells = 1 << kBrickShift;
 

@@ -31,8 +31,8 @@ struct CellLocator {
   int nx = 0, ny = 0, nz = 0;
   std::size_t stride_y = 0, stride_z = 0;
   std::size_t di = 0, dj = 0, dk = 0;  // offsets to the other corners (0 along a 1-voxel axis)
-  // The clamp bounds, kept rather than derived per sample: locate() runs for every sample and
-  // the conversions and selects were a good part of its instructions.
+  // The clamp bounds, kept rather than derived per sample: locate() runs for every sample, and
+  // deriving them would make conversions and selects a good part of its instructions.
   float x_max = 0.f, y_max = 0.f, z_max = 0.f;  // n - 1: the last voxel's index
   int i_max = 0, j_max = 0, k_max = 0;          // max(n - 2, 0): the last cell's lowest voxel
 
@@ -132,7 +132,7 @@ struct VolumeSampler {
 #if defined(__SSE2__)
   // The same arithmetic as the scalar code (each lerp a - b, * f, + b, in the same order, so the
   // same bits), four x-lerps at once. 8-bit voxels are the common MRI case; the scalar code
-  // spent 16 instructions converting the corners one by one. With di == 1 the x-neighbours are
+  // spends 16 instructions converting the corners one by one. With di == 1 the x-neighbours are
   // adjacent: four 16-bit loads fetch all 8 corners, widened and converted in one vector.
   [[gnu::always_inline]] static float interpolate_u8_sse2(const std::uint8_t* b, const SampleCell& c,
                                                           std::size_t dj, std::size_t dk) {
