@@ -36,6 +36,7 @@ add_library(rvx_render
   render/volume/label_classifier.h render/volume/label_classifier.cpp
   render/volume/empty_space.h render/volume/empty_space.cpp
   render/volume/shading.h
+  render/volume/preintegration.h render/volume/preintegration.cpp
   render/volume/accumulator.h
   render/volume/four_samples.h
   render/volume/compositor.h

@@ -28,6 +28,19 @@ TEST(RvxBench, UsageAndBadOptions) {
   EXPECT_NE(folder.output().find("does not exist"), std::string::npos);
 }
 
+TEST(RvxBench, StabilityOptions) {
+  EXPECT_EQ(run_rvx("bench stability --help").exit_code, 0);
+  const RvxRun opt = run_rvx("bench stability --bogus");
+  EXPECT_EQ(opt.exit_code, 1);
+  EXPECT_NE(opt.output().find("--bogus"), std::string::npos) << opt.output();
+  const RvxRun ext = run_rvx("bench stability --json out.txt");
+  EXPECT_EQ(ext.exit_code, 1);
+  EXPECT_NE(ext.output().find("must end in .json"), std::string::npos) << ext.output();
+  const RvxRun threads = run_rvx("bench stability --threads 0");
+  EXPECT_EQ(threads.exit_code, 1);
+  EXPECT_NE(threads.output().find("--threads"), std::string::npos) << threads.output();
+}
+
 TEST(RvxBench, MissingDataNamesTheFileAndWritesNoJson) {
   const auto json = std::filesystem::temp_directory_path() / "rvx_bench_cli_test.json";
   std::filesystem::remove(json);
