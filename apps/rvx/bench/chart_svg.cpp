@@ -51,6 +51,18 @@ std::string marker(const ChartStyle& st, double x, double y, double r) {
   return o.str();
 }
 
+// The ticks of the log axis [10^a, 10^b] at 1, 2 and 5 per decade: fn(value, first of its decade).
+template <class Fn>
+void log_ticks(double a, double b, Fn&& fn) {
+  for (double d = std::floor(a); d <= b + 1e-9; ++d)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double v = m * std::pow(10.0, d);
+      if (std::log10(v) < a - 1e-9) continue;
+      if (std::log10(v) > b + 1e-9) break;
+      fn(v, m == 1);
+    }
+}
+
 // Log-axis range [10^a, 10^b] covering [lo, hi], snapped outward to 1, 2 or 5 times a power of 10.
 void log_range(double lo, double hi, double& a, double& b) {
   lo = std::max(lo, 1e-12);
@@ -93,24 +105,16 @@ void draw_panel(std::ostringstream& o, const ChartPanel& p, double ox, double oy
   o << "<text x=\"" << ox + ml + pw / 2 << "\" y=\"" << oy + 24 << "\" text-anchor=\"middle\" font-size=\"15\" font-weight=\"bold\">" << esc(p.title) << "</text>\n";
   o << "<rect x=\"" << ox + ml << "\" y=\"" << oy + mt << "\" width=\"" << pw << "\" height=\"" << ph << "\" fill=\"none\" stroke=\"#333\"/>\n";
   // Grid and ticks at 1, 2, 5 per decade.
-  for (double d = std::floor(xa); d <= xb + 1e-9; ++d)
-    for (double m : {1.0, 2.0, 5.0}) {
-      const double v = m * std::pow(10.0, d);
-      if (std::log10(v) < xa - 1e-9) continue;
-      if (std::log10(v) > xb + 1e-9) break;
-      const double x = X(v);
-      o << "<line x1=\"" << x << "\" y1=\"" << oy + mt << "\" x2=\"" << x << "\" y2=\"" << oy + mt + ph << "\" stroke=\"" << (m == 1 ? "#bbb" : "#e4e4e4") << "\"/>";
-      o << "<text x=\"" << x << "\" y=\"" << oy + mt + ph + 16 << "\" text-anchor=\"middle\" font-size=\"11\">" << tick_text(v) << "</text>\n";
-    }
-  for (double d = std::floor(ya); d <= yb + 1e-9; ++d)
-    for (double m : {1.0, 2.0, 5.0}) {
-      const double v = m * std::pow(10.0, d);
-      if (std::log10(v) < ya - 1e-9) continue;
-      if (std::log10(v) > yb + 1e-9) break;
-      const double y = Y(v);
-      o << "<line x1=\"" << ox + ml << "\" y1=\"" << y << "\" x2=\"" << ox + ml + pw << "\" y2=\"" << y << "\" stroke=\"" << (m == 1 ? "#ccc" : "#eee") << "\"/>";
-      o << "<text x=\"" << ox + ml - 6 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\" font-size=\"11\">" << tick_text(v) << "</text>\n";
-    }
+  log_ticks(xa, xb, [&](double v, bool decade) {
+    const double x = X(v);
+    o << "<line x1=\"" << x << "\" y1=\"" << oy + mt << "\" x2=\"" << x << "\" y2=\"" << oy + mt + ph << "\" stroke=\"" << (decade ? "#bbb" : "#e4e4e4") << "\"/>";
+    o << "<text x=\"" << x << "\" y=\"" << oy + mt + ph + 16 << "\" text-anchor=\"middle\" font-size=\"11\">" << tick_text(v) << "</text>\n";
+  });
+  log_ticks(ya, yb, [&](double v, bool decade) {
+    const double y = Y(v);
+    o << "<line x1=\"" << ox + ml << "\" y1=\"" << y << "\" x2=\"" << ox + ml + pw << "\" y2=\"" << y << "\" stroke=\"" << (decade ? "#ccc" : "#eee") << "\"/>";
+    o << "<text x=\"" << ox + ml - 6 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\" font-size=\"11\">" << tick_text(v) << "</text>\n";
+  });
   o << "<text x=\"" << ox + ml + pw / 2 << "\" y=\"" << oy + h - 18 << "\" text-anchor=\"middle\" font-size=\"13\">" << esc(p.x_label) << "</text>\n";
   o << "<text transform=\"translate(" << ox + 22 << "," << oy + mt + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"13\">" << esc(p.y_label) << "</text>\n";
   if (p.pareto) {
