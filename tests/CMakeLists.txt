@@ -54,7 +54,7 @@ add_test(NAME dicom_load_memory COMMAND dicom_load_memory)
 set_tests_properties(dicom_load_memory PROPERTIES LABELS slow TIMEOUT 900)
 
 # apps/rvx/bench: the studies' own parts (head-mesh extraction, chart).
-rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp bench/stability_test.cpp
+rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp bench/vtk_peer_test.cpp bench/stability_test.cpp
          LIBS rvx_bench)
 
 # The rvx executable as a user runs it: options, bad input, DICOM, classification, bench.

@@ -13,6 +13,9 @@ int bench(const Args& args) {
                  "       rvx bench stability [--json FILE.json] [--quick] [--threads N]\n"
                  "  paper   the seed paper's Tables 1 and 2 on the Colin27 brain and head, and beyond\n"
                  "  stability  the cases that break ray casters, counted per method and test (see --help)\n"
+                 "       rvx bench peers [--json FILE.json] [--quick] [--threads N] [--data DIR]\n"
+                 "  peers   one-time work, first frames, VTK's CPU ray caster side by side (where\n"
+                 "          packaging/install-bench-peers.sh installed it), CT targets, cost growth\n"
                  "  --quick    paper sizes only, fewer repetitions (under a minute)\n"
                  "  --data     folder with ch2.nii.gz and ch2bet.nii.gz (default /usr/share/mricron/templates)\n"
                  "Generated head meshes are cached in $RVX_CACHE_DIR, $XDG_CACHE_HOME/rendervox or\n"
@@ -20,6 +23,7 @@ int bench(const Args& args) {
     return args.empty() ? 2 : 0;
   }
   if (args[0] == "stability") return bench_stability(args);
+  if (args[0] == "peers") return bench_peers(args);
   if (args[0] != "paper") return fail("bench: unknown benchmark '" + args[0] + "' (see rvx bench --help)");
   PaperBenchOptions opt;
   std::string json_path;

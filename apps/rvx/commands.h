@@ -16,6 +16,7 @@ int convert(const Args& args);
 int chart(const Args& args);
 int bench(const Args& args);
 int bench_stability(const Args& args);  // rvx bench stability
+int bench_peers(const Args& args);      // rvx bench peers
 
 // Prints "rvx: <message>" on stderr and returns 1: every failure is one clear line.
 int fail(const std::string& message);

@@ -20,10 +20,16 @@ add_library(rvx_bench
   chart_svg.h chart_svg.cpp
   stability.h stability.cpp
   ct_phantom.h ct_phantom.cpp
+  vtk_peer.h vtk_peer.cpp
+  image_compare.h image_compare.cpp
+  peers_bench.h peers_bench.cpp
 )
 target_include_directories(rvx_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_bench PUBLIC rvx_render rvx_io PRIVATE TBB::tbb ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools
   nlohmann_json::nlohmann_json)
+# The VTK peer's script runs from the source tree in a build, from share/rendervox when installed.
+target_compile_definitions(rvx_bench PRIVATE RVX_VTK_PEER_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/vtk_peer.py")
+install(FILES vtk_peer.py DESTINATION share/rendervox)
 if(embree_FOUND)
   target_link_libraries(rvx_bench PRIVATE embree)
   target_compile_definitions(rvx_bench PRIVATE RVX_HAVE_EMBREE=1)

@@ -11,4 +11,13 @@ namespace rvx {
 
 Scene make_head_ct_phantom(double spacing_mm = 0.9);
 
+// The same head on a scanner's grid, for clinical sizes (512 x 512 x 140 ... 600 slices): axial
+// slices (rows along +x, columns along +y), centred in the plane, the top slice just above the
+// vertex, and the hollow couch top under the holder (the patient lies supine: posterior is +y).
+struct ClinicalCtOptions {
+  glm::ivec3 dims{512, 512, 300};
+  glm::dvec3 spacing_mm{0.45, 0.45, 0.6};
+};
+Volume make_clinical_head_ct(const ClinicalCtOptions& options = {});
+
 }  // namespace rvx
