@@ -2,6 +2,8 @@
 // benchmark itself is timing and runs outside ctest.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -52,6 +54,22 @@ TEST(RvxBench, StabilityOptions) {
   const CommandRun threads = rvx("bench stability --threads 0");
   EXPECT_EQ(threads.rc, 1);
   EXPECT_NE(threads.output.find("--threads"), std::string::npos) << threads.output;
+}
+
+TEST(RvxBench, PeersOptions) {
+  EXPECT_EQ(rvx("bench peers --help").rc, 0);
+  for (const char* bad : {"--bogus", "--only vtk,nosuch", "--threads 0", "--json out.txt"}) {
+    const CommandRun r = rvx(std::string("bench peers ") + bad);
+    EXPECT_EQ(r.rc, 1) << bad;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  }
+  EXPECT_NE(rvx("bench peers --only nosuch").output.find("--only"), std::string::npos);
+  const auto json = std::filesystem::temp_directory_path() / "rvx_bench_peers_cli_test.json";
+  std::filesystem::remove(json);
+  const CommandRun missing = rvx("bench peers --quick --data /nonexistent/templates --json " + json.string());
+  EXPECT_EQ(missing.rc, 1);
+  EXPECT_NE(missing.output.find("/nonexistent/templates/ch2bet.nii.gz"), std::string::npos) << missing.output;
+  EXPECT_FALSE(std::filesystem::exists(json));
 }
 
 TEST(RvxBench, MissingDataNamesTheFileAndWritesNoJson) {
