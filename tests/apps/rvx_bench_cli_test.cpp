@@ -2,6 +2,7 @@
 // benchmark itself is timing and runs outside ctest.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -39,6 +40,23 @@ TEST(RvxBench, StabilityOptions) {
   const RvxRun threads = run_rvx("bench stability --threads 0");
   EXPECT_EQ(threads.exit_code, 1);
   EXPECT_NE(threads.output().find("--threads"), std::string::npos) << threads.output();
+}
+
+TEST(RvxBench, PeersOptions) {
+  EXPECT_EQ(run_rvx("bench peers --help").exit_code, 0);
+  for (const char* bad : {"--bogus", "--only vtk,nosuch", "--threads 0", "--json out.txt"}) {
+    const RvxRun r = run_rvx(std::string("bench peers ") + bad);
+    EXPECT_EQ(r.exit_code, 1) << bad;
+    const std::string out = r.output();
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  }
+  EXPECT_NE(run_rvx("bench peers --only nosuch").output().find("--only"), std::string::npos);
+  const auto json = std::filesystem::temp_directory_path() / "rvx_bench_peers_cli_test.json";
+  std::filesystem::remove(json);
+  const RvxRun missing = run_rvx("bench peers --quick --data /nonexistent/templates --json " + json.string());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output().find("/nonexistent/templates/ch2bet.nii.gz"), std::string::npos) << missing.output();
+  EXPECT_FALSE(std::filesystem::exists(json));
 }
 
 TEST(RvxBench, MissingDataNamesTheFileAndWritesNoJson) {
