@@ -20,6 +20,12 @@ target_link_libraries(rvx_test_support PUBLIC rvx_io rvx_render GTest::gtest)
 target_include_directories(rvx_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rvx_test_support PUBLIC RVX_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/testdata")
 
+# The rvx executable run from a shell, its output captured: shared by the CLI process tests.
+add_library(rvx_run_support STATIC apps/rvx_run.h apps/rvx_run.cpp)
+target_link_libraries(rvx_run_support PUBLIC rvx_test_support GTest::gtest)
+target_include_directories(rvx_run_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps)
+target_compile_definitions(rvx_run_support PRIVATE RVX_RVX_EXE="$<TARGET_FILE:rvx>")
+
 # DICOM files written at test time (series with chosen geometry, values and defects; RT plans and
 # structure sets).
 add_library(rvx_dicom_test_writer STATIC io/dicom_test_writer.h io/dicom_test_writer.cpp
@@ -47,7 +53,7 @@ rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/su
 rvx_test(cli_unit_tests SOURCES cli/rt_spec_test.cpp LIBS rvx_cli)
 
 # io/
-rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp
+rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp io/atomic_file_test.cpp
          LIBS rvx_io rvx_render)
 rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp
          LIBS rvx_io rvx_dicom_test_writer)
@@ -58,21 +64,21 @@ rvx_test(rt_tests SOURCES io/rt_plan_test.cpp io/rt_struct_test.cpp io/rt_scene_
          LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 # Peak RSS of loading a 512x512x600 CT series; generates ~300 MB in the temp folder first.
 add_executable(dicom_load_memory io/dicom_load_memory.cpp)
-target_link_libraries(dicom_load_memory PRIVATE rvx_io rvx_dicom_test_writer)
+target_link_libraries(dicom_load_memory PRIVATE rvx_io rvx_cli rvx_dicom_test_writer)
 add_test(NAME dicom_load_memory COMMAND dicom_load_memory)
 set_tests_properties(dicom_load_memory PROPERTIES LABELS slow TIMEOUT 900)
 
 # apps/rvx/bench: the studies' own parts (head-mesh extraction, chart).
-rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp bench/stability_test.cpp
+rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp bench/vtk_peer_test.cpp bench/stability_test.cpp
          LIBS rvx_bench)
 
 # The rvx executable as a user runs it: options, bad input, DICOM, classification, bench.
-rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_io rvx_render nlohmann_json::nlohmann_json)
+rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_run_support nlohmann_json::nlohmann_json)
 rvx_test(dicom_cli_tests SOURCES apps/rvx_dicom_cli_test.cpp
-         LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)
-rvx_test(classify_cli_tests SOURCES apps/rvx_classify_cli_test.cpp LIBS rvx_io rvx_render)
-rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_render)
-rvx_test(rt_cli_tests SOURCES apps/rvx_rt_cli_test.cpp LIBS rvx_dicom_test_writer nlohmann_json::nlohmann_json)
+         LIBS rvx_run_support rvx_dicom_test_writer nlohmann_json::nlohmann_json)
+rvx_test(classify_cli_tests SOURCES apps/rvx_classify_cli_test.cpp LIBS rvx_run_support)
+rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_run_support)
+rvx_test(rt_cli_tests SOURCES apps/rvx_rt_cli_test.cpp LIBS rvx_run_support rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests rvx)
 add_dependencies(dicom_cli_tests rvx)
 add_dependencies(classify_cli_tests rvx)

@@ -2,65 +2,80 @@
 // benchmark itself is timing and runs outside ctest.)
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
+#include "rvx_run.h"
+
 namespace {
 
-struct CommandRun {
-  int rc;
-  std::string output;
-};
-
-CommandRun rvx(const std::string& args) {
-  const std::string cmd = std::string(RVX_RVX_EXE) + " " + args + " 2>&1";
-  CommandRun r{0, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[512];
-  while (p && fgets(buf, sizeof buf, p)) r.output += buf;
-  const int status = p ? pclose(p) : -1;
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using rvx::test::run_rvx;
+using rvx::test::RvxRun;
 
 TEST(RvxBench, UsageAndBadOptions) {
-  EXPECT_EQ(rvx("bench --help").rc, 0);
-  const CommandRun unknown = rvx("bench nosuch");
-  EXPECT_EQ(unknown.rc, 1);
-  EXPECT_NE(unknown.output.find("unknown benchmark 'nosuch'"), std::string::npos) << unknown.output;
-  const CommandRun opt = rvx("bench paper --bogus");
-  EXPECT_EQ(opt.rc, 1);
-  EXPECT_NE(opt.output.find("--bogus"), std::string::npos);
-  const CommandRun ext = rvx("bench paper --json out.txt");
-  EXPECT_EQ(ext.rc, 1);
-  EXPECT_NE(ext.output.find("must end in .json"), std::string::npos);
-  const CommandRun folder = rvx("bench paper --json /nonexistent/dir/out.json");
-  EXPECT_EQ(folder.rc, 1);
-  EXPECT_NE(folder.output.find("does not exist"), std::string::npos);
+  EXPECT_EQ(run_rvx("bench --help").exit_code, 0);
+  const RvxRun unknown = run_rvx("bench nosuch");
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.output().find("unknown benchmark 'nosuch'"), std::string::npos) << unknown.output();
+  const RvxRun opt = run_rvx("bench paper --bogus");
+  EXPECT_EQ(opt.exit_code, 1);
+  EXPECT_NE(opt.output().find("--bogus"), std::string::npos);
+  const RvxRun ext = run_rvx("bench paper --json out.txt");
+  EXPECT_EQ(ext.exit_code, 1);
+  EXPECT_NE(ext.output().find("must end in .json"), std::string::npos);
+  const RvxRun folder = run_rvx("bench paper --json /nonexistent/dir/out.json");
+  EXPECT_EQ(folder.exit_code, 1);
+  EXPECT_NE(folder.output().find("does not exist"), std::string::npos);
 }
 
 TEST(RvxBench, StabilityOptions) {
-  EXPECT_EQ(rvx("bench stability --help").rc, 0);
-  const CommandRun opt = rvx("bench stability --bogus");
-  EXPECT_EQ(opt.rc, 1);
-  EXPECT_NE(opt.output.find("--bogus"), std::string::npos) << opt.output;
-  const CommandRun ext = rvx("bench stability --json out.txt");
-  EXPECT_EQ(ext.rc, 1);
-  EXPECT_NE(ext.output.find("must end in .json"), std::string::npos) << ext.output;
-  const CommandRun threads = rvx("bench stability --threads 0");
-  EXPECT_EQ(threads.rc, 1);
-  EXPECT_NE(threads.output.find("--threads"), std::string::npos) << threads.output;
+  EXPECT_EQ(run_rvx("bench stability --help").exit_code, 0);
+  const RvxRun opt = run_rvx("bench stability --bogus");
+  EXPECT_EQ(opt.exit_code, 1);
+  EXPECT_NE(opt.output().find("--bogus"), std::string::npos) << opt.output();
+  const RvxRun ext = run_rvx("bench stability --json out.txt");
+  EXPECT_EQ(ext.exit_code, 1);
+  EXPECT_NE(ext.output().find("must end in .json"), std::string::npos) << ext.output();
+  const RvxRun threads = run_rvx("bench stability --threads 0");
+  EXPECT_EQ(threads.exit_code, 1);
+  EXPECT_NE(threads.output().find("--threads"), std::string::npos) << threads.output();
+}
+
+TEST(RvxBench, PeersOptions) {
+  EXPECT_EQ(run_rvx("bench peers --help").exit_code, 0);
+  for (const char* bad : {"--bogus", "--only vtk,nosuch", "--threads 0", "--json out.txt"}) {
+    const RvxRun r = run_rvx(std::string("bench peers ") + bad);
+    EXPECT_EQ(r.exit_code, 1) << bad;
+    const std::string out = r.output();
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  }
+  EXPECT_NE(run_rvx("bench peers --only nosuch").output().find("--only"), std::string::npos);
+  const auto json = std::filesystem::temp_directory_path() / "rvx_bench_peers_cli_test.json";
+  std::filesystem::remove(json);
+  const RvxRun missing = run_rvx("bench peers --quick --data /nonexistent/templates --json " + json.string());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output().find("/nonexistent/templates/ch2bet.nii.gz"), std::string::npos) << missing.output();
+  EXPECT_FALSE(std::filesystem::exists(json));
 }
 
 TEST(RvxBench, MissingDataNamesTheFileAndWritesNoJson) {
   const auto json = std::filesystem::temp_directory_path() / "rvx_bench_cli_test.json";
   std::filesystem::remove(json);
-  const CommandRun r = rvx("bench paper --quick --data /nonexistent/templates --json " + json.string());
-  EXPECT_EQ(r.rc, 1);
-  EXPECT_NE(r.output.find("/nonexistent/templates/ch2bet.nii.gz"), std::string::npos) << r.output;
+  const RvxRun r = run_rvx("bench paper --quick --data /nonexistent/templates --json " + json.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output().find("/nonexistent/templates/ch2bet.nii.gz"), std::string::npos) << r.output();
   EXPECT_FALSE(std::filesystem::exists(json));
+}
+
+// Counts are whole decimal numbers: trailing junk, signs, hexadecimal and fractions are refused
+// before any work.
+TEST(RvxBench, StrictThreadCount) {
+  for (const char* threads : {"4x", "0x4", "+4", "2.5", "0", "-1", ""}) {
+    const RvxRun r = run_rvx(std::string("bench paper --quick --data /nonexistent/templates --threads '") + threads + "'");
+    EXPECT_EQ(r.exit_code, 1) << threads;
+    EXPECT_NE(r.err.find("--threads: expected a positive thread count"), std::string::npos) << threads << ": " << r.err;
+  }
 }
 
 }  // namespace

@@ -2,69 +2,29 @@
 // file, no crash.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <unistd.h>
-#include <algorithm>
+
+#include "rvx_run.h"
+#include "test_support.h"
 
 #include <nlohmann/json.hpp>
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct RunResult {
-  int exit_code = -1;
-  bool crashed = false;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-RunResult run_rvx(const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  // Per-process names: ctest -j runs several of these tests at once.
-  const std::string tag = std::to_string(::getpid());
-  const std::string out = dir + "/rvx_stdout_" + tag + ".txt", err = dir + "/rvx_stderr_" + tag + ".txt";
-  const std::string cmd = std::string(RVX_RVX_EXE) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) r.crashed = true;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+using rvx::test::run_rvx;
+using rvx::test::RvxRun;
 
 class RvxBadInput : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("rvx_cli_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-    output_ = (dir_ / "out.png").string();
-    fs::remove(output_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& content) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << content;
-    return path;
-  }
+  std::string write(const std::string& name, const std::string& content) { return dir_.write(name, content); }
 
   // The run failed cleanly with a single line that mentions `needle`, and wrote nothing.
   void expect_clean_failure(const std::string& args, const std::string& needle) {
-    const RunResult r = run_rvx(args + " -o " + output_);
+    const RvxRun r = run_rvx(args + " -o " + output_);
     EXPECT_FALSE(r.crashed) << args;
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr: " << r.err;
@@ -72,8 +32,8 @@ class RvxBadInput : public ::testing::Test {
     EXPECT_FALSE(fs::exists(output_)) << args;
   }
 
-  fs::path dir_;
-  std::string output_;
+  rvx::test::ScratchDir dir_{"rvx_cli"};
+  std::string output_ = dir_ / "out.png";
 };
 
 TEST_F(RvxBadInput, MissingVolumeFile) {
@@ -127,14 +87,29 @@ TEST_F(RvxBadInput, BadSize) {
     expect_clean_failure(std::string("render --size ") + size, "--size");
 }
 
+// Values are whole decimal strings: trailing junk, hexadecimal, signs, spaces and non-finite
+// numbers are refused, naming the option.
+TEST_F(RvxBadInput, StrictNumbers) {
+  for (const char* v : {"4x", "0x4", "+4", "2.5", " 4", ""})
+    expect_clean_failure(std::string("render --threads '") + v + "'", "--threads: expected a positive thread count");
+  for (const char* v : {"12abc", "0x10", "1e3"})
+    expect_clean_failure(std::string("render --cells '") + v + "'", "--cells: expected a positive cell count");
+  for (const char* v : {"0x10", "1mm", "inf", "nan", ".5.5", "+1"})
+    expect_clean_failure(std::string("render --step '") + v + "'", "--step: expected a step in mm");
+  for (const char* v : {"16x16x", "16x 16", "16X16", "+16x16", "0x10", "16x0x10"})
+    expect_clean_failure(std::string("render --size '") + v + "'", "--size: expected WxH");
+  for (const char* v : {"#12345", "#1234567", "#12345g", "123456"})
+    expect_clean_failure(std::string("render --background '") + v + "'", "--background: expected #RRGGBB");
+}
+
 TEST_F(RvxBadInput, BadOptionsAndOutput) {
   expect_clean_failure("render --method fastest", "--method");
   expect_clean_failure("render --bogus", "--bogus");
   expect_clean_failure("render --zoom", "--zoom");
-  const RunResult r = run_rvx("render -o " + (dir_ / "missing_dir" / "x.png").string());
+  const RvxRun r = run_rvx("render -o " + (dir_.path() / "missing_dir" / "x.png").string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
-  const RunResult jpg = run_rvx("render -o " + (dir_ / "x.jpg").string());
+  const RvxRun jpg = run_rvx("render -o " + dir_ / "x.jpg");
   EXPECT_NE(jpg.exit_code, 0);
   EXPECT_FALSE(fs::exists(dir_ / "x.jpg"));
 }
@@ -144,11 +119,11 @@ TEST(RvxRender, DemoWritesPngAndStats) {
   const std::string png = (dir / "demo_cli.png").string(), json = (dir / "demo_cli.json").string();
   fs::remove(png);
   fs::remove(json);
-  const RunResult r = run_rvx("render --size 64x48 --stats " + json + " -o " + png);
+  const RvxRun r = run_rvx("render --size 64x48 --stats " + json + " -o " + png);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("demo_cli.png"), std::string::npos);
   ASSERT_TRUE(fs::exists(png));
-  const std::string stats = slurp(json);
+  const std::string stats = rvx::test::read_file(json);
   for (const char* key : {"\"rays\"", "\"samples\"", "\"ray_face_tests\"", "\"intercepted_faces\"", "\"render_ms\""})
     EXPECT_NE(stats.find(key), std::string::npos) << key;
   EXPECT_NE(stats.find("\"width\": 64"), std::string::npos);
@@ -164,11 +139,11 @@ TEST(RvxRender, RepeatReportsFirstAndWarmFrames) {
   const std::string one = (dir / "one.png").string(), many = (dir / "many.png").string(),
                     json_path = (dir / "many.json").string();
   ASSERT_EQ(run_rvx("render --size 48x40 -o " + one).exit_code, 0);
-  const RunResult r = run_rvx("render --size 48x40 --repeat 4 --turn 15 --stats " + json_path + " -o " + many);
+  const RvxRun r = run_rvx("render --size 48x40 --repeat 4 --turn 15 --stats " + json_path + " -o " + many);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("3 warm frames"), std::string::npos) << r.out;
-  EXPECT_EQ(slurp(one), slurp(many));  // the first frame is the view the options describe
-  const nlohmann::json j = nlohmann::json::parse(slurp(json_path));
+  EXPECT_EQ(rvx::test::read_file(one), rvx::test::read_file(many));  // the first frame is the view the options describe
+  const nlohmann::json j = nlohmann::json::parse(rvx::test::read_file(json_path));
   EXPECT_EQ(j["width"], 48);
   EXPECT_EQ(j["frames"], 4);
   EXPECT_EQ(j["turn_deg"], 15.0);
@@ -189,7 +164,7 @@ TEST(RvxRender, RepeatReportsFirstAndWarmFrames) {
   EXPECT_GE(frames[0], j["render_ms"].get<double>());  // the first frame's render plus its faces
   // One frame: the warm keys are there, empty.
   ASSERT_EQ(run_rvx("render --size 16x16 --stats " + json_path + " -o " + many).exit_code, 0);
-  const nlohmann::json single = nlohmann::json::parse(slurp(json_path));
+  const nlohmann::json single = nlohmann::json::parse(rvx::test::read_file(json_path));
   EXPECT_EQ(single["frames"], 1);
   EXPECT_TRUE(single["warm_median_ms"].is_null());
   fs::remove_all(dir);

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,18 +13,13 @@
 
 #include "dicom_test_writer.h"
 #include "rt_test_writer.h"
+#include "rvx_run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 const std::string kPydicom = "/usr/lib/python3/dist-packages/pydicom/data/test_files";
 const std::string kFrame = "1.2.826.0.1.3680043.9.7777.9";
-
-struct RunResult {
-  int exit_code = -1;
-  bool crashed = false;
-  std::string out, err;
-};
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
@@ -78,20 +72,11 @@ class RvxRt : public ::testing::Test {
     return path;
   }
 
-  RunResult run(const std::string& args) {
-    const std::string out = (dir_ / "stdout.txt").string(), err = (dir_ / "stderr.txt").string();
-    const int status = std::system((std::string(RVX_RVX_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
-    RunResult r;
-    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) r.crashed = true;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
+  rvx::test::RvxRun run(const std::string& args) { return rvx::test::run_rvx(args); }
 
   void expect_clean_failure(const std::string& args, const std::string& needle) {
     fs::remove(output_);
-    const RunResult r = run("render --size 48x48 " + args + " -o " + output_);
+    const rvx::test::RvxRun r = run("render --size 48x48 " + args + " -o " + output_);
     EXPECT_FALSE(r.crashed) << args;
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\nstderr: " << r.err;
@@ -106,13 +91,13 @@ class RvxRt : public ::testing::Test {
 };
 
 TEST_F(RvxRt, PlanListsTheBeams) {
-  const RunResult r = run("plan " RVX_TESTDATA_DIR "/rt/FFF_example.dcm");
+  const rvx::test::RvxRun r = run("plan " RVX_TESTDATA_DIR "/rt/FFF_example.dcm");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("plan label: ARectangle6FFF"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("treatment machine: 2619"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("beam 1 'AP': STATIC PHOTON, SAD 1000 mm, HFS"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("MLCX 80 leaf pairs"), std::string::npos) << r.out;
-  const RunResult j = run("plan --json " + plan_);
+  const rvx::test::RvxRun j = run("plan --json " + plan_);
   ASSERT_EQ(j.exit_code, 0) << j.err;
   const auto doc = nlohmann::json::parse(j.out);
   ASSERT_EQ(doc["beams"].size(), 2u);
@@ -120,7 +105,7 @@ TEST_F(RvxRt, PlanListsTheBeams) {
   EXPECT_EQ(doc["beams"][1]["control_points"][0]["gantry_deg"], 90.0);
   EXPECT_EQ(doc["beams"][0]["control_points"][0]["jaws_mm"]["x1"], -30.0);
   EXPECT_EQ(doc["frame_of_reference_uid"], kFrame);
-  const RunResult bad = run("plan " + kPydicom + "/rtplan_truncated.dcm");
+  const rvx::test::RvxRun bad = run("plan " + kPydicom + "/rtplan_truncated.dcm");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("rtplan_truncated.dcm"), std::string::npos) << bad.err;
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1);
@@ -129,7 +114,7 @@ TEST_F(RvxRt, PlanListsTheBeams) {
 
 TEST_F(RvxRt, RenderCtWithPlanAndStructureSet) {
   const std::string stats = (dir_ / "stats.json").string();
-  const RunResult r = run("render --volume " + ct() + " --rtplan " + plan_ + " --rtstruct " + rtstruct_ +
+  const rvx::test::RvxRun r = run("render --volume " + ct() + " --rtplan " + plan_ + " --rtstruct " + rtstruct_ +
                           " --sphere center=0,0,0,radius=10 --size 64x64 --stats " + stats + " -o " + output_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(fs::exists(output_));
@@ -140,7 +125,7 @@ TEST_F(RvxRt, RenderCtWithPlanAndStructureSet) {
   EXPECT_EQ(s["treatment_machine"], "TestLinac");
   EXPECT_GT(s["faces"].get<int>(), 24);  // and the sphere
   // Surfaces of the structures, a filtered plan, an arc flag on static beams (no change).
-  const RunResult r2 = run("render --volume " + ct() + " --rtplan " + plan_ + " --beam-filter lat --arc --rtstruct " +
+  const rvx::test::RvxRun r2 = run("render --volume " + ct() + " --rtplan " + plan_ + " --beam-filter lat --arc --rtstruct " +
                            rtstruct_ + " --rtstruct-surfaces --roi PTV --beam-style LAT:color=#ff00ff,tint=0.6 "
                            "--size 64x64 --stats " + stats + " -o " + output_);
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
@@ -148,7 +133,7 @@ TEST_F(RvxRt, RenderCtWithPlanAndStructureSet) {
   EXPECT_EQ(s2["beams"], 1);
   EXPECT_EQ(s2["beam_faces"], 12);
   // A manual beam on the demo phantom.
-  const RunResult r3 = run("render --beam gantry=45,collimator=0,couch=0,iso=18,10,28,jaws=-15,15,-15,15,name=oblique "
+  const rvx::test::RvxRun r3 = run("render --beam gantry=45,collimator=0,couch=0,iso=18,10,28,jaws=-15,15,-15,15,name=oblique "
                            "--size 48x48 -o " + output_);
   ASSERT_EQ(r3.exit_code, 0) << r3.err;
 }

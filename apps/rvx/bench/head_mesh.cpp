@@ -13,7 +13,6 @@
 #include <itkRelabelComponentImageFilter.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
