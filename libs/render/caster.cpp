@@ -228,6 +228,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
     frame.params.gradient_to_world = glm::mat3(glm::transpose(glm::inverse(index_to_world)));
   }
   frame.params.shading = settings.shading;
+  frame.params.reference_path = settings.reference_compositing;
   if (settings.shading) {
     frame.face_normals.reserve(frame.faces->size());
     for (const auto& f : frame.faces->faces) {

@@ -34,6 +34,9 @@ struct RenderSettings {
   bool ert_mean_fill = true;
   bool empty_space_skipping = true;  // same image either way; off only to measure
   bool shading = false;              // gradient Phong for volume samples, face-normal Phong for meshes
+  // Every volume sample one at a time through the compositor's general step: the reference its
+  // fast paths are tested against (the same image, bit for bit); off except to test and measure.
+  bool reference_compositing = false;
   // Keeps the empty-space bricks and the surface buffers between frames (see frame_cache.h);
   // null: built afresh for each frame.
   FrameCache* cache = nullptr;

@@ -87,6 +87,53 @@ TEST(Caster, IntegerVolumesRenderAsTheirFloatCopies) {
   expect_renders_as_float_copy(u8, "uint8");
 }
 
+// The compositor's fast paths (runs in registers, four lanes for 8- and 16-bit voxels, lighting
+// inside the runs) against its reference path (every sample one at a time through the general
+// step): bitwise the same image for every voxel type, shaded and flat, with and without
+// empty-space skipping, with the demo's instrument splitting segments and early termination.
+TEST(Caster, FastCompositingIsBitwiseTheReferencePath) {
+  const Scene ct = make_demo_scene();
+  const auto& hu = std::get<std::vector<std::int16_t>>(ct.volume->voxels);
+  std::vector<std::pair<std::string, Scene>> scenes = {{"int16", ct}};
+  Scene u16 = ct;
+  u16.volume->voxels = std::vector<std::uint16_t>(hu.size());
+  for (std::size_t i = 0; i < hu.size(); ++i) std::get<2>(u16.volume->voxels)[i] = std::uint16_t(int(hu[i]) + 1024);
+  for (auto& p : u16.transfer_function.points) p.value += 1024.0;
+  scenes.push_back({"uint16", u16});
+  Scene u8 = ct;
+  u8.volume->voxels = std::vector<std::uint8_t>(hu.size());
+  for (std::size_t i = 0; i < hu.size(); ++i)
+    std::get<0>(u8.volume->voxels)[i] = std::uint8_t(std::clamp((int(hu[i]) + 1024) / 12, 0, 255));
+  u8.transfer_function.points = {{80.0, {0, 0, 0, 0}}, {95.0, {0.9f, 0.6f, 0.5f, 0.05f}},
+                                 {110.0, {1, 0.8f, 0.7f, 0.3f}}, {200.0, {1, 1, 1, 0.9f}}};
+  scenes.push_back({"uint8", u8});
+  Scene f32 = ct;
+  f32.volume->voxels = std::vector<float>(hu.begin(), hu.end());
+  for (auto& v : std::get<3>(f32.volume->voxels)) v += 0.25f;  // not whole numbers: a float volume
+  scenes.push_back({"float", f32});
+  int compared = 0;
+  for (const auto& [what, scene] : scenes)
+    for (const bool shading : {false, true})
+      for (const bool ess : {true, false})
+        for (const double azimuth : {0.0, 37.0}) {
+          Camera cam = demo_camera(64);
+          cam.azimuth_deg = azimuth;
+          RenderSettings s;
+          s.shading = shading;
+          s.empty_space_skipping = ess;
+          Image fast, reference;
+          ASSERT_TRUE(render(scene, cam, s, fast).ok());
+          s.reference_compositing = true;
+          auto st = render(scene, cam, s, reference);
+          ASSERT_TRUE(st.ok());
+          EXPECT_GT(st->samples, 10000u);
+          EXPECT_EQ(std::memcmp(fast.pixels.data(), reference.pixels.data(), fast.pixels.size() * sizeof(glm::vec4)), 0)
+              << what << " shading " << shading << " ess " << ess << " azimuth " << azimuth;
+          ++compared;
+        }
+  EXPECT_EQ(compared, 32);
+}
+
 TEST(Caster, EveryPixelIsARayOrSkipped) {
   const Scene scene = make_demo_scene();
   Image image;

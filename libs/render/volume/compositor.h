@@ -51,6 +51,9 @@ struct CompositeParams {
   PhongParams phong;
   glm::mat3 gradient_to_world{1.f};      // index-space gradient -> world (inverse transpose)
   const glm::vec3* face_normal = nullptr;  // per face, unit, world
+  // Every segment through composite_segment, one sample at a time: the reference the fast runs
+  // (four lanes, registers, shading inside the run) are tested against bit for bit.
+  bool reference_path = false;
 };
 
 // The volume part of a ray in index space: p(t) = origin_idx + t * dir_idx for t in [t0, t1].
@@ -194,15 +197,29 @@ struct StepEnd {
   bool terminated;
 };
 
-// The common case, unshaded, from segment k: full-length segments holding no surface hit,
-// composited in registers (RunAccumulator), four at a time where FourSamples applies. It
-// computes exactly what composite_segment does for them, without that step's tests for hits,
-// partial length and shading. Stops before the last segment or one holding a hit (`next_hit_t`),
+// The common case from segment k: full-length segments holding no surface hit, composited in
+// registers (RunAccumulator), four at a time where FourSamples applies, lit inside the run when
+// Shaded. It computes exactly what composite_segment does for them, without that step's tests
+// for hits and partial length. Stops before the last segment or one holding a hit (`next_hit_t`),
 // or when the ray terminates (`last`: the segment that terminated it).
-template <class Model>
+// A classified sample's colour lit by the gradient at `pos` (p.shading), exactly as
+// composite_segment lights it; transparent samples are not lit (they add nothing).
+template <class Sampler>
+[[gnu::always_inline]] inline glm::vec4 lit(const Sampler& sampler, const CompositeParams& p, const glm::vec3& dir_world,
+                                            const glm::vec3& pos, glm::vec4 c) {
+  if (c.a > 0.f) {
+    const glm::vec3 g = p.gradient_to_world * sampler.gradient(pos);
+    const float g_len = glm::length(g);
+    if (g_len > 1e-6f) c = glm::vec4(p.phong.shade(glm::vec3(c), glm::dot(g, dir_world) / g_len), c.a);
+  }
+  return c;
+}
+
+template <bool Shaded, class Model>
 [[gnu::always_inline]] inline StepEnd composite_hit_free_run(const Model& model, const Segments& seg,
-                                                             const CompositeParams& p, float next_hit_t, int k,
-                                                             RayAccumulator& acc, MarchCounts& counts) {
+                                                             const CompositeParams& p, const glm::vec3& dir_world,
+                                                             float next_hit_t, int k, RayAccumulator& acc,
+                                                             MarchCounts& counts) {
   const auto& sampler = *model.sampler;
   const CellLocator cells = sampler.cells;
   const EmptySpaceView* const ess = p.ess;
@@ -237,7 +254,14 @@ template <class Model>
         std::uint32_t index[4];
         four_samples.lookup(sampler, *model.lut, index);
         int l = 0;
-        while (l < 4 && !run.add(model.lut->rgba_step[index[l]], ert)) ++l;
+        if constexpr (Shaded) {
+          for (; l < 4; ++l) {
+            const float mid = (t0 + float(k + l) * s) + 0.5f * s;  // as locate4 places lane l
+            if (run.add(lit(sampler, p, dir_world, o + mid * d, model.lut->rgba_step[index[l]]), ert)) break;
+          }
+        } else {
+          while (l < 4 && !run.add(model.lut->rgba_step[index[l]], ert)) ++l;
+        }
         classified += std::uint64_t(std::min(l + 1, 4));
         if (l < 4) {
           k += l;
@@ -263,7 +287,9 @@ template <class Model>
       }
     }
     ++classified;
-    if (run.add(model.classify(cell), ert)) {
+    glm::vec4 c = model.classify(cell);
+    if constexpr (Shaded) c = lit(sampler, p, dir_world, o + mid * d, c);
+    if (run.add(c, ert)) {
       stopped = true;
       break;
     }
@@ -302,12 +328,7 @@ template <class Model>
     c = model.classify(cell);
     ++counts.samples;
   }
-  glm::vec3 rgb(c);
-  if (p.shading && c.a > 0.f) {
-    const glm::vec3 g = p.gradient_to_world * sampler.gradient(pos);
-    const float g_len = glm::length(g);
-    if (g_len > 1e-6f) rgb = p.phong.shade(rgb, glm::dot(g, span.dir_world) / g_len);
-  }
+  const glm::vec3 rgb(p.shading ? lit(sampler, p, span.dir_world, pos, c) : c);
   const float inv_s = seg.inv_s;
   if (!hit_here) {
     // No branch on the sample's opacity: it flips at every tissue boundary, so it is
@@ -350,8 +371,10 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
     const Segments seg(span, p.step_mm);
     MarchCounts counts;
     for (int k = 0; k < seg.count; ++k) {
-      if (!p.shading) {
-        const StepEnd run = composite_hit_free_run(*model, seg, p, hits.next_t(), k, acc, counts);
+      if (!p.reference_path) {
+        const StepEnd run =
+            p.shading ? composite_hit_free_run<true>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts)
+                      : composite_hit_free_run<false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts);
         k = run.last;
         if (run.terminated) {
           terminates(acc, p);  // closes the ray (mean fill)
