@@ -3,7 +3,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
-#include <tbb/parallel_sort.h>
 
 #include <utility>
 
@@ -21,6 +20,20 @@ std::uint32_t spread_bits_3(std::uint32_t v) {
   return v;
 }
 
+// Sorts keys (30-bit Morton code << 32 | face index, generated in index order) by code, ties
+// by index: three stable counting passes over 10 bits of the code each. A comparison sort of a
+// million keys spent most of prepare_faces; these passes read and write the keys six times.
+void sort_by_code(std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& scratch) {
+  scratch.resize(keys.size());
+  for (int shift = 32; shift < 62; shift += 10) {
+    std::uint32_t count[1025] = {};
+    for (const std::uint64_t k : keys) ++count[((k >> shift) & 1023u) + 1];
+    for (int b = 0; b < 1024; ++b) count[b + 1] += count[b];
+    for (const std::uint64_t k : keys) scratch[count[(k >> shift) & 1023u]++] = k;
+    keys.swap(scratch);
+  }
+}
+
 }  // namespace
 
 PreparedFaces prepare_faces(const std::vector<TriangleMesh>& meshes) {
@@ -36,7 +49,7 @@ PreparedFaces prepare_faces(const std::vector<TriangleMesh>& meshes) {
   out.world_vertices.resize(vertices);
   out.vertex_index.resize(total);
   std::vector<glm::dvec3> world;
-  std::vector<std::uint64_t> order;
+  std::vector<std::uint64_t> order, scratch;
   std::vector<std::uint32_t> renumbered;
   std::size_t first = 0, first_vertex = 0;
   for (std::uint32_t mi = 0; mi < meshes.size();
@@ -83,7 +96,7 @@ PreparedFaces prepare_faces(const std::vector<TriangleMesh>& meshes) {
         order[t] = (std::uint64_t(code) << 32) | std::uint64_t(t);
       }
     });
-    tbb::parallel_sort(order.begin(), order.end());
+    sort_by_code(order, scratch);
     // Vertices renumbered in order of first use by the sorted faces (unused ones last), for the
     // same reason.
     constexpr std::uint32_t unset = 0xffffffffu;

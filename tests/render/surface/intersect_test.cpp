@@ -139,5 +139,36 @@ TEST(Intersect, PreparedFacesArePermutedTrianglesOfTheirMesh) {
   }
 }
 
+// The order itself: Morton codes of the centroids (10 bits per axis over the mesh's box, x in the
+// lowest bit of each triple) never decrease along the prepared faces, and equal codes keep the
+// mesh's order. The codes here are interleaved bit by bit, independently of prepare_faces.
+TEST(Intersect, PreparedFacesFollowTheMortonOrderOfTheirCentroids) {
+  TriangleMesh m = make_sphere({3, -7, 11}, 25.0, 40, 64);
+  m.transform = glm::rotate(glm::dmat4(1.0), 0.4, glm::dvec3(1, 1, 0));
+  const PreparedFaces faces = prepare_faces({m});
+  const auto world = m.world_vertices();
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const auto& v : world) {
+    lo = glm::min(lo, glm::dvec3(v));
+    hi = glm::max(hi, glm::dvec3(v));
+  }
+  auto code = [&](std::uint32_t t) {
+    const glm::uvec3 tri = m.triangles[t];
+    const glm::dvec3 c = (glm::dvec3(world[tri.x]) + glm::dvec3(world[tri.y]) + glm::dvec3(world[tri.z])) / 3.0;
+    const glm::dvec3 q = glm::clamp(c - lo, 0.0, 1e300) / (hi - lo) * 1023.0;
+    const std::uint32_t axis[3] = {std::uint32_t(q.x), std::uint32_t(q.y), std::uint32_t(q.z)};
+    std::uint32_t out = 0;
+    for (int bit = 0; bit < 10; ++bit)
+      for (int a = 0; a < 3; ++a) out |= ((axis[a] >> bit) & 1u) << (3 * bit + a);
+    return out;
+  };
+  ASSERT_EQ(faces.size(), m.triangles.size());
+  for (std::size_t f = 1; f < faces.size(); ++f) {
+    const std::uint32_t a = code(faces.source_face[f - 1]), b = code(faces.source_face[f]);
+    ASSERT_LE(a, b) << f;
+    if (a == b) ASSERT_LT(faces.source_face[f - 1], faces.source_face[f]) << f;
+  }
+}
+
 }  // namespace
 }  // namespace rvx
