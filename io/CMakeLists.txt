@@ -10,7 +10,12 @@ find_package(ZLIB REQUIRED)
 
 add_library(rvx_io
   volume_io.h volume_io.cpp
+  nifti_header.h nifti_header.cpp
+  metaimage_header.h metaimage_header.cpp
   mesh_io.h mesh_io.cpp
+  mesh_parsers.h mesh_parsers.cpp
+  polygon_triangulation.h polygon_triangulation.cpp
+  input_file.h input_file.cpp
   png.h png.cpp
   transfer_function_io.h transfer_function_io.cpp
   label_table_io.h label_table_io.cpp

@@ -13,6 +13,8 @@
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/input_file.h"
+#include "io/mesh_parsers.h"
 
 namespace rvx {
 namespace {
@@ -23,134 +25,21 @@ bool supported(const std::string& ext) {
   return ext == "off" || ext == "obj" || ext == "stl" || ext == "ply";
 }
 
-// OpenMesh skips faces whose indices are out of range with a message on stderr; a planning tool
-// must refuse such a file instead of showing half a prosthesis. OFF and OBJ are checked here.
-std::string check_indices_text(const std::string& path, const std::string& ext) {
-  std::ifstream in(path);
-  if (!in) return "cannot open file";
-  std::string line;
-  if (ext == "off") {
-    std::size_t nv = 0, nf = 0, ne = 0;
-    // Header: "OFF" (maybe with counts on the same line), comments with '#'.
-    std::string tok;
-    std::vector<std::string> tokens;
-    while (tokens.size() < 4 && std::getline(in, line)) {
-      const auto hash = line.find('#');
-      if (hash != std::string::npos) line.resize(hash);
-      std::istringstream ls(line);
-      while (ls >> tok) tokens.push_back(tok);
-    }
-    if (tokens.empty() || tokens[0].find("OFF") == std::string::npos) return "not an OFF file (missing OFF header)";
-    if (tokens[0] != "OFF") return {};  // COFF, NOFF, binary OFF...: let OpenMesh judge
-    if (tokens.size() < 4) return "OFF header is incomplete";
-    try {
-      nv = std::stoull(tokens[1]);
-      nf = std::stoull(tokens[2]);
-      ne = std::stoull(tokens[3]);
-    } catch (...) {
-      return "OFF header counts are not numbers";
-    }
-    (void)ne;
-    std::size_t read_v = 0;
-    while (read_v < nv && std::getline(in, line)) {
-      const auto hash = line.find('#');
-      if (hash != std::string::npos) line.resize(hash);
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      ++read_v;
-    }
-    if (read_v < nv) return "file ends before its " + std::to_string(nv) + " vertices";
-    std::size_t read_f = 0;
-    while (read_f < nf && std::getline(in, line)) {
-      const auto hash = line.find('#');
-      if (hash != std::string::npos) line.resize(hash);
-      std::istringstream ls(line);
-      long long n;
-      if (!(ls >> n)) continue;
-      for (long long i = 0; i < n; ++i) {
-        long long idx;
-        if (!(ls >> idx)) return "face " + std::to_string(read_f) + " is incomplete";
-        if (idx < 0 || std::size_t(idx) >= nv)
-          return "face " + std::to_string(read_f) + " refers to vertex " + std::to_string(idx) +
-                 " but the file has " + std::to_string(nv) + " vertices";
-      }
-      ++read_f;
-    }
-    if (read_f < nf) return "file ends before its " + std::to_string(nf) + " faces";
-  } else if (ext == "obj") {
-    long long nv = 0;
-    std::size_t face = 0;
-    while (std::getline(in, line)) {
-      std::istringstream ls(line);
-      std::string kind;
-      ls >> kind;
-      if (kind == "v") ++nv;
-      else if (kind == "f") {
-        std::string ref;
-        while (ls >> ref) {
-          long long idx = 0;
-          try {
-            idx = std::stoll(ref.substr(0, ref.find('/')));
-          } catch (...) {
-            return "face " + std::to_string(face) + " has a malformed vertex reference";
-          }
-          const long long resolved = idx < 0 ? nv + idx + 1 : idx;  // negative: relative
-          if (resolved < 1 || resolved > nv)
-            return "face " + std::to_string(face) + " refers to vertex " + std::to_string(idx) +
-                   " but only " + std::to_string(nv) + " vertices precede it";
-        }
-        ++face;
-      }
-    }
-  }
-  return {};
-}
-
 }  // namespace
 
+// Read with io/mesh_parsers (strict, our own); OpenMesh writes.
 Result<TriangleMesh> read_mesh_file(const std::string& path) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return Error{path + ": file not found"};
-  if (fs::is_directory(path, ec)) return Error{path + ": is a folder, not a mesh file"};
+  if (auto why = check_input_file(path, "mesh"); !why.empty()) return Error{why};
   const std::string ext = file_extension(path);
   if (!supported(ext))
     return Error{path + ": unsupported mesh format '." + ext + "' (expected .off, .obj, .stl, .ply)"};
-  if (fs::file_size(path, ec) == 0) return Error{path + ": file is empty"};
-  if (auto why = check_indices_text(path, ext); !why.empty()) return Error{path + ": " + why};
-
-  OMesh om;
-  OpenMesh::IO::Options opt;
-  // OpenMesh reports problems on its own log stream; silence it and report ours.
-  std::streambuf* old_err = std::cerr.rdbuf(nullptr);
-  bool ok = false;
-  try {
-    ok = OpenMesh::IO::read_mesh(om, path, opt);
-  } catch (const std::exception& e) {
-    std::cerr.rdbuf(old_err);
-    return Error{path + ": cannot read mesh (" + std::string(e.what()) + ")"};
-  }
-  std::cerr.rdbuf(old_err);
-  if (!ok) return Error{path + ": not a readable mesh file"};
-  if (om.n_faces() == 0) return Error{path + ": mesh has no faces"};
-
-  TriangleMesh mesh;
-  mesh.name = fs::path(path).filename().string();
-  mesh.vertices.reserve(om.n_vertices());
-  for (auto v : om.vertices()) {
-    const auto p = om.point(v);
-    mesh.vertices.push_back({p[0], p[1], p[2]});
-  }
-  mesh.triangles.reserve(om.n_faces());
-  for (auto f : om.faces()) {
-    glm::uvec3 tri;
-    int c = 0;
-    for (auto v : om.fv_range(f)) {
-      if (c < 3) tri[c] = unsigned(v.idx());
-      ++c;
-    }
-    if (c == 3) mesh.triangles.push_back(tri);
-  }
-  if (auto why = mesh.validate(); !why.empty()) return Error{path + ": " + why};
+  auto bytes = read_input_file(path, "mesh");
+  if (!bytes) return Error{bytes.error()};
+  auto mesh = parse_mesh(*bytes, ext);
+  if (!mesh) return Error{path + ": " + mesh.error()};
+  mesh->name = fs::path(path).filename().string();
+  if (auto why = mesh->validate(); !why.empty()) return Error{path + ": " + why};
   return mesh;
 }
 
@@ -245,9 +134,12 @@ Status write_mesh_file(const std::string& path, const TriangleMesh& mesh) {
   for (const auto& t : mesh.triangles) om.add_face(handles[t.x], handles[t.y], handles[t.z]);
   return write_atomically(path, [&](const std::string& temp) -> Status {
     const std::string tmp_with_ext = temp + "." + ext;
+    // OpenMesh's writers announce themselves on std::cout and complain on std::cerr.
     std::streambuf* old_err = std::cerr.rdbuf(nullptr);
+    std::streambuf* old_out = std::cout.rdbuf(nullptr);
     const bool ok = OpenMesh::IO::write_mesh(om, tmp_with_ext);
     std::cerr.rdbuf(old_err);
+    std::cout.rdbuf(old_out);
     if (!ok) return Error{path + ": cannot write mesh"};
     std::error_code ec;
     std::filesystem::rename(tmp_with_ext, temp, ec);

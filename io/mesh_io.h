@@ -1,6 +1,7 @@
 #pragma once
-// Triangle meshes from OFF, OBJ, STL (ASCII and binary) and PLY through OpenMesh; polygons are
-// triangulated. Coordinates are taken as patient LPS mm unless a placement transform is set.
+// Triangle meshes from OFF, OBJ, STL (ASCII and binary) and PLY, read by our own strict parsers
+// (io/mesh_parsers.h says why) and written through OpenMesh; polygons are triangulated.
+// Coordinates are taken as patient LPS mm unless a placement transform is set.
 #include <string>
 
 #include "scene/mesh.h"

@@ -1,280 +1,427 @@
 #include "io/volume_io.h"
 
 #include <itkImage.h>
+#include <itkObject.h>
 #include <itkImageFileReader.h>
 #include <itkImageFileWriter.h>
 #include <itkImageIOFactory.h>
-#include <itkImportImageFilter.h>
 
 #include <zlib.h>
-#include <unistd.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <sstream>
 
 #include "io/atomic_file.h"
 #include "io/dicom_series.h"
+#include "io/input_file.h"
+#include "io/metaimage_header.h"
+#include "io/nifti_header.h"
 
 namespace rvx {
 namespace {
 
-// Refuse headers that claim more voxels than any scanner produces before ITK allocates them.
-constexpr std::uint64_t kMaxVoxels = 2048ull * 2048ull * 2048ull;
+namespace fs = std::filesystem;
 
-std::uint64_t physical_memory_bytes() {
-  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-  return pages > 0 && page > 0 ? std::uint64_t(pages) * std::uint64_t(page) : 0;
-}
+// ITK and MetaIO report on std::cerr/std::cout; while they run, their words are kept and folded
+// into our one-line message instead of appearing before it.
+class CaptureChatter {
+ public:
+  CaptureChatter() : lock_(mutex()), err_(std::cerr.rdbuf(buf_.rdbuf())), out_(std::cout.rdbuf(buf_.rdbuf())) {
+    itk::Object::GlobalWarningDisplayOff();
+  }
+  ~CaptureChatter() {
+    std::cerr.rdbuf(err_);
+    std::cout.rdbuf(out_);
+  }
+  // The first line said, or empty.
+  std::string first_line() const {
+    std::string s = buf_.str();
+    s.erase(0, s.find_first_not_of(" \n\t"));
+    return s.substr(0, std::min(s.find('\n'), std::size_t(160)));
+  }
 
-std::string gib(std::uint64_t bytes) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f GiB", double(bytes) / double(1ull << 30));
-  return buf;
-}
-
-struct NiftiCheck {
-  std::string problem;
-  bool rescaled = false;  // scl_slope/scl_inter present: voxels become float
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  std::ostringstream buf_;
+  std::streambuf* err_;
+  std::streambuf* out_;
 };
 
-// Checks a NIfTI-1 header before ITK sees it: ITK allocates whatever the header claims, so
-// inconsistent or absurd dims, and files too short for their voxels, are refused here.
-NiftiCheck check_nifti_header(const std::string& path, bool gz) {
-  NiftiCheck out;
-  unsigned char h[348];
-  {
-    gzFile f = gzopen(path.c_str(), "rb");
-    if (!f) return {"cannot open file"};
-    const int n = gzread(f, h, sizeof h);
-    gzclose(f);
-    if (n < int(sizeof h)) return {"file is too short for a NIfTI header (" + std::to_string(std::max(n, 0)) + " bytes)"};
+// Voxel bytes from a plain or gzip file (zlib reads both) or from a zlib stream in memory.
+class ByteSource {
+ public:
+  virtual ~ByteSource() = default;
+  // Bytes read into dst (fewer at the end of the data); -1 on a decoding error.
+  virtual long long read(char* dst, std::size_t n) = 0;
+  virtual std::string error() const = 0;
+};
+
+class GzSource final : public ByteSource {
+ public:
+  explicit GzSource(const std::string& path) : f_(gzopen(path.c_str(), "rb")) {
+    if (f_) gzbuffer(f_, 1 << 17);
   }
-  std::int32_t sizeof_hdr;
-  std::memcpy(&sizeof_hdr, h, 4);
-  bool swap = false;
-  if (sizeof_hdr != 348) {
-    const std::uint32_t u = std::uint32_t(sizeof_hdr);
-    const std::uint32_t s = (u >> 24) | ((u >> 8) & 0xff00u) | ((u << 8) & 0xff0000u) | (u << 24);
-    if (s == 348) swap = true;
-    else if (sizeof_hdr == 540 || s == 540) return out;  // NIfTI-2: ITK checks, sizes checked after
-    else return {"not a NIfTI-1 header (sizeof_hdr " + std::to_string(sizeof_hdr) + ")"};
+  ~GzSource() override {
+    if (f_) gzclose(f_);
   }
-  auto i16 = [&](int off) {
-    std::uint16_t v;
-    std::memcpy(&v, h + off, 2);
-    if (swap) v = std::uint16_t((v >> 8) | (v << 8));
-    return std::int16_t(v);
-  };
-  auto f32 = [&](int off) {
-    std::uint32_t v;
-    std::memcpy(&v, h + off, 4);
-    if (swap) v = (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
-    float f;
-    std::memcpy(&f, &v, 4);
-    return f;
-  };
-  const int ndim = i16(40);
-  if (ndim < 1 || ndim > 7) return {"inconsistent header: dim[0] = " + std::to_string(ndim) + " (must be 1..7)"};
-  std::uint64_t voxels = 1;
-  for (int d = 1; d <= ndim; ++d) {
-    const int n = i16(40 + 2 * d);
-    if (n < 1)
-      return {"inconsistent header: dim[" + std::to_string(d) + "] = " + std::to_string(n) + " with dim[0] = " +
-              std::to_string(ndim)};
-    voxels *= std::uint64_t(n);
+  bool ok() const { return f_ != nullptr; }
+  long long read(char* dst, std::size_t n) override {
+    long long total = 0;
+    while (n > 0) {
+      const unsigned chunk = unsigned(std::min<std::size_t>(n, 1u << 30));
+      const int got = gzread(f_, dst, chunk);
+      if (got < 0) return -1;
+      if (got == 0) break;
+      total += got, dst += got, n -= std::size_t(got);
+    }
+    return total;
   }
-  const int bitpix = i16(72);
-  const int datatype = i16(70);
-  int expected_bits = 0;
-  switch (datatype) {
-    case 2: case 256: expected_bits = 8; break;            // uint8, int8
-    case 4: case 512: expected_bits = 16; break;           // int16, uint16
-    case 8: case 16: case 768: expected_bits = 32; break;  // int32, float32, uint32
-    case 64: case 1024: case 1280: expected_bits = 64; break;
-    case 128: expected_bits = 24; break;                  // rgb24
-    case 32: expected_bits = 64; break;                   // complex64
-    default: return {"unsupported or invalid NIfTI datatype " + std::to_string(datatype)};
+  bool skip(std::uint64_t n) {
+    std::vector<char> tmp(1 << 16);
+    while (n > 0) {
+      const long long got = read(tmp.data(), std::size_t(std::min<std::uint64_t>(n, tmp.size())));
+      if (got <= 0) return false;
+      n -= std::uint64_t(got);
+    }
+    return true;
   }
-  if (bitpix != expected_bits)
-    return {"inconsistent header: bitpix " + std::to_string(bitpix) + " does not match datatype " +
-            std::to_string(datatype)};
-  const std::uint64_t bytes = voxels * std::uint64_t(bitpix / 8);
-  if (voxels > kMaxVoxels) return {"header claims an absurd image size (" + std::to_string(voxels) + " voxels)"};
-  if (const auto ram = physical_memory_bytes(); ram && bytes > ram)
-    return {"header claims " + gib(bytes) + " of voxels, more than this machine's " + gib(ram) + " of memory"};
-  const float vox_offset = f32(108);
-  const bool single_file = std::memcmp(h + 344, "n+1", 4) == 0;
-  if (single_file) {
-    if (!(vox_offset >= 348.f)) return {"inconsistent header: vox_offset " + std::to_string(vox_offset)};
-    const std::uint64_t need = std::uint64_t(vox_offset) + bytes;
-    std::error_code ec;
-    if (!gz) {
-      const auto size = std::filesystem::file_size(path, ec);
-      if (!ec && size < need)
-        return {"file holds " + std::to_string(size) + " bytes but the header needs " + std::to_string(need) +
-                " (truncated or wrong dims)"};
-    } else {
-      // gzip keeps the uncompressed size (mod 2^32) in its last 4 bytes. When it matches, trust
-      // it; otherwise (a cut-off file has garbage there, or the data exceed 4 GiB) count the
-      // decompressed bytes, so a short file is refused instead of read as zeros.
-      std::uint64_t isize = 0;
-      bool have_isize = false;
-      {
-        std::ifstream in(path, std::ios::binary | std::ios::ate);
-        const auto end = std::uint64_t(in.tellg());
-        if (in && end >= 18) {
-          in.seekg(std::streamoff(end - 4));
-          unsigned char t[4];
-          in.read(reinterpret_cast<char*>(t), 4);
-          isize = std::uint64_t(t[0]) | std::uint64_t(t[1]) << 8 | std::uint64_t(t[2]) << 16 | std::uint64_t(t[3]) << 24;
-          have_isize = bool(in);
-        }
-      }
-      const bool small = need < (1ull << 32);
-      if (have_isize && small && isize < need)
-        return {"file holds " + std::to_string(isize) + " uncompressed bytes but the header needs " +
-                std::to_string(need) + " (truncated or wrong dims)"};
-      if (!(have_isize && small && isize == need)) {
-        gzFile f = gzopen(path.c_str(), "rb");
-        if (!f) return {"cannot open file"};
-        std::vector<char> scratch(1 << 20);
-        std::uint64_t total = 0;
-        int n = 0;
-        while (total < need && (n = gzread(f, scratch.data(), unsigned(scratch.size()))) > 0) total += std::uint64_t(n);
-        gzclose(f);
-        if (total < need)
-          return {"file holds " + std::to_string(total) + " uncompressed bytes but the header needs " +
-                  std::to_string(need) + " (truncated or wrong dims)"};
+  // After the voxels: a gzip stream must end cleanly (its CRC is checked only at its end).
+  std::string check_end() {
+    char c;
+    if (gzread(f_, &c, 1) < 0) return error();
+    return {};
+  }
+  std::string error() const override {
+    int code = 0;
+    const char* msg = gzerror(f_, &code);
+    return std::string("corrupt compressed data (") + (msg && *msg ? msg : "zlib error") + ")";
+  }
+
+ private:
+  gzFile f_;
+};
+
+class InflateSource final : public ByteSource {
+ public:
+  explicit InflateSource(std::string compressed) : in_(std::move(compressed)) {
+    z_.next_in = reinterpret_cast<Bytef*>(in_.data());
+    z_.avail_in = uInt(std::min<std::size_t>(in_.size(), 1u << 30));
+    ok_ = inflateInit(&z_) == Z_OK;
+  }
+  ~InflateSource() override { inflateEnd(&z_); }
+  long long read(char* dst, std::size_t n) override {
+    if (!ok_) return -1;
+    long long total = 0;
+    while (n > 0 && !done_) {
+      z_.next_out = reinterpret_cast<Bytef*>(dst);
+      z_.avail_out = uInt(std::min<std::size_t>(n, 1u << 30));
+      const uInt before = z_.avail_out;
+      const int r = inflate(&z_, Z_NO_FLUSH);
+      const std::size_t got = before - z_.avail_out;
+      total += static_cast<long long>(got), dst += got, n -= got;
+      if (r == Z_STREAM_END) done_ = true;
+      else if (r == Z_BUF_ERROR && z_.avail_in == 0) break;  // input ends before the stream: truncated
+      else if (r != Z_OK) {
+        why_ = z_.msg ? z_.msg : "zlib error " + std::to_string(r);
+        return -1;
+      } else if (got == 0 && z_.avail_in == 0) {
+        break;  // input exhausted before the stream's end: truncated
       }
     }
+    return total;
   }
-  for (int d = 1; d <= std::min(ndim, 3); ++d) {
-    const float p = f32(76 + 4 * d);
-    if (!std::isfinite(p) || p == 0.f) return {"inconsistent header: pixdim[" + std::to_string(d) + "] = " + std::to_string(p)};
+  std::string error() const override { return "corrupt compressed data (" + why_ + ")"; }
+
+ private:
+  std::string in_;
+  z_stream z_{};
+  bool ok_ = false, done_ = false;
+  std::string why_ = "zlib error";
+};
+
+enum class Elem { u8, i8, u16, i16, u32, i32, u64, i64, f32, f64 };
+
+int elem_bytes(Elem e) {
+  switch (e) {
+    case Elem::u8: case Elem::i8: return 1;
+    case Elem::u16: case Elem::i16: return 2;
+    case Elem::u32: case Elem::i32: case Elem::f32: return 4;
+    default: return 8;
   }
-  // Any scl_slope/scl_inter: read as float so ITK's rescale cannot overflow an integer type
-  // (labels and plain CT/MR carry none and keep their type).
-  const float slope = f32(112), inter = f32(116);
-  out.rescaled = std::isfinite(slope) && slope != 0.f && (slope != 1.f || inter != 0.f);
-  return out;
 }
 
-template <class T>
-Result<Volume> read_as(const std::string& path, itk::ImageIOBase* io) {
-  using ImageType = itk::Image<T, 3>;
-  auto reader = itk::ImageFileReader<ImageType>::New();
-  reader->SetFileName(path);
-  reader->SetImageIO(io);
-  reader->Update();
-  typename ImageType::Pointer image = reader->GetOutput();
-  const auto region = image->GetLargestPossibleRegion();
-  Volume vol;
-  auto& g = vol.geometry;
-  for (int a = 0; a < 3; ++a) {
-    g.dims[a] = int(region.GetSize()[a]);
-    g.spacing_mm[a] = image->GetSpacing()[a];
-    g.origin_mm[a] = image->GetOrigin()[a];
-    for (int b = 0; b < 3; ++b) g.direction[b][a] = image->GetDirection()[a][b];  // column b = axis b
+template <class S>
+double load_elem(const char* p, bool swap) {
+  char b[sizeof(S)];
+  std::memcpy(b, p, sizeof(S));
+  if (swap) std::reverse(b, b + sizeof(S));
+  S v;
+  std::memcpy(&v, b, sizeof(S));
+  return double(v);
+}
+
+double decode(Elem e, const char* p, bool swap) {
+  switch (e) {
+    case Elem::u8: return double(static_cast<unsigned char>(*p));
+    case Elem::i8: return double(static_cast<signed char>(*p));
+    case Elem::u16: return load_elem<std::uint16_t>(p, swap);
+    case Elem::i16: return load_elem<std::int16_t>(p, swap);
+    case Elem::u32: return load_elem<std::uint32_t>(p, swap);
+    case Elem::i32: return load_elem<std::int32_t>(p, swap);
+    case Elem::u64: return load_elem<std::uint64_t>(p, swap);
+    case Elem::i64: return load_elem<std::int64_t>(p, swap);
+    case Elem::f32: return load_elem<float>(p, swap);
+    case Elem::f64: return load_elem<double>(p, swap);
   }
-  const T* src = image->GetBufferPointer();
-  std::vector<T> voxels(src, src + g.voxel_count());
-  vol.voxels = std::move(voxels);
+  return 0.0;
+}
+
+struct RawLayout {
+  Elem elem = Elem::u8;
+  bool swap = false;
+  std::uint64_t count = 0;
+  double slope = 1.0, inter = 0.0;
+  bool scaled = false;
+};
+
+// What a short read says: the bytes the file holds and the bytes the header needs.
+using ShortMessage = std::function<std::string(std::uint64_t got_bytes)>;
+
+// Reads the voxels chunk by chunk into their final buffer. The buffer is reserved, not filled,
+// so a file shorter than its header claims touches only the memory its data fill. Non-finite
+// values stay as they are (the renderer treats them as transparent; convert keeps them).
+template <class T>
+Result<VoxelStorage> read_elements(ByteSource& src, const RawLayout& l, const ShortMessage& short_read) {
+  const int eb = elem_bytes(l.elem);
+  std::vector<T> out;
+  out.reserve(l.count);
+  std::vector<char> chunk(std::size_t(1 << 20) / std::size_t(eb) * std::size_t(eb));
+  std::vector<T> converted;
+  const bool same = !l.scaled && sizeof(T) == std::size_t(eb) &&
+                    ((std::is_same_v<T, std::uint8_t> && l.elem == Elem::u8) ||
+                     (std::is_same_v<T, std::int16_t> && l.elem == Elem::i16) ||
+                     (std::is_same_v<T, std::uint16_t> && l.elem == Elem::u16) ||
+                     (std::is_same_v<T, float> && l.elem == Elem::f32));
+  std::uint64_t left = l.count;
+  while (left > 0) {
+    const std::size_t want = std::size_t(std::min<std::uint64_t>(left, chunk.size() / std::size_t(eb)));
+    const long long got = src.read(chunk.data(), want * std::size_t(eb));
+    if (got < 0) return Error{src.error()};
+    const std::size_t n = std::size_t(got) / std::size_t(eb);
+    converted.resize(n);
+    if (same && !l.swap) {
+      std::memcpy(converted.data(), chunk.data(), n * sizeof(T));
+    } else {
+      for (std::size_t i = 0; i < n; ++i) {
+        double v = decode(l.elem, chunk.data() + i * std::size_t(eb), l.swap);
+        if (l.scaled) v = v * l.slope + l.inter;
+        if constexpr (std::is_floating_point_v<T>) {
+          if (std::isfinite(v) && std::abs(v) > double(std::numeric_limits<float>::max()))
+            return Error{"voxel value " + std::to_string(v) + " exceeds the float range"};
+        }
+        converted[i] = T(v);
+      }
+    }
+    out.insert(out.end(), converted.begin(), converted.end());
+    left -= n;
+    if (want != n || std::size_t(got) % std::size_t(eb)) return Error{short_read((l.count - left) * std::uint64_t(eb) + std::uint64_t(got) % std::uint64_t(eb))};
+  }
+  return VoxelStorage(std::move(out));
+}
+
+Result<VoxelStorage> read_voxels(ByteSource& src, const RawLayout& l, const ShortMessage& short_read) {
+  if (l.scaled) return read_elements<float>(src, l, short_read);
+  switch (l.elem) {
+    case Elem::u8: return read_elements<std::uint8_t>(src, l, short_read);
+    case Elem::i8: case Elem::i16: return read_elements<std::int16_t>(src, l, short_read);
+    case Elem::u16: return read_elements<std::uint16_t>(src, l, short_read);
+    default: return read_elements<float>(src, l, short_read);
+  }
+}
+
+std::size_t output_bytes(const RawLayout& l) {
+  if (l.scaled) return 4;
+  switch (l.elem) {
+    case Elem::u8: return 1;
+    case Elem::i8: case Elem::i16: case Elem::u16: return 2;
+    default: return 4;
+  }
+}
+
+// Geometry from ITK, which turns NIfTI's qform/sform (RAS) and MetaImage's TransformMatrix into
+// LPS; only called on headers that passed our checks.
+Result<VolumeGeometry> itk_geometry(const std::string& path) {
+  CaptureChatter chatter;
+  try {
+    itk::ImageIOBase::Pointer io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::CommonEnums::IOFileMode::ReadMode);
+    if (!io) return Error{"not a readable NIfTI/MetaImage file" + (chatter.first_line().empty() ? std::string() : " (" + chatter.first_line() + ")")};
+    io->SetFileName(path);
+    io->ReadImageInformation();
+    const unsigned nd = io->GetNumberOfDimensions();
+    VolumeGeometry g;
+    g.dims = {1, 1, 1};
+    for (unsigned a = 0; a < std::min(nd, 3u); ++a) {
+      g.dims[int(a)] = int(io->GetDimensions(a));
+      g.spacing_mm[int(a)] = io->GetSpacing(a);
+      g.origin_mm[int(a)] = io->GetOrigin(a);
+      const std::vector<double> axis = io->GetDirection(a);  // column a, in LPS
+      for (unsigned b = 0; b < std::min<std::size_t>(axis.size(), 3); ++b) g.direction[int(a)][int(b)] = axis[b];
+    }
+    if (nd == 2) g.direction[2] = glm::cross(g.direction[0], g.direction[1]);
+    return g;
+  } catch (const itk::ExceptionObject& e) {
+    return Error{"cannot read the header (" + std::string(e.GetDescription()) + ")"};
+  }
+}
+
+std::string bytes_text(std::uint64_t b) { return std::to_string(b); }
+
+Result<Volume> read_nifti(const std::string& path, bool gz) {
+  std::string head(540, '\0');
+  {
+    GzSource src(path);
+    if (!src.ok()) return Error{"cannot open file"};
+    const long long n = src.read(head.data(), head.size());
+    if (n < 0) return Error{src.error()};
+    head.resize(std::size_t(n));
+  }
+  auto h = parse_nifti_header(head);
+  if (!h) return Error{h.error()};
+  if (!gz) {
+    std::error_code ec;
+    const std::uint64_t file_size = fs::file_size(path, ec);
+    const std::uint64_t need = h->vox_offset + h->data_bytes;
+    if (file_size < need)
+      return Error{"file holds " + bytes_text(file_size) + " bytes but the header needs " + bytes_text(need) +
+                   " (truncated or wrong dims)"};
+  }
+  RawLayout l;
+  static const std::map<int, Elem> kTypes = {{2, Elem::u8},    {256, Elem::i8},  {4, Elem::i16},   {512, Elem::u16},
+                                             {8, Elem::i32},   {768, Elem::u32}, {1024, Elem::i64}, {1280, Elem::u64},
+                                             {16, Elem::f32},  {64, Elem::f64}};
+  l.elem = kTypes.at(h->datatype);
+  l.swap = h->swapped;
+  l.count = h->voxels;
+  l.scaled = h->scaled();
+  l.slope = h->scl_slope;
+  l.inter = h->scl_inter;
+  if (auto why = check_memory(l.count * output_bytes(l), "the voxels"); !why.empty()) return Error{why};
+  auto geometry = itk_geometry(path);
+  if (!geometry) return Error{geometry.error()};
+  GzSource src(path);
+  if (!src.ok()) return Error{"cannot open file"};
+  if (!src.skip(h->vox_offset)) {
+    if (!gz) return Error{"file ends before its voxels (vox_offset " + bytes_text(h->vox_offset) + ")"};
+    return Error{"file holds fewer uncompressed bytes than vox_offset " + bytes_text(h->vox_offset) + " (truncated)"};
+  }
+  const std::uint64_t need = h->vox_offset + h->data_bytes;
+  auto voxels = read_voxels(src, l, [&](std::uint64_t got) {
+    return "file holds " + bytes_text(h->vox_offset + got) + (gz ? " uncompressed" : "") +
+           " bytes but the header needs " + bytes_text(need) + " (truncated or wrong dims)";
+  });
+  if (!voxels) return Error{voxels.error()};
+  if (gz)
+    if (auto why = src.check_end(); !why.empty()) return Error{why};
+  Volume vol;
+  vol.geometry = *geometry;
+  vol.voxels = std::move(*voxels);
   return vol;
 }
 
-// Reads the file's own voxel type straight into the Volume's buffer (no second copy, so the
-// peak stays one volume).
-template <class T>
-Result<Volume> read_direct(itk::ImageIOBase* io) {
-  const unsigned nd = io->GetNumberOfDimensions();
-  itk::ImageIORegion region(nd);
-  for (unsigned d = 0; d < nd; ++d) {
-    region.SetIndex(d, 0);
-    region.SetSize(d, io->GetDimensions(d));
+Result<Volume> read_metaimage(const std::string& path) {
+  std::string head;
+  {
+    std::ifstream in(path, std::ios::binary);
+    head.resize(1 << 16);
+    in.read(head.data(), std::streamsize(head.size()));
+    head.resize(std::size_t(in.gcount()));
   }
-  io->SetIORegion(region);
+  auto h = parse_metaimage_header(head, path);
+  if (!h) return Error{h.error()};
+  const bool local = h->data_file == "LOCAL";
+  const std::string data_path = local ? path : h->data_file;
+  if (!local)
+    if (auto why = check_input_file(data_path, "MetaImage data"); !why.empty())
+      return Error{"data file named by ElementDataFile: " + why};
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(data_path, ec);
+  std::uint64_t offset = local ? h->data_offset : std::uint64_t(std::max<std::int64_t>(h->header_size, 0));
+  if (!local && h->header_size == -1 && !h->compressed) offset = size >= h->data_bytes ? size - h->data_bytes : 0;
+  if (offset > size) return Error{"data file " + data_path + " ends before its voxels"};
+  RawLayout l;
+  static const std::map<MetaElement, Elem> kTypes = {
+      {MetaElement::u8, Elem::u8},   {MetaElement::i8, Elem::i8},   {MetaElement::u16, Elem::u16}, {MetaElement::i16, Elem::i16},
+      {MetaElement::u32, Elem::u32}, {MetaElement::i32, Elem::i32}, {MetaElement::u64, Elem::u64}, {MetaElement::i64, Elem::i64},
+      {MetaElement::f32, Elem::f32}, {MetaElement::f64, Elem::f64}};
+  l.elem = kTypes.at(h->element);
+  l.swap = h->big_endian != (std::endian::native == std::endian::big);
+  l.count = h->voxels;
+  const std::string where = local ? std::string("file") : "data file " + data_path;
+  std::unique_ptr<ByteSource> src;
+  if (h->compressed) {
+    const std::uint64_t avail = size - offset;
+    const std::uint64_t csize = h->compressed_size > 0 ? std::uint64_t(h->compressed_size) : avail;
+    if (csize > avail)
+      return Error{where + " holds " + bytes_text(avail) + " compressed bytes but CompressedDataSize says " + bytes_text(csize) +
+                   " (truncated?)"};
+    if (auto why = check_memory(csize + l.count * output_bytes(l), "the voxels"); !why.empty()) return Error{why};
+    std::string compressed(csize, '\0');
+    std::ifstream in(data_path, std::ios::binary);
+    in.seekg(std::streamoff(offset));
+    in.read(compressed.data(), std::streamsize(csize));
+    src = std::make_unique<InflateSource>(std::move(compressed));
+  } else {
+    if (size - offset < h->data_bytes)
+      return Error{where + " holds " + bytes_text(size - offset) + " bytes of voxels but the header needs " +
+                   bytes_text(h->data_bytes) + " (truncated or wrong DimSize)"};
+    if (auto why = check_memory(l.count * output_bytes(l), "the voxels"); !why.empty()) return Error{why};
+    auto gz = std::make_unique<GzSource>(data_path);
+    if (!gz->ok() || !gz->skip(offset)) return Error{"cannot read " + data_path};
+    src = std::move(gz);
+  }
+  auto geometry = itk_geometry(path);
+  if (!geometry) return Error{geometry.error()};
+  auto voxels = read_voxels(*src, l, [&](std::uint64_t got) {
+    return where + " holds " + bytes_text(got) + " bytes of voxels after decompression but the header needs " +
+           bytes_text(h->data_bytes) + " (truncated or wrong DimSize)";
+  });
+  if (!voxels) return Error{voxels.error()};
   Volume vol;
-  auto& g = vol.geometry;
-  g.dims = {1, 1, 1};
-  for (unsigned a = 0; a < std::min(nd, 3u); ++a) {
-    g.dims[int(a)] = int(io->GetDimensions(a));
-    g.spacing_mm[int(a)] = io->GetSpacing(a);
-    g.origin_mm[int(a)] = io->GetOrigin(a);
-    const std::vector<double> axis = io->GetDirection(a);  // column a, in LPS
-    for (unsigned b = 0; b < std::min<std::size_t>(axis.size(), 3); ++b) g.direction[int(a)][int(b)] = axis[b];
-  }
-  if (nd == 2) g.direction[2] = glm::cross(g.direction[0], g.direction[1]);
-  std::vector<T> voxels(g.voxel_count());
-  io->Read(voxels.data());
-  vol.voxels = std::move(voxels);
+  vol.geometry = *geometry;
+  vol.voxels = std::move(*voxels);
   return vol;
 }
 
 }  // namespace
 
 Result<Volume> read_volume_file(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return Error{path + ": file not found"};
-  if (fs::is_directory(path, ec)) return Error{path + ": is a folder, not a volume file"};
+  if (auto why = check_input_file(path, "volume"); !why.empty()) return Error{why};
   const std::string ext = file_extension(path);
   if (ext != "nii" && ext != "nii.gz" && ext != "mha" && ext != "mhd")
     return Error{path + ": unsupported volume format '." + ext + "' (expected .nii, .nii.gz, .mha, .mhd)"};
-  if (fs::file_size(path, ec) == 0) return Error{path + ": file is empty"};
-  bool force_float = false;
-  if (ext == "nii" || ext == "nii.gz") {
-    const NiftiCheck check = check_nifti_header(path, ext == "nii.gz");
-    if (!check.problem.empty()) return Error{path + ": " + check.problem};
-    force_float = check.rescaled;
-  }
+  Result<Volume> vol = Error{""};
   try {
-    itk::ImageIOBase::Pointer io =
-        itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::CommonEnums::IOFileMode::ReadMode);
-    if (!io) return Error{path + ": not a readable NIfTI/MetaImage file"};
-    io->SetFileName(path);
-    io->ReadImageInformation();
-    if (io->GetNumberOfDimensions() < 2 || io->GetNumberOfDimensions() > 4)
-      return Error{path + ": expected a 3D image, file has " +
-                   std::to_string(io->GetNumberOfDimensions()) + " dimensions"};
-    std::uint64_t voxels = 1;
-    for (unsigned d = 0; d < io->GetNumberOfDimensions(); ++d) {
-      const auto n = io->GetDimensions(d);
-      if (n == 0) return Error{path + ": image has zero size along axis " + std::to_string(d)};
-      if (d >= 3 && n != 1) return Error{path + ": 4D images (time series) are not supported"};
-      voxels *= n;
-      if (voxels > kMaxVoxels) return Error{path + ": header claims an absurd image size"};
-    }
-    if (const auto ram = physical_memory_bytes(); ram && voxels * io->GetComponentSize() > ram)
-      return Error{path + ": header claims " + gib(voxels * io->GetComponentSize()) +
-                   " of voxels, more than this machine's " + gib(ram) + " of memory"};
-    if (io->GetNumberOfComponents() != 1)
-      return Error{path + ": expected scalar voxels, file has " +
-                   std::to_string(io->GetNumberOfComponents()) + " components per voxel"};
-    using C = itk::IOComponentEnum;
-    Result<Volume> vol = Error{""};
-    const auto type = io->GetComponentType();
-    if (force_float) vol = read_as<float>(path, io);
-    else if (type == C::UCHAR) vol = read_direct<std::uint8_t>(io);
-    else if (type == C::SHORT) vol = read_direct<std::int16_t>(io);
-    else if (type == C::USHORT) vol = read_direct<std::uint16_t>(io);
-    else if (type == C::FLOAT) vol = read_direct<float>(io);
-    else switch (type) {  // converted on the way in
-      case C::UCHAR: vol = read_as<std::uint8_t>(path, io); break;
-      case C::CHAR:
-      case C::SHORT: vol = read_as<std::int16_t>(path, io); break;
-      case C::USHORT: vol = read_as<std::uint16_t>(path, io); break;
-      default: vol = read_as<float>(path, io); break;
-    }
-    if (vol.ok())
-      if (auto why = vol->geometry.validate(); !why.empty()) return Error{path + ": " + why};
-    return vol;
-  } catch (const itk::ExceptionObject& e) {
-    return Error{path + ": cannot read volume (" + std::string(e.GetDescription()) + ")"};
-  } catch (const std::exception& e) {
-    return Error{path + ": cannot read volume (" + std::string(e.what()) + ")"};
+    vol = ext == "mha" || ext == "mhd" ? read_metaimage(path) : read_nifti(path, ext == "nii.gz");
+  } catch (const std::bad_alloc&) {
+    return Error{path + ": not enough memory for the voxels"};
   }
+  if (!vol) return Error{path + ": " + vol.error()};
+  if (auto why = vol->geometry.validate(); !why.empty()) return Error{path + ": " + why};
+  return vol;
 }
 
 Result<Volume> read_volume(const std::string& path, const std::string& series_id, const LoadControl* control) {
@@ -323,15 +470,47 @@ Status write_volume_file(const std::string& path, const Volume& volume) {
         return write_atomically(path, [&](const std::string& temp) -> Status {
           const std::string tmp_with_ext = temp + "." + ext;
           try {
+            CaptureChatter chatter;
             auto writer = itk::ImageFileWriter<ImageType>::New();
             writer->SetFileName(tmp_with_ext);
             writer->SetInput(image);
             writer->Update();
           } catch (const itk::ExceptionObject& e) {
-            std::filesystem::remove(tmp_with_ext);
+            std::error_code rm;
+            std::filesystem::remove(tmp_with_ext, rm);
+            std::filesystem::remove(fs::path(tmp_with_ext).replace_extension(".raw"), rm);
             return Error{path + ": cannot write volume (" + std::string(e.GetDescription()) + ")"};
           }
           std::error_code ec;
+          if (ext == "mhd") {
+            // ITK names the data file after the temporary header; the header must name the
+            // final one. The data move into place first, the header (renamed by the caller) last.
+            const fs::path raw_tmp = fs::path(tmp_with_ext).replace_extension(".raw");
+            const fs::path raw_final = fs::path(path).replace_extension(".raw");
+            std::ifstream in(tmp_with_ext, std::ios::binary);
+            std::ostringstream text;
+            text << in.rdbuf();
+            in.close();
+            std::string header = text.str();
+            const std::string key = "ElementDataFile = ";
+            const auto at = header.rfind(key);
+            if (at == std::string::npos || !fs::exists(raw_tmp, ec)) {
+              fs::remove(tmp_with_ext, ec);
+              fs::remove(raw_tmp, ec);
+              return Error{path + ": cannot write volume (ITK wrote no data file)"};
+            }
+            header = header.substr(0, at + key.size()) + raw_final.filename().string() + "\n";
+            if (auto st = write_text_atomically(tmp_with_ext, header); !st) {
+              fs::remove(raw_tmp, ec);
+              return st;
+            }
+            fs::rename(raw_tmp, raw_final, ec);
+            if (ec) {
+              fs::remove(raw_tmp, ec);
+              fs::remove(tmp_with_ext, ec);
+              return Error{raw_final.string() + ": cannot write volume data (" + ec.message() + ")"};
+            }
+          }
           std::filesystem::rename(tmp_with_ext, temp, ec);
           if (ec) return Error{path + ": cannot write volume (" + ec.message() + ")"};
           return Ok{};

@@ -45,7 +45,7 @@ target_link_libraries(rvx_dicom_test_writer PUBLIC glm::glm DCMTK::dcmdata DCMTK
 rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp
          LIBS rvx_io rvx_dicom_test_writer)
 target_include_directories(dicom_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
-rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp
+rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/mesh_reader_test.cpp io/volume_reader_test.cpp
          LIBS rvx_io ZLIB::ZLIB)
 rvx_test(dicom_cli_tests SOURCES apps/rvx_dicom_cli_test.cpp
          LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)

@@ -91,7 +91,7 @@ TEST(MeshTransform, LoadScenePlacesTheMesh) {
 TEST(MeshFiles, OutOfRangeIndicesAndNanAreRefused) {
   const std::string off = temp_path("bad.off");
   std::ofstream(off) << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n";
-  EXPECT_EQ(read_mesh_file(off).error(), off + ": face 0 refers to vertex 5 but the file has 3 vertices");
+  EXPECT_EQ(read_mesh_file(off).error(), off + ": line 6: face 0 refers to vertex 5 but the file has 3 vertices");
   const std::string obj = temp_path("bad.obj");
   std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n";
   auto r = read_mesh_file(obj);
