@@ -7,6 +7,7 @@ find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(DCMTK REQUIRED CONFIG)
 find_package(ZLIB REQUIRED)
+find_package(GDCM REQUIRED CONFIG)
 
 add_library(rvx_io
   volume_io.h volume_io.cpp
@@ -26,9 +27,11 @@ add_library(rvx_io
   json_document.h
   load_control.h
   dicom_series.h dicom_series.cpp
+  siemens_csa.h siemens_csa.cpp
+  jpeg2000_frames.h jpeg2000_frames.cpp
   head_mesh.h head_mesh.cpp
 )
 target_include_directories(rvx_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools PNG::PNG nlohmann_json::nlohmann_json
-  DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls ZLIB::ZLIB)
+  DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls ZLIB::ZLIB gdcmMSFF)
 target_compile_definitions(rvx_io PRIVATE _USE_MATH_DEFINES)

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,11 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <string_view>
+
+#include "io/input_file.h"
+#include "io/jpeg2000_frames.h"
+#include "io/siemens_csa.h"
 
 namespace rvx {
 namespace {
@@ -31,6 +37,9 @@ void init_dcmtk() {
   static std::once_flag once;
   std::call_once(once, [] {
     OFLog::configure(OFLogger::OFF_LOG_LEVEL);
+    // Explicit-VR files rewritten by tools that did not know a tag carry it as UN (pydicom's
+    // rtdose_rle.dcm): read such values by their dictionary VR.
+    dcmEnableUnknownVRConversion.set(OFTrue);
     DJDecoderRegistration::registerCodecs();
     DJLSDecoderRegistration::registerCodecs();
     DcmRLEDecoderRegistration::registerCodecs();
@@ -44,12 +53,36 @@ std::string fmt(double v, int precision = 4) {
   return o.str();
 }
 
+// Text as UTF-8: valid UTF-8 stays, anything else is taken as ISO 8859-1 (ISO_IR 100, the most
+// common SpecificCharacterSet besides ASCII), so names like "Schädel" reach JSON intact.
+bool valid_utf8(const std::string& in) {
+  for (std::size_t i = 0; i < in.size();) {
+    const unsigned char c = static_cast<unsigned char>(in[i]);
+    const std::size_t extra = c < 0x80 ? 0 : (c & 0xe0) == 0xc0 ? 1 : (c & 0xf0) == 0xe0 ? 2 : (c & 0xf8) == 0xf0 ? 3 : 9;
+    if (extra == 9 || i + extra >= in.size() + (extra == 0)) return false;
+    for (std::size_t k = 1; k <= extra; ++k)
+      if ((static_cast<unsigned char>(in[i + k]) & 0xc0) != 0x80) return false;
+    i += extra + 1;
+  }
+  return true;
+}
+
+std::string to_utf8(const std::string& in) {
+  if (valid_utf8(in)) return in;
+  std::string out;
+  for (unsigned char c : in) {
+    if (c < 0x80) out += char(c);
+    else out += char(0xc0 | (c >> 6)), out += char(0x80 | (c & 0x3f));
+  }
+  return out;
+}
+
 std::string get_string(DcmItem* item, const DcmTagKey& key) {
   OFString s;
   if (item && item->findAndGetOFStringArray(key, s).good()) {
     std::string r = s.c_str();
     while (!r.empty() && (r.back() == ' ' || r.back() == '\0')) r.pop_back();
-    return r;
+    return to_utf8(r);
   }
   return {};
 }
@@ -116,6 +149,68 @@ struct ParsedFile {
 
 bool integral(double v) { return std::abs(v - std::round(v)) < 1e-6; }
 
+bool plausible_position(const double* p) {
+  return std::abs(p[0]) <= 1e6 && std::abs(p[1]) <= 1e6 && std::abs(p[2]) <= 1e6;
+}
+
+// A Siemens mosaic: one stored image holding a grid of tiles, one tile per slice. The CSA
+// header gives the slice count and the normal; the tile grid is the smallest square that holds
+// them. ImagePositionPatient is the mosaic's corner, so the first tile's is shifted by half the
+// difference of the sizes (dcm2niix, nibabel's dicom_mosaic). Empty on success, else the problem.
+std::string cut_mosaic(DcmDataset* ds, DicomStack& s, const double* ipp,
+                       const std::function<void(int, const double*)>& add) {
+  int block = -1;
+  for (Uint16 e = 0x10; e <= 0xff && block < 0; ++e)
+    if (get_string(ds, DcmTagKey(0x0029, e)) == "SIEMENS CSA HEADER") block = e;
+  DcmElement* csa = nullptr;
+  Uint8* bytes = nullptr;
+  if (block < 0 || ds->findAndGetElement(DcmTagKey(0x0029, Uint16(block << 8 | 0x10)), csa).bad() || !csa ||
+      csa->getUint8Array(bytes).bad() || !bytes)
+    return "has no Siemens CSA image header: cannot cut it into slices";
+  auto tags = parse_siemens_csa(std::string_view(reinterpret_cast<const char*>(bytes), csa->getLength()));
+  if (!tags) return "has an unreadable CSA header (" + tags.error() + ")";
+  auto value = [&](const char* name) -> const std::vector<std::string>* {
+    auto it = tags->find(name);
+    return it == tags->end() || it->second.empty() ? nullptr : &it->second;
+  };
+  const auto* count_text = value("NumberOfImagesInMosaic");
+  const auto* normal_text = value("SliceNormalVector");
+  if (!count_text || !normal_text || normal_text->size() != 3)
+    return std::string("lacks ") + (!count_text ? "NumberOfImagesInMosaic" : "SliceNormalVector") +
+           " in its CSA header: cannot cut it into slices";
+  char* end = nullptr;
+  const long count = std::strtol(count_text->front().c_str(), &end, 10);
+  if (*end != '\0' || count < 1 || count > 4096) return "has an invalid NumberOfImagesInMosaic '" + count_text->front() + "'";
+  glm::dvec3 normal;
+  for (int a = 0; a < 3; ++a) {
+    normal[a] = std::strtod((*normal_text)[std::size_t(a)].c_str(), &end);
+    if (*end != '\0' || !std::isfinite(normal[a])) return "has an invalid SliceNormalVector";
+  }
+  const glm::dvec3 cross = glm::cross(s.row_cosine, s.column_cosine);
+  if (std::abs(glm::length(normal) - 1.0) > 1e-3 || std::abs(std::abs(glm::dot(normal, cross)) - 1.0) > 1e-3)
+    return "has a SliceNormalVector that is not the normal of ImageOrientationPatient";
+  const int grid = int(std::ceil(std::sqrt(double(count)) - 1e-9));
+  if (s.columns % grid || s.rows % grid)
+    return "of " + std::to_string(s.columns) + "x" + std::to_string(s.rows) + " does not split into " +
+           std::to_string(grid) + "x" + std::to_string(grid) + " tiles";
+  double spacing = 0.0;
+  if (!get_double(ds, DCM_SpacingBetweenSlices, spacing) || !(spacing > 0.0)) spacing = s.slice_thickness_mm;
+  if (!(spacing > 0.0) || spacing > 1e3) return "has neither SpacingBetweenSlices nor SliceThickness";
+  s.mosaic_columns = s.columns;
+  s.mosaic_rows = s.rows;
+  s.columns /= grid;
+  s.rows /= grid;
+  const glm::dvec3 first = glm::dvec3(ipp[0], ipp[1], ipp[2]) +
+                           s.row_cosine * (s.column_spacing_mm * 0.5 * double(s.mosaic_columns - s.columns)) +
+                           s.column_cosine * (s.row_spacing_mm * 0.5 * double(s.mosaic_rows - s.rows));
+  for (int k = 0; k < int(count); ++k) {
+    const glm::dvec3 p = first + double(k) * spacing * normal;
+    const double q[3] = {p.x, p.y, p.z};
+    add(k, q);
+  }
+  return {};
+}
+
 ParsedFile parse_file(const std::string& path) {
   ParsedFile pf;
   std::error_code ec;
@@ -134,7 +229,8 @@ ParsedFile parse_file(const std::string& path) {
   pf.proto.series_number = get_int(ds, DCM_SeriesNumber, 0);
   pf.is_image = get_int(ds, DCM_Rows, 0) > 0;
   if (st.bad()) {
-    pf.skip_reason = std::string("unreadable DICOM (") + st.text() + ")";
+    // A file that starts as DICOM but cannot be parsed to its end is cut off or corrupt.
+    pf.skip_reason = std::string(pf.is_image ? "truncated or damaged DICOM (" : "unreadable DICOM (") + st.text() + ")";
     return pf;
   }
   if (pf.series_uid.empty() && get_string(ds, DCM_SOPClassUID).empty())
@@ -180,7 +276,8 @@ ParsedFile parse_file(const std::string& path) {
   const DcmXfer xfer(ds->getOriginalXfer());
   if (xfer.isEncapsulated()) {
     const auto x = xfer.getXfer();
-    const bool decodable = x == EXS_RLELossless || x == EXS_JPEGLSLossless || x == EXS_JPEGLSLossy ||
+    s.jpeg2000 = x == EXS_JPEG2000LosslessOnly || x == EXS_JPEG2000;
+    const bool decodable = x == EXS_RLELossless || x == EXS_JPEGLSLossless || x == EXS_JPEGLSLossy || s.jpeg2000 ||
                            (x >= EXS_JPEGProcess1 && x <= EXS_JPEGProcess14SV1);
     if (!decodable)
       return pf.skip_reason = std::string("transfer syntax '") + xfer.getXferName() + "' cannot be decoded", pf;
@@ -219,6 +316,10 @@ ParsedFile parse_file(const std::string& path) {
   if (!have_iop) return pf.skip_reason = "missing or invalid ImageOrientationPatient (cannot place it in patient space)", pf;
   if (!have_ps) return pf.skip_reason = "missing or invalid PixelSpacing (cannot place it in patient space)", pf;
   if (!(ps[0] > 0.0) || !(ps[1] > 0.0)) return pf.skip_reason = "PixelSpacing is not positive", pf;
+  // Real pixels lie between a micrometre and a metre; anything else is a corrupt value that
+  // would render as a blank image.
+  if (ps[0] < 1e-3 || ps[1] < 1e-3 || ps[0] > 1e3 || ps[1] > 1e3)
+    return pf.skip_reason = "implausible PixelSpacing " + fmt(ps[0]) + "\\" + fmt(ps[1]) + " mm", pf;
   s.row_cosine = {iop[0], iop[1], iop[2]};
   s.column_cosine = {iop[3], iop[4], iop[5]};
   s.row_spacing_mm = ps[0];
@@ -227,22 +328,32 @@ ParsedFile parse_file(const std::string& path) {
   get_double(ds, DCM_GantryDetectorTilt, s.gantry_tilt_tag_deg);
 
   double slope = 1.0, intercept = 0.0;
+  // Present but unreadable ("abc", NaN) is not 1: the values would be wrong.
+  for (const auto& key : {DCM_RescaleSlope, DCM_RescaleIntercept, DCM_DoseGridScaling})
+    if (ds->tagExistsWithValue(key)) {
+      double v = 0.0;
+      if (!get_double(ds, key, v))
+        return pf.skip_reason = std::string("unreadable ") + DcmTag(key).getTagName() + " '" + get_string(ds, key) + "'", pf;
+    }
   get_double(ds, DCM_RescaleSlope, slope);
   get_double(ds, DCM_RescaleIntercept, intercept);
   if (s.modality == "RTDOSE") get_double(ds, DCM_DoseGridScaling, slope);
+  if (slope == 0.0) return pf.skip_reason = "RescaleSlope is 0 (every voxel would be the intercept)", pf;
   const std::string sop = get_string(ds, DCM_SOPInstanceUID);
   const int instance = get_int(ds, DCM_InstanceNumber, 0);
 
-  auto add_slice = [&](int frame, const double* ipp, double sl, double in) {
+  auto add_slice = [&](int frame, const double* ipp, double sl, double in, int tile = -1) {
     DicomSlice sl_;
     sl_.file = path;
     sl_.frame = frame;
+    sl_.tile = tile;
     sl_.position_mm = {ipp[0], ipp[1], ipp[2]};
     sl_.slope = sl;
     sl_.intercept = in;
     sl_.instance_number = instance;
     pf.slices.push_back(sl_);
-    pf.sop_uids.push_back(sop.empty() ? path + "#" + std::to_string(frame) : sop + "#" + std::to_string(frame));
+    const std::string id = "#" + std::to_string(frame) + (tile >= 0 ? "." + std::to_string(tile) : "");
+    pf.sop_uids.push_back((sop.empty() ? path : sop) + id);
   };
 
   double ipp[3];
@@ -250,6 +361,13 @@ ParsedFile parse_file(const std::string& path) {
     if (!get_doubles(ds, DCM_ImagePositionPatient, ipp, 3) &&
         !get_doubles(find_in_groups(first_frame, DCM_PlanePositionSequence), DCM_ImagePositionPatient, ipp, 3))
       return pf.skip_reason = "missing or invalid ImagePositionPatient (cannot place it in patient space)", pf;
+    if (!plausible_position(ipp)) return pf.skip_reason = "implausible ImagePositionPatient (beyond 1 km)", pf;
+    if (image_type.find("MOSAIC") != std::string::npos) {
+      if (auto why = cut_mosaic(ds, s, ipp, [&](int tile, const double* p) { add_slice(0, p, slope, intercept, tile); });
+          !why.empty())
+        return pf.skip_reason = "Siemens mosaic (ImageType MOSAIC) " + why, pf;
+      return pf;
+    }
     add_slice(0, ipp, slope, intercept);
     return pf;
   }
@@ -259,6 +377,7 @@ ParsedFile parse_file(const std::string& path) {
       DcmItem* fi = sequence_item(ds, DCM_PerFrameFunctionalGroupsSequence, f);
       if (!fi || !get_doubles(find_in_groups(fi, DCM_PlanePositionSequence), DCM_ImagePositionPatient, ipp, 3))
         return pf.skip_reason = "multi-frame file: frame " + std::to_string(f + 1) + " has no position", pf;
+      if (!plausible_position(ipp)) return pf.skip_reason = "implausible ImagePositionPatient (beyond 1 km)", pf;
       double fiop[6];
       if (get_doubles(find_in_groups(fi, DCM_PlaneOrientationSequence), DCM_ImageOrientationPatient, fiop, 6))
         for (int a = 0; a < 6; ++a)
@@ -282,6 +401,7 @@ ParsedFile parse_file(const std::string& path) {
     if (have_offsets) {
       for (int f = 0; f < frames; ++f) {
         const double p[3] = {ipp[0] + offsets[f] * n.x, ipp[1] + offsets[f] * n.y, ipp[2] + offsets[f] * n.z};
+        if (!plausible_position(p)) return pf.skip_reason = "implausible ImagePositionPatient or GridFrameOffsetVector", pf;
         add_slice(f, p, slope, intercept);
       }
       return pf;
@@ -289,6 +409,111 @@ ParsedFile parse_file(const std::string& path) {
   }
   pf.skip_reason = "multi-frame file without per-frame positions (cine or capture), not a volume";
   return pf;
+}
+
+// Decodes the stack's frames one at a time, keeping one dataset open (files are visited in slice
+// order); JPEG 2000 files are decoded whole by GDCM once. A mosaic's frame is the whole mosaic.
+class FrameReader {
+ public:
+  explicit FrameReader(const DicomStack& s)
+      : s_(s),
+        stored_rows_(s.mosaic_rows ? s.mosaic_rows : s.rows),
+        stored_columns_(s.mosaic_columns ? s.mosaic_columns : s.columns),
+        frame_bytes_(std::size_t(stored_rows_) * std::size_t(stored_columns_) * std::size_t(s.bits_allocated / 8)) {}
+
+  // The stored bytes of `frame` of `file`, or the problem (naming the file).
+  Result<const std::vector<unsigned char>*> frame(const std::string& file, int frame) {
+    if (file == cached_file_ && frame == cached_frame_) return &buffer_;
+    if (file != open_path_) {
+      ff_ = std::make_unique<DcmFileFormat>();
+      const OFCondition st = ff_->loadFile(file.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect);
+      if (st.bad()) return Error{file + ": unreadable DICOM (" + std::string(st.text()) + ")"};
+      open_path_ = file;
+      start_fragment_ = 0;
+      last_frame_ = -1;
+      j2k_.clear();
+    }
+    cached_file_.clear();
+    buffer_.resize(frame_bytes_);
+    DcmDataset* ds = ff_->getDataset();
+    if (s_.jpeg2000) {
+      if (j2k_.empty()) {
+        const int frames = std::max(get_int(ds, DCM_NumberOfFrames, 1), 1);
+        auto all = decode_jpeg2000_frames(file, frame_bytes_ * std::size_t(frames));
+        if (!all) return Error{file + ": " + all.error()};
+        j2k_ = std::move(*all);
+      }
+      if (std::size_t(frame + 1) * frame_bytes_ > j2k_.size()) return Error{file + ": frame " + std::to_string(frame + 1) + " is missing"};
+      std::memcpy(buffer_.data(), j2k_.data() + std::size_t(frame) * frame_bytes_, frame_bytes_);
+    } else {
+      DcmElement* pixel = nullptr;
+      if (ds->findAndGetElement(DCM_PixelData, pixel).bad() || !pixel) return Error{file + ": missing pixel data"};
+      // The fragment hint is only valid for the next frame; otherwise DCMTK finds the fragment.
+      if (frame != last_frame_ + 1) start_fragment_ = 0;
+      OFString colour_model;
+      const OFCondition fst = pixel->getUncompressedFrame(ds, Uint32(frame), start_fragment_, buffer_.data(),
+                                                          Uint32(buffer_.size()), colour_model, nullptr);
+      if (fst.bad())
+        return Error{file + ": cannot decode frame " + std::to_string(frame + 1) + " (" + std::string(fst.text()) + ")"};
+      last_frame_ = frame;
+    }
+    cached_file_ = file;
+    cached_frame_ = frame;
+    return &buffer_;
+  }
+
+  // The slice's own rows x columns bytes (its tile of a mosaic).
+  Result<std::vector<unsigned char>> slice_bytes(const DicomSlice& sl) {
+    auto f = frame(sl.file, sl.frame);
+    if (!f) return Error{f.error()};
+    if (sl.tile < 0) return **f;
+    const std::size_t bytes = std::size_t(s_.bits_allocated / 8);
+    const int grid = s_.mosaic_columns / s_.columns;
+    const std::size_t x0 = std::size_t(sl.tile % grid) * std::size_t(s_.columns);
+    const std::size_t y0 = std::size_t(sl.tile / grid) * std::size_t(s_.rows);
+    std::vector<unsigned char> out(std::size_t(s_.rows) * std::size_t(s_.columns) * bytes);
+    for (int j = 0; j < s_.rows; ++j)
+      std::memcpy(out.data() + std::size_t(j) * std::size_t(s_.columns) * bytes,
+                  (*f)->data() + ((y0 + std::size_t(j)) * std::size_t(stored_columns_) + x0) * bytes,
+                  std::size_t(s_.columns) * bytes);
+    return out;
+  }
+
+ private:
+  const DicomStack& s_;
+  int stored_rows_, stored_columns_;
+  std::size_t frame_bytes_;
+  std::string open_path_;
+  std::unique_ptr<DcmFileFormat> ff_;
+  Uint32 start_fragment_ = 0;
+  int last_frame_ = -1;
+  std::vector<char> j2k_;
+  std::vector<unsigned char> buffer_;
+  std::string cached_file_;
+  int cached_frame_ = -1;
+};
+
+bool same_file_bytes(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  if (fs::file_size(a, ec) != fs::file_size(b, ec)) return false;
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  std::vector<char> ba(1 << 16), bb(1 << 16);
+  while (fa && fb) {
+    fa.read(ba.data(), std::streamsize(ba.size()));
+    fb.read(bb.data(), std::streamsize(bb.size()));
+    if (fa.gcount() != fb.gcount() || std::memcmp(ba.data(), bb.data(), std::size_t(fa.gcount())) != 0) return false;
+  }
+  return true;
+}
+
+// Two slices that claim the same SOP instance: copies when their pixels agree (the files may
+// differ in other attributes); an unreadable one counts as different.
+bool same_pixels(const DicomStack& s, const DicomSlice& a, const DicomSlice& b) {
+  if (a.file == b.file || same_file_bytes(a.file, b.file)) return true;
+  FrameReader ra(s), rb(s);
+  auto pa = ra.slice_bytes(a);
+  auto pb = rb.slice_bytes(b);
+  return pa.ok() && pb.ok() && *pa == *pb;
 }
 
 // Whether two images can share one voxel grid: same series, size, pixel format and (within
@@ -306,7 +531,7 @@ bool same_stack(const DicomStack& a, const DicomStack& b) {
 }
 
 // Sorts the slices and derives the voxel grid, or says why there is none.
-void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
+void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids, const DicomOptions& options) {
   if (s.localizer) {
     s.problem = "localizer/scout images, not a volume";
     return;
@@ -338,6 +563,11 @@ void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
                     kept[it->second].file + ", " + s.slices[i].file;
         return;
       }
+      if (!same_pixels(s, kept[it->second], s.slices[i])) {
+        s.problem = "two files claim the same image (SOP instance " + sop_uids[i] + ") with different pixel data: " +
+                    kept[it->second].file + ", " + s.slices[i].file;
+        return;
+      }
       ++dropped;
     }
     if (dropped) s.notes.push_back(std::to_string(dropped) + " duplicate copies of the same images ignored");
@@ -347,6 +577,7 @@ void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
   std::stable_sort(s.slices.begin(), s.slices.end(),
                    [&](const DicomSlice& a, const DicomSlice& b) { return along(a) < along(b); });
   const std::size_t count = s.slices.size();
+  std::size_t out_count = count;  // slices of the output grid (more when resampled)
   auto& g = s.geometry;
   g.dims = {s.columns, s.rows, int(count)};
   g.direction = glm::dmat3(row, col, n);
@@ -403,14 +634,28 @@ void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
         if (!close(gaps[k], m))
           example = ", e.g. " + fmt(gaps[k]) + " mm between " + fmt(along(s.slices[k]), 6) + " and " +
                     fmt(along(s.slices[k + 1]), 6) + " mm";
-      s.problem = "non-uniform slice spacing: gaps from " + fmt(gmin) + " to " + fmt(gmax) + " mm (usual " + fmt(m) +
-                  " mm" + example + "; positions drift up to " + fmt(drift) + " mm from a regular grid)";
-      return;
+      const std::string range = "gaps from " + fmt(gmin) + " to " + fmt(gmax) + " mm (usual " + fmt(m) + " mm" + example;
+      if (options.strict_spacing) {
+        s.problem = "non-uniform slice spacing: " + range + "; positions drift up to " + fmt(drift) +
+                    " mm from a regular grid)";
+        return;
+      }
+      // Resampled along the normal at (at most) the smallest gap, so no part of the stack loses detail;
+      // a few very close slices must not blow the grid up, hence at most 4x the slice count.
+      const double span = along(s.slices.back()) - along(s.slices.front());
+      const double target = std::max(gmin, span / (4.0 * double(count - 1)));
+      out_count = std::size_t(std::ceil(span / target - 1e-6)) + 1;
+      dz = span / double(out_count - 1);
+      s.resampled = true;
+      s.slice_z_mm.resize(count);
+      for (std::size_t k = 0; k < count; ++k) s.slice_z_mm[k] = along(s.slices[k]) - along(s.slices[0]);
+      s.notes.push_back("variable slice spacing (" + range + "): resampled linearly along the normal onto " +
+                        std::to_string(out_count) + " slices of " + fmt(dz) + " mm");
     }
     const double tol = 0.01 * m + 0.001;
-    if (drift > 0.01)
+    if (drift > 0.01 && !s.resampled)
       s.notes.push_back("slice positions deviate up to " + fmt(drift) + " mm from the regular grid");
-    if (s.slice_thickness_mm > 0.0 && std::abs(s.slice_thickness_mm - dz) > tol)
+    if (s.slice_thickness_mm > 0.0 && std::abs(s.slice_thickness_mm - dz) > tol && !s.resampled)
       s.notes.push_back("slice spacing " + fmt(dz) + " mm from positions (SliceThickness says " +
                         fmt(s.slice_thickness_mm) + " mm)");
 
@@ -435,10 +680,18 @@ void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
         return;
       }
       s.tilt_deg = std::atan(glm::length(slope)) * 180.0 / M_PI;
+      // Scanners tilt their gantry by at most about 30 deg; a larger drift is not a tilt.
+      if (s.tilt_deg > 45.0) {
+        s.problem = "slice positions shift " + fmt(glm::length(inplane(count - 1)) / double(count - 1)) +
+                    " mm in-plane per slice (as a gantry tilt of " + fmt(s.tilt_deg) +
+                    " deg, beyond any scanner's 30 deg); several stacks in one series?";
+        return;
+      }
       const double sa = glm::dot(slope, row) * dz / s.column_spacing_mm;  // columns per slice
       const double sb = glm::dot(slope, col) * dz / s.row_spacing_mm;     // rows per slice
       s.tilt_shift_px_per_slice = {sa, sb};
-      const double last = double(count - 1);
+      s.tilt_shift_px_per_mm = {glm::dot(slope, row) / s.column_spacing_mm, glm::dot(slope, col) / s.row_spacing_mm};
+      const double last = double(out_count - 1);
       const double amin = std::min(0.0, last * sa), amax = std::max(0.0, last * sa);
       const double bmin = std::min(0.0, last * sb), bmax = std::max(0.0, last * sb);
       s.tilt_origin_px = {-amin, -bmin};
@@ -453,6 +706,7 @@ void check_stack(DicomStack& s, const std::vector<std::string>& sop_uids) {
                         " deg but the positions lie along the normal: no correction needed");
     }
   }
+  g.dims.z = int(out_count);
   g.spacing_mm = {s.column_spacing_mm, s.row_spacing_mm, dz};
   if (auto why = g.validate(); !why.empty()) s.problem = why;
 }
@@ -522,6 +776,14 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
   Volume vol;
   vol.geometry = g;
   vol.modality = s.modality;
+  const std::size_t plane_in = std::size_t(s.rows) * std::size_t(s.columns);
+  const std::size_t stored = std::size_t(s.mosaic_rows ? s.mosaic_rows : s.rows) *
+                             std::size_t(s.mosaic_columns ? s.mosaic_columns : s.columns) * std::size_t(s.bits_allocated / 8);
+  // The peak: the voxels, two decoded planes and one stored frame.
+  if (auto why = check_memory(std::uint64_t(g.voxel_count()) * sizeof(T) + 2 * plane_in * sizeof(double) + 2 * stored,
+                              "the voxels");
+      !why.empty())
+    return Error{s.slices.front().file + ": " + why};
   std::vector<T> voxels;
   try {
     voxels.assign(g.voxel_count(), T{});
@@ -530,10 +792,7 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
                  std::to_string(g.dims.y) + "x" + std::to_string(g.dims.z) + " volume"};
   }
   const PixelDecoder dec(s);
-  const std::size_t plane_in = std::size_t(s.rows) * std::size_t(s.columns);
   const std::size_t plane_out = std::size_t(g.dims.x) * std::size_t(g.dims.y);
-  std::vector<unsigned char> frame(plane_in * std::size_t(dec.bytes));
-  std::vector<double> values(plane_in);
   const bool tilted = s.tilt_deg != 0.0;
   const double fill = s.modality == "CT" ? -1024.0 : 0.0;
 
@@ -548,59 +807,82 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
     }
   };
 
-  // Frames of one file are read through one dataset; files are visited in slice order.
-  std::string open_path;
-  std::unique_ptr<DcmFileFormat> ff;
-  Uint32 start_fragment = 0;
-  int last_frame = -1;
-  for (std::size_t k = 0; k < s.slices.size(); ++k) {
-    if (control && control->cancelled()) return Error{s.slices[k].file + ": loading cancelled"};
-    const DicomSlice& sl = s.slices[k];
-    if (sl.file != open_path) {
-      ff = std::make_unique<DcmFileFormat>();
-      const OFCondition st = ff->loadFile(sl.file.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect);
-      if (st.bad()) return Error{sl.file + ": unreadable DICOM (" + std::string(st.text()) + ")"};
-      open_path = sl.file;
-      start_fragment = 0;
-      last_frame = -1;
-    }
-    DcmDataset* ds = ff->getDataset();
-    DcmElement* pixel = nullptr;
-    if (ds->findAndGetElement(DCM_PixelData, pixel).bad() || !pixel)
-      return Error{sl.file + ": missing pixel data"};
-    // The fragment hint is only valid for the next frame; otherwise DCMTK finds the fragment.
-    if (sl.frame != last_frame + 1) start_fragment = 0;
-    OFString colour_model;
-    const OFCondition fst = pixel->getUncompressedFrame(ds, Uint32(sl.frame), start_fragment, frame.data(),
-                                                        Uint32(frame.size()), colour_model, nullptr);
-    if (fst.bad())
-      return Error{sl.file + ": cannot decode frame " + std::to_string(sl.frame + 1) + " (" + std::string(fst.text()) +
-                   ")"};
-    last_frame = sl.frame;
-    for (std::size_t i = 0; i < plane_in; ++i) values[i] = dec(frame.data(), i) * sl.slope + sl.intercept;
+  // Input slices decoded into rescaled planes; two are kept for the interpolation between them.
+  FrameReader reader(s);
+  struct Plane {
+    std::size_t index = std::size_t(-1);
+    std::vector<double> values;
+  };
+  Plane planes[2];
+  auto decode_into = [&](Plane& p, std::size_t index) -> std::string {
+    const DicomSlice& sl = s.slices[index];
+    auto bytes = reader.slice_bytes(sl);
+    if (!bytes) return bytes.error();
+    p.values.resize(plane_in);
+    for (std::size_t i = 0; i < plane_in; ++i) p.values[i] = dec(bytes->data(), i) * sl.slope + sl.intercept;
+    p.index = index;
+    return {};
+  };
+  auto get_plane = [&](std::size_t index) -> Result<const Plane*> {
+    for (auto& p : planes)
+      if (p.index == index) return &p;
+    // Replace the plane with the smaller index: the walk only moves forward.
+    Plane& victim = planes[0].index == std::size_t(-1) ? planes[0]
+                    : planes[1].index == std::size_t(-1) ? planes[1]
+                    : (planes[0].index < planes[1].index ? planes[0] : planes[1]);
+    if (auto why = decode_into(victim, index); !why.empty()) return Error{why};
+    return &victim;
+  };
+  // Bilinear sample of an input plane whose first pixel sits at (ox, oy) of the output grid.
+  auto sample = [&](const std::vector<double>& values, double ox, double oy, int i, int j) {
+    const double x = double(i) - ox, y = double(j) - oy;
+    if (!(x >= -1e-9 && y >= -1e-9 && x <= s.columns - 1 + 1e-9 && y <= s.rows - 1 + 1e-9)) return fill;
+    const int x0 = std::min(int(std::floor(x)), s.columns - 1), y0 = std::min(int(std::floor(y)), s.rows - 1);
+    const int x1 = std::min(x0 + 1, s.columns - 1), y1 = std::min(y0 + 1, s.rows - 1);
+    const double fx = std::clamp(x - x0, 0.0, 1.0), fy = std::clamp(y - y0, 0.0, 1.0);
+    auto at = [&](int xi, int yi) { return values[std::size_t(yi) * std::size_t(s.columns) + std::size_t(xi)]; };
+    return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
+  };
 
-    T* out = voxels.data() + k * plane_out;
-    if (!tilted) {
-      for (std::size_t i = 0; i < plane_in; ++i) out[i] = store(values[i]);
+  std::size_t a = 0;  // resampled: the input slice at or below the output slice
+  for (int k = 0; k < g.dims.z; ++k) {
+    if (control && control->cancelled()) return Error{s.slices[std::min<std::size_t>(a, s.slices.size() - 1)].file + ": loading cancelled"};
+    T* out = voxels.data() + std::size_t(k) * plane_out;
+    if (!s.resampled) {
+      auto p = get_plane(std::size_t(k));
+      if (!p) return Error{p.error()};
+      const std::vector<double>& values = (*p)->values;
+      if (!tilted) {
+        for (std::size_t i = 0; i < plane_in; ++i) out[i] = store(values[i]);
+      } else {
+        // Output (i', j') in slice k comes from source (i' - ox - k*sa, j' - oy - k*sb).
+        const double ox = s.tilt_origin_px.x + double(k) * s.tilt_shift_px_per_slice.x;
+        const double oy = s.tilt_origin_px.y + double(k) * s.tilt_shift_px_per_slice.y;
+        for (int j = 0; j < g.dims.y; ++j)
+          for (int i = 0; i < g.dims.x; ++i) out[std::size_t(j) * std::size_t(g.dims.x) + std::size_t(i)] = store(sample(values, ox, oy, i, j));
+      }
     } else {
-      // Output (i', j') in slice k comes from source (i' - ox - k*sa, j' - oy - k*sb).
-      const double ox = s.tilt_origin_px.x + double(k) * s.tilt_shift_px_per_slice.x;
-      const double oy = s.tilt_origin_px.y + double(k) * s.tilt_shift_px_per_slice.y;
+      const double z = double(k) * g.spacing_mm.z;
+      while (a + 2 < s.slices.size() && s.slice_z_mm[a + 1] <= z) ++a;
+      const double za = s.slice_z_mm[a], zb = s.slice_z_mm[a + 1];
+      const double t = std::clamp((z - za) / (zb - za), 0.0, 1.0);
+      auto pa = get_plane(a);
+      if (!pa) return Error{pa.error()};
+      auto pb = get_plane(a + 1);
+      if (!pb) return Error{pb.error()};
+      const std::vector<double>& va = (*pa)->values;
+      const std::vector<double>& vb = (*pb)->values;
+      const double oxa = s.tilt_origin_px.x + za * s.tilt_shift_px_per_mm.x, oya = s.tilt_origin_px.y + za * s.tilt_shift_px_per_mm.y;
+      const double oxb = s.tilt_origin_px.x + zb * s.tilt_shift_px_per_mm.x, oyb = s.tilt_origin_px.y + zb * s.tilt_shift_px_per_mm.y;
       for (int j = 0; j < g.dims.y; ++j)
         for (int i = 0; i < g.dims.x; ++i) {
-          const double x = double(i) - ox, y = double(j) - oy;
-          double v = fill;
-          if (x >= -1e-9 && y >= -1e-9 && x <= s.columns - 1 + 1e-9 && y <= s.rows - 1 + 1e-9) {
-            const int x0 = std::min(int(std::floor(x)), s.columns - 1), y0 = std::min(int(std::floor(y)), s.rows - 1);
-            const int x1 = std::min(x0 + 1, s.columns - 1), y1 = std::min(y0 + 1, s.rows - 1);
-            const double fx = std::clamp(x - x0, 0.0, 1.0), fy = std::clamp(y - y0, 0.0, 1.0);
-            auto at = [&](int xi, int yi) { return values[std::size_t(yi) * s.columns + xi]; };
-            v = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
-          }
-          out[std::size_t(j) * g.dims.x + i] = store(v);
+          const double v = tilted ? (1 - t) * sample(va, oxa, oya, i, j) + t * sample(vb, oxb, oyb, i, j)
+                                  : (1 - t) * va[std::size_t(j) * std::size_t(s.columns) + std::size_t(i)] +
+                                        t * vb[std::size_t(j) * std::size_t(s.columns) + std::size_t(i)];
+          out[std::size_t(j) * std::size_t(g.dims.x) + std::size_t(i)] = store(v);
         }
     }
-    if (control) control->report(double(k + 1) / double(s.slices.size()), "reading slices");
+    if (control) control->report(double(k + 1) / double(g.dims.z), "reading slices");
   }
   vol.voxels = std::move(voxels);
   return vol;
@@ -617,7 +899,7 @@ bool is_dicom_file(const std::string& path) {
   return ff.loadFileUntilTag(path.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect, DCM_PixelData).good();
 }
 
-Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control) {
+Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control, const DicomOptions& options) {
   init_dcmtk();
   std::error_code ec;
   if (!fs::exists(path, ec)) return Error{path + ": not found"};
@@ -680,13 +962,14 @@ Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control
     for (std::size_t i = 0; i < keys.size(); ++i) {
       DicomStack& s = stacks[keys[i]];
       s.id = keys.size() == 1 ? uid : uid + "#" + std::to_string(i + 1);
-      check_stack(s, sops[keys[i]]);
+      check_stack(s, sops[keys[i]], options);
       if (keys.size() > 1 && !s.localizer)
         s.notes.push_back("series " + uid + " holds " + std::to_string(keys.size()) +
                           " stacks of different orientation or image size");
-      if (auto l = lost.find(uid); l != lost.end() && s.problem.empty() && !s.localizer)
+      // A lost file explains a gap the geometry check sees: name the file first.
+      if (auto l = lost.find(uid); l != lost.end() && !s.localizer)
         s.problem = std::to_string(l->second.size()) + " file(s) of this series could not be used (" + l->second.front() +
-                    ")";
+                    ")" + (s.problem.empty() ? "" : "; " + s.problem);
     }
   }
   // A series whose every file was bad still shows up, so the user sees why it is missing.
@@ -766,8 +1049,9 @@ Result<Volume> load_dicom_stack(const DicomStack& s, const LoadControl* control)
   return Error{where + ": unsupported pixel format"};
 }
 
-Result<Volume> read_dicom_volume(const std::string& path, const std::string& series_id, const LoadControl* control) {
-  auto scan = scan_dicom(path, control);
+Result<Volume> read_dicom_volume(const std::string& path, const std::string& series_id, const LoadControl* control,
+                                 const DicomOptions& options) {
+  auto scan = scan_dicom(path, control, options);
   if (!scan) return Error{scan.error()};
   auto stack = select_dicom_stack(*scan, series_id);
   if (!stack) return Error{stack.error()};

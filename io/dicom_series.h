@@ -12,21 +12,39 @@
 // row cosine, the column cosine and the normal, so oblique stacks keep their orientation.
 //
 // What is detected and what is done (never a silently wrong volume):
-//   duplicate positions        refused (identical copies of one SOP instance are dropped, noted)
-//   missing slices             refused (a gap of about n× the usual spacing)
-//   non-uniform spacing        refused (a gap differs from the usual one by more than 10%, or a
-//                              position lies more than 0.1 slice off the regular grid; smaller
-//                              deviations, e.g. positions written with few decimals, are noted)
-//   gantry/detector tilt       loaded: each slice is shifted in-plane (bilinear) onto a grid
-//                              whose third axis is the normal; the grid grows to keep all data;
-//                              integer voxels are rounded. Noted with the tilt angle.
+//   duplicate positions        refused (copies of one SOP instance with identical pixels are
+//                              dropped, noted; the same SOP instance with different pixels is
+//                              refused, naming both files)
+//   missing slices             refused (every gap a whole multiple of the smallest, some 2x or
+//                              more), naming the first gap
+//   variable slice spacing     resampled (linear along the normal, as dcm2niix and 3D Slicer do)
+//                              onto an equidistant grid whose spacing is the smallest gap (no
+//                              detail along the normal is lost anywhere), at most 4x the slice
+//                              count; noted with the range of gaps. Refused instead with
+//                              DicomOptions::strict_spacing. Positions within 0.1 slice of a
+//                              regular grid (few decimals) count as regular, noted.
+//   gantry/detector tilt       loaded up to 45 deg: each slice is shifted in-plane (bilinear)
+//                              onto a grid whose third axis is the normal; the grid grows to keep
+//                              all data; integer voxels are rounded. Noted with the tilt angle.
+//                              A larger in-plane drift is not a tilt: refused.
+//   Siemens mosaics            (ImageType MOSAIC) cut into their tiles: NumberOfImagesInMosaic
+//                              and SliceNormalVector from the CSA header, the tile grid from the
+//                              image size, the first slice's position corrected from the mosaic's
+//                              corner to the tile's (as dcm2niix and nibabel do), the spacing from
+//                              SpacingBetweenSlices or SliceThickness; refused, naming the
+//                              mosaic, when the CSA header is missing or incomplete
+//   JPEG 2000                  decoded through GDCM (OpenJPEG), lossless voxel-exact
+//   implausible geometry       PixelSpacing outside 0.001..1000 mm, positions beyond 1e6 mm,
+//                              unreadable or zero RescaleSlope, rescaled values beyond 1e30:
+//                              the file is skipped with the reason
 //   positions not on a line    refused
 //   mixed sizes/orientations   separate stacks ("UID#n"), each loadable on its own
 //   localizer images           own stack, refused as a volume, noted
 //   multi-frame files          loaded when each frame has a position (enhanced CT/MR per-frame
 //                              functional groups, or GridFrameOffsetVector as in RT dose);
 //                              otherwise refused
-//   unreadable files           listed as skipped; a series that lost a file is refused
+//   unreadable files           listed as skipped; a series that lost a file is refused, naming
+//                              the file and why (e.g. truncated)
 // Voxels: stored values × RescaleSlope + RescaleIntercept (CT in HU). When every slope and
 // intercept is integral the volume stays integer (int16 for CT, uint8/uint16 when the values
 // fit), otherwise float. Slices are decoded straight into the final voxel buffer.
@@ -45,6 +63,7 @@ namespace rvx {
 struct DicomSlice {
   std::string file;
   int frame = 0;
+  int tile = -1;                // Siemens mosaic: the tile of the frame this slice is cut from
   glm::dvec3 position_mm{0.0};  // ImagePositionPatient of the first pixel, LPS
   double slope = 1.0, intercept = 0.0;
   int instance_number = 0;
@@ -70,7 +89,15 @@ struct DicomStack {
   VolumeGeometry geometry;
   double tilt_deg = 0.0;
   glm::dvec2 tilt_shift_px_per_slice{0.0};  // in-plane shift (columns, rows) from slice k to k+1
+  glm::dvec2 tilt_shift_px_per_mm{0.0};     // the same per mm along the normal
   glm::dvec2 tilt_origin_px{0.0};           // first slice's offset in the resampled grid
+  // Variable spacing: the output slices are interpolated along the normal between the input
+  // slices at `slice_z_mm` (from the first); otherwise output slice k is input slice k.
+  bool resampled = false;
+  std::vector<double> slice_z_mm;
+  // Siemens mosaic: the stored image (mosaic_columns x mosaic_rows) holds tiles of columns x rows.
+  int mosaic_columns = 0, mosaic_rows = 0;
+  bool jpeg2000 = false;  // pixel data decoded by GDCM
   std::vector<std::string> notes;  // conditions found and handled
   std::string problem;             // non-empty: cannot be loaded as a volume, and why
   bool loadable() const { return problem.empty(); }
@@ -87,9 +114,15 @@ struct DicomScan {
   std::vector<DicomSkippedFile> skipped;  // not DICOM, not an image, unreadable
 };
 
+struct DicomOptions {
+  // Refuse variable slice spacing instead of resampling it.
+  bool strict_spacing = false;
+};
+
 // Scans a folder recursively, or a single file. Errors only for a path that does not exist or
 // a cancelled scan; bad files are listed in `skipped` and bad stacks carry a `problem`.
-Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control = nullptr);
+Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control = nullptr,
+                             const DicomOptions& options = {});
 
 // The stack `id` names (a stack id, or a SeriesInstanceUID with one volume stack); with an
 // empty id the only stack that is not a localizer. The message lists the choices otherwise.
@@ -99,7 +132,7 @@ Result<Volume> load_dicom_stack(const DicomStack& stack, const LoadControl* cont
 
 // scan + select + load.
 Result<Volume> read_dicom_volume(const std::string& path, const std::string& series_id = {},
-                                 const LoadControl* control = nullptr);
+                                 const LoadControl* control = nullptr, const DicomOptions& options = {});
 
 // True if the file starts with the DICOM preamble ("DICM" at byte 128) or DCMTK can parse it.
 bool is_dicom_file(const std::string& path);

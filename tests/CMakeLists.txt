@@ -42,7 +42,7 @@ find_package(ZLIB REQUIRED)
 find_package(nlohmann_json REQUIRED)
 add_library(rvx_dicom_test_writer STATIC io/dicom_test_writer.h io/dicom_test_writer.cpp)
 target_link_libraries(rvx_dicom_test_writer PUBLIC glm::glm DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls)
-rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp
+rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp io/dicom_reader_test.cpp
          LIBS rvx_io rvx_dicom_test_writer)
 target_include_directories(dicom_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
 rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/mesh_reader_test.cpp io/volume_reader_test.cpp

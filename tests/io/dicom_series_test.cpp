@@ -231,7 +231,10 @@ TEST(DicomSeries, NonUniformSpacingIsRefused) {
     p.position.z = st.origin.z + std::vector<double>{0, 1, 2, 3.5, 4.5}[std::size_t(s)];
     rvx::test::write_dicom(dir / ("s" + std::to_string(s) + ".dcm"), p);
   }
-  const std::string why = load_error(dir.str());
+  // Refused only with strict spacing; the default resamples it (dicom_reader_test.cpp).
+  auto v = read_dicom_volume(dir.str(), {}, nullptr, DicomOptions{true});
+  ASSERT_FALSE(v.ok());
+  const std::string why = v.error();
   EXPECT_NE(why.find("non-uniform slice spacing"), std::string::npos) << why;
   EXPECT_NE(why.find("1.5 mm"), std::string::npos) << why;
 }
@@ -549,7 +552,7 @@ TEST(DicomSeries, BadFilesAreSkippedAndTheGoodSeriesStillLoads) {
   EXPECT_EQ(reason("empty.dcm"), "file is empty");
   EXPECT_EQ(reason("README.txt"), "not a DICOM file");
   EXPECT_EQ(reason("DICOMDIR.bin"), "not a DICOM file");
-  EXPECT_NE(reason("66_img0.dcm").find("unreadable DICOM"), std::string::npos) << reason("66_img0.dcm");
+  EXPECT_NE(reason("66_img0.dcm").find("truncated or damaged DICOM"), std::string::npos) << reason("66_img0.dcm");
   EXPECT_EQ(reason("66_img1.dcm"), "missing pixel data");
   EXPECT_NE(reason("66_img2.dcm").find("missing or invalid ImagePositionPatient"), std::string::npos);
   // The broken series is refused, naming a lost file; the good one loads exactly.
@@ -649,11 +652,10 @@ TEST(DicomCorpus, CtSmallIsInHounsfieldUnits) {
 
 TEST(DicomCorpus, BrokenFilesGiveOneClearError) {
   const auto err = [](const std::string& name) { return load_error(kPydicom + "/" + name); };
-  EXPECT_NE(err("MR_truncated.dcm").find("MR_truncated.dcm: unreadable DICOM"), std::string::npos);
+  EXPECT_NE(err("MR_truncated.dcm").find("MR_truncated.dcm: truncated or damaged DICOM"), std::string::npos);
   EXPECT_NE(err("badVR.dcm").find("badVR.dcm: invalid value '1A' for NumberOfFrames"), std::string::npos)
       << err("badVR.dcm");
   EXPECT_NE(err("no_meta.dcm").find("no_meta.dcm: not a DICOM file"), std::string::npos);
-  EXPECT_NE(err("MR_small_jp2klossless.dcm").find("'JPEG 2000 (Lossless only)' cannot be decoded"), std::string::npos);
   EXPECT_NE(err("SC_rgb_rle.dcm").find("colour image"), std::string::npos);
 }
 
@@ -704,7 +706,9 @@ TEST(DicomSeries, SlowDriftIsRefused) {
     p.position.z = st.origin.z + s * 1.0 + (s > 5 ? (s - 5) * 0.08 : 0.0);  // gaps 1.0 then 1.08
     rvx::test::write_dicom(dir / ("s" + std::to_string(s) + ".dcm"), p);
   }
-  const std::string why = load_error(dir.str());
+  auto v = read_dicom_volume(dir.str(), {}, nullptr, DicomOptions{true});
+  ASSERT_FALSE(v.ok());
+  const std::string why = v.error();
   EXPECT_NE(why.find("non-uniform slice spacing"), std::string::npos) << why;
 }
 
