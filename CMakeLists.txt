@@ -20,12 +20,27 @@ endif()
 option(RVX_BUILD_GUI "Build the Qt application" ON)
 option(RVX_BUILD_TESTS "Build the tests" ON)
 option(RVX_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Sanitizer builds (a second build tree; docs/robustness.md). RVX_SANITIZE: "address,undefined"
+# or "thread". RVX_FUZZ (clang): libFuzzer harnesses with ASan+UBSan coverage everywhere.
+set(RVX_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread")
+option(RVX_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+if(RVX_FUZZ)
+  set(RVX_SANITIZE "address,undefined")
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(RVX_SANITIZE)
+  add_compile_options(-fsanitize=${RVX_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${RVX_SANITIZE})
+  if(RVX_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
 
 add_subdirectory(libs)
 add_subdirectory(io)

@@ -1,3 +1,8 @@
+add_subdirectory(fuzz)
+if(RVX_FUZZ)
+  return()  # a fuzzing tree builds the harnesses only
+endif()
+
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
