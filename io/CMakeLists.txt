@@ -35,3 +35,15 @@ target_include_directories(rvx_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools PNG::PNG nlohmann_json::nlohmann_json
   DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls ZLIB::ZLIB gdcmMSFF)
 target_compile_definitions(rvx_io PRIVATE _USE_MATH_DEFINES)
+
+# Debian's ITK 5.2 headers recognise only GCC (itk_compiler_detection.h stops with "Unsupported
+# compiler" under clang); the fuzzing tree (clang) builds the files that include ITK as if
+# compiled by a GCC-compatible compiler, which clang is.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  foreach(src volume_io.cpp head_mesh.cpp)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+      set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS
+        "-U__clang__;-U__GNUC__;-D__GNUC__=5;-U__GNUC_MINOR__;-D__GNUC_MINOR__=0;-DGLM_COMPILER=0")
+    endif()
+  endforeach()
+endif()

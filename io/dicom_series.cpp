@@ -265,6 +265,12 @@ ParsedFile parse_file(const std::string& path) {
   if (frames < 1) return pf.skip_reason = "NumberOfFrames is " + std::to_string(frames), pf;
 
   if (s.rows <= 0 || s.columns <= 0) return pf.skip_reason = "missing or zero Rows/Columns", pf;
+  // A frame over 1 GiB is no CT or MR slice; a tiny compressed file claiming one would have the
+  // decoder allocate it first.
+  if (std::uint64_t(s.rows) * std::uint64_t(s.columns) * std::uint64_t(std::max(s.bits_allocated, 8) / 8) > (1ull << 30))
+    return pf.skip_reason = "implausible image size " + std::to_string(s.columns) + "x" + std::to_string(s.rows) +
+                            " (over 1 GiB per frame)", pf;
+  if (frames > 100000) return pf.skip_reason = "implausible NumberOfFrames " + std::to_string(frames), pf;
   if (samples != 1 || (!photometric.empty() && photometric.rfind("MONOCHROME", 0) != 0))
     return pf.skip_reason = "colour image (" + photometric + "), not a scalar volume slice", pf;
   if (s.bits_allocated != 8 && s.bits_allocated != 16 && s.bits_allocated != 32)
@@ -784,6 +790,10 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
                               "the voxels");
       !why.empty())
     return Error{s.slices.front().file + ": " + why};
+  // The first slice is decoded before the volume is allocated: a corrupt compressed file fails
+  // here without the whole volume's memory.
+  FrameReader reader(s);
+  if (auto first = reader.slice_bytes(s.slices.front()); !first) return Error{first.error()};
   std::vector<T> voxels;
   try {
     voxels.assign(g.voxel_count(), T{});
@@ -808,7 +818,6 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
   };
 
   // Input slices decoded into rescaled planes; two are kept for the interpolation between them.
-  FrameReader reader(s);
   struct Plane {
     std::size_t index = std::size_t(-1);
     std::vector<double> values;

@@ -153,6 +153,9 @@ class InflateSource final : public ByteSource {
   std::string why_ = "zlib error";
 };
 
+// The largest expansion deflate can achieve (258-byte matches in 2 bits, plus block overhead).
+constexpr std::uint64_t kMaxDeflateRatio = 1032;
+
 enum class Elem { u8, i8, u16, i16, u32, i32, u64, i64, f32, f64 };
 
 int elem_bytes(Elem e) {
@@ -309,6 +312,16 @@ Result<Volume> read_nifti(const std::string& path, bool gz) {
       return Error{"file holds " + bytes_text(file_size) + " bytes but the header needs " + bytes_text(need) +
                    " (truncated or wrong dims)"};
   }
+  if (gz) {
+    // Deflate expands at most 1032:1, so a file that claims more voxel bytes than that cannot
+    // hold them (a 6 MB .nii.gz claiming 6 GiB): refused before anything is reserved.
+    std::error_code ec;
+    const std::uint64_t compressed = fs::file_size(path, ec);
+    const std::uint64_t need = h->vox_offset + h->data_bytes;
+    if (!ec && need > compressed * kMaxDeflateRatio + 1024)
+      return Error{"file of " + bytes_text(compressed) + " compressed bytes cannot hold the " + bytes_text(need) +
+                   " bytes the header needs (truncated or wrong dims)"};
+  }
   RawLayout l;
   static const std::map<int, Elem> kTypes = {{2, Elem::u8},    {256, Elem::i8},  {4, Elem::i16},   {512, Elem::u16},
                                              {8, Elem::i32},   {768, Elem::u32}, {1024, Elem::i64}, {1280, Elem::u64},
@@ -378,6 +391,9 @@ Result<Volume> read_metaimage(const std::string& path) {
     if (csize > avail)
       return Error{where + " holds " + bytes_text(avail) + " compressed bytes but CompressedDataSize says " + bytes_text(csize) +
                    " (truncated?)"};
+    if (h->data_bytes > csize * kMaxDeflateRatio + 1024)
+      return Error{where + " holds " + bytes_text(csize) + " compressed bytes, which cannot hold the " +
+                   bytes_text(h->data_bytes) + " bytes of voxels the header needs (truncated or wrong DimSize)"};
     if (auto why = check_memory(csize + l.count * output_bytes(l), "the voxels"); !why.empty()) return Error{why};
     std::string compressed(csize, '\0');
     std::ifstream in(data_path, std::ios::binary);

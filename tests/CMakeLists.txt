@@ -75,3 +75,8 @@ add_dependencies(classify_cli_tests rvx)
 
 rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_render)
 add_dependencies(bench_cli_tests rvx)
+
+# Robustness corpus (issue 14): truncated, bit-flipped and hand-made files through rvx.
+rvx_test(robustness_corpus_tests SOURCES apps/rvx_robustness_corpus_test.cpp LIBS rvx_io)
+target_compile_definitions(robustness_corpus_tests PRIVATE RVX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(robustness_corpus_tests rvx)

@@ -154,6 +154,20 @@ TEST(DicomReader, ImplausibleGeometryIsRefused) {
   }
 }
 
+TEST(DicomReader, HugeFramesAreRefusedBeforeDecoding) {
+  Dir d;
+  SliceSpec p = slice(0, 0);
+  p.omit_pixels = true;
+  rvx::test::write_dicom(d / "a.dcm", p);
+  edit(d / "a.dcm", [](DcmDataset* ds) {
+    ds->putAndInsertUint16(DCM_Rows, 40000);
+    ds->putAndInsertUint16(DCM_Columns, 40000);
+    const Uint8 px[4] = {1, 2, 3, 4};
+    ds->putAndInsertUint8Array(DCM_PixelData, px, 4);
+  });
+  EXPECT_EQ(problem(d / "a.dcm"), d / "a.dcm" + ": implausible image size 40000x40000 (over 1 GiB per frame)");
+}
+
 TEST(DicomReader, UnreadableRescaleIsRefused) {
   for (const char* bad : {"abc", "nan", "0"}) {
     Dir d;

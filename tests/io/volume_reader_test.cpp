@@ -142,6 +142,21 @@ TEST(NiftiReader, MultiMemberAndBgzfGzipLoad) {
   EXPECT_EQ(std::get<std::vector<float>>(vol->voxels), v);
 }
 
+TEST(NiftiReader, GzipTooSmallForItsClaimIsRefusedBeforeAllocating) {
+  Dir d;
+  // 2048^3 uint8 = 8 GiB claimed, a few hundred compressed bytes: deflate cannot expand 1032:1.
+  std::string b = float_nifti({});
+  const std::int16_t dims[3] = {2048, 2048, 2048}, u8 = 2, bits = 8;
+  std::memcpy(&b[42], dims, 6);
+  std::memcpy(&b[70], &u8, 2);
+  std::memcpy(&b[72], &bits, 2);
+  b += std::string(4096, '\0');
+  const std::string gz = gzip_member(b);
+  write_bytes(d / "bomb.nii.gz", gz);
+  EXPECT_EQ(read_volume(d / "bomb.nii.gz").error(), d / "bomb.nii.gz" + ": file of " + std::to_string(gz.size()) +
+                                                        " compressed bytes cannot hold the 8589934944 bytes the header needs (truncated or wrong dims)");
+}
+
 TEST(NiftiReader, CorruptMagicIsNotReadAsAnalyze) {
   Dir d;
   std::string b = float_nifti(std::vector<float>(12, 1.f));

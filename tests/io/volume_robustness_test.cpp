@@ -93,9 +93,7 @@ TEST(NiftiRobustness, AbsurdSizesAreRefusedBeforeAllocating) {
   EXPECT_NE(why.find("absurd image size"), std::string::npos) << why;
   const std::string p2 = write_file("big.nii.gz", nifti_bytes(3, {2000, 2000, 1000}), true);
   const std::string w2 = error_of(p2);
-  EXPECT_TRUE(w2.find("uncompressed bytes but the header needs") != std::string::npos ||
-              w2.find("more than this machine") != std::string::npos)
-      << w2;
+  EXPECT_NE(w2.find("compressed bytes cannot hold the 8000000352 bytes the header needs"), std::string::npos) << w2;
 }
 
 TEST(NiftiRobustness, TruncatedDataIsRefused) {
