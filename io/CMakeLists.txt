@@ -1,6 +1,5 @@
 # Readers and writers. The only place that knows file formats and the libraries behind them.
-find_package(ITK REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta ITKIOGDCM
-  ITKThresholding ITKConnectedComponents ITKLabelMap ITKMesh ITKImageGrid ITKBinaryMathematicalMorphology)
+find_package(ITK REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta ITKIOGDCM)
 include(${ITK_USE_FILE})
 find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
@@ -21,18 +20,17 @@ add_library(rvx_io
   transfer_function_io.h transfer_function_io.cpp
   label_table_io.h label_table_io.cpp
   label_volume_io.h label_volume_io.cpp
-  paper_scene.h paper_scene.cpp
   scene_loader.h scene_loader.cpp
   atomic_file.h atomic_file.cpp
+  file_types.h file_types.cpp
   json_document.h
   load_control.h
   dicom_series.h dicom_series.cpp
   siemens_csa.h siemens_csa.cpp
   jpeg2000_frames.h jpeg2000_frames.cpp
-  head_mesh.h head_mesh.cpp
 )
 target_include_directories(rvx_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools PNG::PNG nlohmann_json::nlohmann_json
+target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore PNG::PNG nlohmann_json::nlohmann_json
   DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls ZLIB::ZLIB gdcmMSFF)
 target_compile_definitions(rvx_io PRIVATE _USE_MATH_DEFINES)
 
@@ -40,10 +38,6 @@ target_compile_definitions(rvx_io PRIVATE _USE_MATH_DEFINES)
 # compiler" under clang); the fuzzing tree (clang) builds the files that include ITK as if
 # compiled by a GCC-compatible compiler, which clang is.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  foreach(src volume_io.cpp head_mesh.cpp)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
-      set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS
-        "-U__clang__;-U__GNUC__;-D__GNUC__=5;-U__GNUC_MINOR__;-D__GNUC_MINOR__=0;-DGLM_COMPILER=0")
-    endif()
-  endforeach()
+  set_source_files_properties(volume_io.cpp PROPERTIES COMPILE_OPTIONS
+    "-U__clang__;-U__GNUC__;-D__GNUC__=5;-U__GNUC_MINOR__;-D__GNUC_MINOR__=0;-DGLM_COMPILER=0")
 endif()

@@ -3,6 +3,7 @@
 // partial output file behind.
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "scene/result.h"
 
@@ -15,7 +16,21 @@ Status write_atomically(const std::string& path,
 // Writes `text` to `path` through write_atomically.
 Status write_text_atomically(const std::string& path, const std::string& text);
 
-// "file.ext" -> "ext" in lower case, with ".nii.gz" style double extensions kept whole ("nii.gz").
-std::string file_extension(const std::string& path);
+// One output of a command that writes several: its path and how to write it to a temporary.
+struct PendingOutput {
+  std::string path;
+  std::function<Status(const std::string& temp_path)> write;
+};
+
+// Writes every output to its temporary file, and renames them into place only when all of them
+// succeeded: a failing second output (a stats file) leaves no first one (the PNG) either.
+Status write_together(const std::vector<PendingOutput>& outputs);
+
+// Writes `text` to `file` as it is (for use inside write_atomically / write_together).
+Status write_text_file(const std::string& file, const std::string& text, const std::string& name);
+
+// Checked before any work, so that a bad output path fails fast and nothing is written: empty,
+// or what is wrong ("'x.jpg' must end in .png", "folder 'y' does not exist").
+std::string check_output_path(const std::string& path, const char* extension);
 
 }  // namespace rvx

@@ -922,6 +922,8 @@ Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control
     if (ec) return Error{path + ": cannot list folder (" + ec.message() + ")"};
     std::sort(files.begin(), files.end());
   } else {
+    // A pipe or device would block the read; an empty file is named as such.
+    if (auto why = check_input_file(path, "DICOM"); !why.empty()) return Error{why};
     files.push_back(path);
   }
 
@@ -1024,7 +1026,7 @@ Result<const DicomStack*> select_dicom_stack(const DicomScan& scan, const std::s
       if (!s.localizer) volumes.push_back(&s);
     if (volumes.size() == 1) return volumes.front();
     if (volumes.empty()) return Error{scan.root + ": only localizer images, no volume series:" + list()};
-    return Error{scan.root + ": " + std::to_string(volumes.size()) + " series; choose one with --series:" + list()};
+    return Error{scan.root + ": " + std::to_string(volumes.size()) + " series; choose one with series_uid:" + list()};
   }
   for (const auto& s : scan.stacks)
     if (s.id == id) return &s;
@@ -1033,7 +1035,7 @@ Result<const DicomStack*> select_dicom_stack(const DicomScan& scan, const std::s
     if (s.series_uid == id && !s.localizer) by_uid.push_back(&s);
   if (by_uid.size() == 1) return by_uid.front();
   if (by_uid.size() > 1)
-    return Error{scan.root + ": series " + id + " holds several stacks; choose one with --series:" + list()};
+    return Error{scan.root + ": series " + id + " holds several stacks; choose one with series_uid:" + list()};
   return Error{scan.root + ": no series '" + id + "'; found:" + list()};
 }
 

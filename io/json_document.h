@@ -13,7 +13,8 @@ inline Result<nlohmann::json> parse_json_object(const std::string& text, const s
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond double (1e400)
     return Error{origin + ": not valid JSON (" + std::string(e.what()) + ")"};
   }
   if (!doc.is_object()) return Error{origin + ": expected a JSON object"};

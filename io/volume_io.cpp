@@ -22,6 +22,7 @@
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/file_types.h"
 #include "io/dicom_series.h"
 #include "io/input_file.h"
 #include "io/metaimage_header.h"
@@ -427,8 +428,8 @@ Result<Volume> read_metaimage(const std::string& path) {
 Result<Volume> read_volume_file(const std::string& path) {
   if (auto why = check_input_file(path, "volume"); !why.empty()) return Error{why};
   const std::string ext = file_extension(path);
-  if (ext != "nii" && ext != "nii.gz" && ext != "mha" && ext != "mhd")
-    return Error{path + ": unsupported volume format '." + ext + "' (expected .nii, .nii.gz, .mha, .mhd)"};
+  if (!is_itk_volume_extension(ext))
+    return Error{path + ": unsupported volume format '." + ext + "' (expected " + kItkVolumeExtensions + ")"};
   Result<Volume> vol = Error{""};
   try {
     vol = ext == "mha" || ext == "mhd" ? read_metaimage(path) : read_nifti(path, ext == "nii.gz");
@@ -440,18 +441,21 @@ Result<Volume> read_volume_file(const std::string& path) {
   return vol;
 }
 
-Result<Volume> read_volume(const std::string& path, const std::string& series_id, const LoadControl* control) {
+Result<Volume> read_volume(const std::string& path, const std::string& series_id, const LoadControl* control,
+                           const DicomOptions& dicom) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path, ec)) return Error{path + ": file not found"};
+  if (!fs::is_directory(path, ec))
+    if (auto why = check_input_file(path, "volume"); !why.empty()) return Error{why};
   const std::string ext = file_extension(path);
-  const bool itk_format = ext == "nii" || ext == "nii.gz" || ext == "mha" || ext == "mhd";
+  const bool itk_format = is_itk_volume_extension(ext);
   if (!fs::is_directory(path, ec) && itk_format) {
-    if (!series_id.empty()) return Error{path + ": --series applies to DICOM input only"};
+    if (!series_id.empty()) return field_error("series_uid", path + ": a series applies to DICOM input only");
     return read_volume_file(path);
   }
   if (fs::is_directory(path, ec) || ext == "dcm" || ext == "ima" || is_dicom_file(path))
-    return read_dicom_volume(path, series_id, control);
+    return read_dicom_volume(path, series_id, control, dicom);
   if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0) return Error{path + ": file is empty"};
   return Error{path + ": unsupported volume format" + (ext.empty() ? std::string() : " '." + ext + "'") +
                " (expected a DICOM folder or file, .nii, .nii.gz, .mha or .mhd)"};
@@ -459,8 +463,8 @@ Result<Volume> read_volume(const std::string& path, const std::string& series_id
 
 Status write_volume_file(const std::string& path, const Volume& volume) {
   const std::string ext = file_extension(path);
-  if (ext != "nii" && ext != "nii.gz" && ext != "mha" && ext != "mhd")
-    return Error{path + ": unsupported output format '." + ext + "'"};
+  if (!is_itk_volume_extension(ext))
+    return Error{path + ": unsupported output format '." + ext + "' (expected " + kItkVolumeExtensions + ")"};
   return std::visit(
       [&](const auto& voxels) -> Status {
         using T = typename std::decay_t<decltype(voxels)>::value_type;

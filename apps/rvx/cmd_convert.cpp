@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "io/atomic_file.h"
+#include "io/file_types.h"
 #include "io/volume_io.h"
 #include "progress.h"
 
@@ -12,15 +13,18 @@ namespace rvx::cmd {
 int convert(const Args& args) {
   std::vector<std::string> paths;
   std::string series_id;
+  DicomOptions dicom;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
-      std::cout << "usage: rvx convert INPUT [--series UID] OUT.nii[.gz]\n"
+      std::cout << "usage: rvx convert INPUT [--series UID] [--strict-spacing] OUT.nii[.gz]\n"
                    "Writes the volume as NIfTI (LPS -> RAS in the header; voxel values unchanged, HU for\n"
                    "CT). INPUT: DICOM folder or file, NIfTI or MetaImage. OUT may also be .mha/.mhd.\n";
       return 0;
     }
-    if (a == "--series") {
+    if (a == "--strict-spacing") {
+      dicom.strict_spacing = true;
+    } else if (a == "--series") {
       if (i + 1 >= args.size()) return fail("--series: missing value UID");
       series_id = args[++i];
     } else if (!a.empty() && a[0] == '-') return fail(a + ": unknown option (see rvx convert --help)");
@@ -29,8 +33,7 @@ int convert(const Args& args) {
   if (paths.size() != 2) return fail("convert: expected INPUT and OUT.nii.gz");
   const std::string& out = paths[1];
   const std::string ext = file_extension(out);
-  if (ext != "nii" && ext != "nii.gz" && ext != "mha" && ext != "mhd")
-    return fail(out + ": output must end in .nii, .nii.gz, .mha or .mhd");
+  if (!is_itk_volume_extension(ext)) return fail(out + ": output must end in " + kItkVolumeExtensions);
   namespace fs = std::filesystem;
   const fs::path parent = fs::path(out).has_parent_path() ? fs::path(out).parent_path() : fs::path(".");
   std::error_code ec;
@@ -39,10 +42,10 @@ int convert(const Args& args) {
   Result<Volume> volume = Error{""};
   {
     ProgressBar bar;
-    volume = read_volume(paths[0], series_id, bar.control());
+    volume = read_volume(paths[0], series_id, bar.control(), dicom);
   }
-  if (!volume) return fail(volume.error());
-  if (auto st = write_volume_file(out, *volume); !st) return fail(st.error());
+  if (!volume) return fail(volume.error_value());
+  if (auto st = write_volume_file(out, *volume); !st) return fail(st.error_value());
   const auto& g = volume->geometry;
   std::cout << "wrote " << fs::absolute(out).string() << " (" << g.dims.x << "x" << g.dims.y << "x" << g.dims.z << ", "
             << volume->datatype_name() << ")\n";

@@ -288,3 +288,21 @@ TEST(MetaImageWriter, MhdNamesItsFinalDataFileAndLeavesNoTemporaries) {
   EXPECT_EQ(back->geometry.origin_mm, vol.geometry.origin_mm);
   EXPECT_EQ(back->geometry.spacing_mm, vol.geometry.spacing_mm);
 }
+
+TEST(NiftiReader, AllNanVolumeHasNoFiniteRange) {
+  Dir d;
+  write_bytes(d / "allnan.nii", float_nifti(std::vector<float>(12, kNan)));
+  auto v = read_volume(d / "allnan.nii");
+  ASSERT_TRUE(v.ok()) << v.error();
+  EXPECT_EQ(v->non_finite_count(), 12u);
+  EXPECT_EQ(v->value_range(), (std::pair<double, double>{0.0, 0.0}));
+  std::vector<float> some(12, 5.f);
+  some[3] = kNan;
+  some[4] = -kInf;
+  some[7] = -2.f;
+  write_bytes(d / "some.nii", float_nifti(some));
+  auto s = read_volume(d / "some.nii");
+  ASSERT_TRUE(s.ok()) << s.error();
+  EXPECT_EQ(s->non_finite_count(), 2u);
+  EXPECT_EQ(s->value_range(), (std::pair<double, double>{-2.0, 5.0}));
+}
