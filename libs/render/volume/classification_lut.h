@@ -54,12 +54,19 @@ struct ClassificationLut {
   }
 #endif
 
-  // True when every value in [vlo, vhi] classifies to opacity 0. index() is monotone in the
-  // value, so the range maps onto the entries [index(vlo), index(vhi)]; the range is widened by
-  // a few float ulps because trilinear interpolation of float voxels can overshoot them by that.
+  // True when every value in [vlo, vhi] classifies to opacity 0, both point-sampled (the
+  // nearest entry) and pre-integrated (the two entries around a value, see preintegration.h):
+  // the range maps onto the entries [floor(f(vlo)), ceil(f(vhi))], f the continuous index. The
+  // range is widened by a few float ulps because trilinear interpolation of float voxels can
+  // overshoot them by that.
   bool transparent(float vlo, float vhi) const {
     const float slack_lo = 4e-6f * std::abs(vlo) + 1e-30f, slack_hi = 4e-6f * std::abs(vhi) + 1e-30f;
-    const std::size_t a = index(vlo - slack_lo), b = index(vhi + slack_hi);
+    auto continuous = [&](float v) { return std::min(std::max((v - lo) * scale, 0.f), last_index); };
+    const float flo = continuous(vlo - slack_lo), fhi = continuous(vhi + slack_hi);
+    if (!(flo <= fhi)) return false;  // NaN in the range: nothing is known
+    const std::uint32_t a = std::uint32_t(flo);
+    std::uint32_t b = std::uint32_t(fhi);
+    b += float(b) < fhi;
     return opaque_before[b + 1] == opaque_before[a];
   }
   // Identifies what empty-space skipping depends on: where the table is transparent.
