@@ -2,6 +2,7 @@
 // Writers go through a temporary file renamed into place, so a failed write never leaves a
 // partial output file behind.
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,11 @@ Status write_together(const std::vector<PendingOutput>& outputs);
 // Writes `text` to `file` as it is (for use inside write_atomically / write_together).
 Status write_text_file(const std::string& file, const std::string& text, const std::string& name);
 
-// Checked before any work, so that a bad output path fails fast and nothing is written: empty,
-// or what is wrong ("'x.jpg' must end in .png", "folder 'y' does not exist").
+// The one check of an output path, made before any work so that a bad path fails fast and
+// nothing is written: empty, or what is wrong, worded to follow the flag or the word "output"
+// ("must end in .png, not 'x.jpg'", "folder 'y' does not exist").
 std::string check_output_path(const std::string& path, const char* extension);
+// The same for a file that may end in any of `extensions` ("nii", "nii.gz", ...).
+std::string check_output_path(const std::string& path, std::span<const char* const> extensions);
 
 }  // namespace rvx

@@ -438,6 +438,8 @@ Result<Volume> read_volume_file(const std::string& path) {
   }
   if (!vol) return Error{path + ": " + vol.error()};
   if (auto why = vol->geometry.validate(); !why.empty()) return Error{path + ": " + why};
+  // Scaled integers (read as float) and float files of whole numbers keep 16 or 8 bits.
+  store_in_smallest_exact_type(*vol);
   return vol;
 }
 
