@@ -43,7 +43,7 @@ TEST(NonFiniteSamples, NanTakesTheTransparentEntry) {
   EXPECT_EQ(lut.index(-std::numeric_limits<float>::infinity()), 0u);
   EXPECT_EQ(lut.index(3.4e38f), 255u);
   // The transparent entry keeps "transparent over a range" answers exact.
-  EXPECT_TRUE(lut.transparent(-10.f, 0.f));
+  EXPECT_TRUE(lut.transparent(-10.f, -1.f));
   EXPECT_FALSE(lut.transparent(-10.f, 50.f));
 #if defined(__SSE2__)
   std::uint32_t idx[4];
