@@ -1,3 +1,8 @@
+add_subdirectory(fuzz)
+if(RVX_FUZZ)
+  return()  # a fuzzing tree builds the harnesses only
+endif()
+
 find_package(GTest REQUIRED)
 find_package(DCMTK REQUIRED CONFIG)
 find_package(ZLIB REQUIRED)
@@ -40,7 +45,7 @@ rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/cam
 rvx_test(render_tests SOURCES render/caster_test.cpp render/tiles_test.cpp
          render/volume/compositor_test.cpp render/volume/volume_sampler_test.cpp render/volume/accuracy_test.cpp
          render/volume/empty_space_test.cpp render/volume/label_render_test.cpp render/volume/shading_test.cpp
-         render/volume/preintegration_test.cpp
+         render/volume/non_finite_test.cpp render/concurrency_test.cpp render/volume/preintegration_test.cpp
          LIBS rvx_render TBB::tbb)
 rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/surface/intersect_test.cpp
          render/surface/bounding_rects_test.cpp
@@ -49,9 +54,10 @@ rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/su
 # io/
 rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp io/atomic_file_test.cpp
          LIBS rvx_io rvx_render)
-rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp
+rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp io/dicom_reader_test.cpp
          LIBS rvx_io rvx_dicom_test_writer)
-rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/volume_exact_type_test.cpp
+rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/mesh_reader_test.cpp
+         io/volume_reader_test.cpp io/volume_exact_type_test.cpp
          LIBS rvx_io ZLIB::ZLIB)
 # Peak RSS of loading a 512x512x600 CT series; generates ~300 MB in the temp folder first.
 add_executable(dicom_load_memory io/dicom_load_memory.cpp)
@@ -80,7 +86,15 @@ if(RVX_BUILD_GUI)
   add_dependencies(gui_tests rendervox)
 endif()
 
+# Robustness corpus (issue 14): truncated, bit-flipped and hand-made files through rvx.
+rvx_test(robustness_corpus_tests SOURCES apps/rvx_robustness_corpus_test.cpp LIBS rvx_io)
+target_compile_definitions(robustness_corpus_tests PRIVATE RVX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(robustness_corpus_tests rvx)
+
 # The include rules of docs/architecture.md, on the source tree.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Architecture.IncludeRules
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.py ${PROJECT_SOURCE_DIR})
+rvx_test(robustness_cli_tests SOURCES apps/rvx_robustness_cli_test.cpp
+         LIBS rvx_dicom_test_writer nlohmann_json::nlohmann_json)
+add_dependencies(robustness_cli_tests rvx)

@@ -83,11 +83,11 @@ int render(const Args& args) {
   }
   if (job->repeat > 1) image = std::move(first_image);
 
-  Rgb8Image out{image.width, image.height, image.to_rgb8()};
-  if (auto st = write_png(job->output_path, out); !st) return fail(st.error_value());
+  const Rgb8Image out{image.width, image.height, image.to_rgb8()};
+  std::string text;
   if (!job->stats_path.empty()) {
     // The first frame's counts and times (what a single render reports, same text), then the run's.
-    std::string text = first.to_json();
+    text = first.to_json();
     text.erase(text.find_last_not_of(" \n}") + 1);
     auto add = [&](const char* key, const nlohmann::json& value) { text += ",\n  \"" + std::string(key) + "\": " + value.dump(); };
     add("load_ms", load_ms);
@@ -105,8 +105,13 @@ int render(const Args& args) {
     }
     add("frame_ms", frame_ms);
     text += "\n}\n";
-    if (auto st = write_text_atomically(job->stats_path, text); !st) return fail(st.error_value());
   }
+  // The PNG and the stats appear together or not at all.
+  std::vector<PendingOutput> outputs{
+      {job->output_path, [&](const std::string& temp) { return write_png_file(temp, out, job->output_path); }}};
+  if (!job->stats_path.empty())
+    outputs.push_back({job->stats_path, [&](const std::string& temp) { return write_text_file(temp, text, job->stats_path); }});
+  if (auto st = write_together(outputs); !st) return fail(st.error_value());
   std::cout << "wrote " << std::filesystem::absolute(job->output_path).string() << " (" << image.width << "x"
             << image.height << ", " << first.method << ", " << first.rays << " rays, " << frame_ms.front() << " ms";
   if (frame_ms.size() > 1)

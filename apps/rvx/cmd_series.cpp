@@ -11,14 +11,16 @@ namespace rvx::cmd {
 int series(const Args& args) {
   std::string path;
   bool json = false;
+  DicomOptions dicom;
   for (const auto& a : args) {
     if (a == "--help" || a == "-h") {
-      std::cout << "usage: rvx series DIR [--json]\n"
+      std::cout << "usage: rvx series DIR [--strict-spacing] [--json]\n"
                    "Scans DIR recursively and lists each DICOM series (UID, modality, description, files,\n"
                    "dims, problems). A UID shown as UID#n is one of several stacks of a series.\n";
       return 0;
     }
     if (a == "--json") json = true;
+    else if (a == "--strict-spacing") dicom.strict_spacing = true;
     else if (!a.empty() && a[0] == '-') return fail(a + ": unknown option (see rvx series --help)");
     else if (path.empty()) path = a;
     else return fail(a + ": only one folder may be given");
@@ -27,7 +29,7 @@ int series(const Args& args) {
   Result<DicomScan> scan = Error{""};
   {
     ProgressBar bar;
-    scan = scan_dicom(path, bar.control());
+    scan = scan_dicom(path, bar.control(), dicom);
   }
   if (!scan) return fail(scan.error_value());
 
@@ -53,7 +55,7 @@ int series(const Args& args) {
     }
     out["skipped"] = nlohmann::json::array();
     for (const auto& k : scan->skipped) out["skipped"].push_back({{"file", k.file}, {"reason", k.reason}});
-    std::cout << out.dump(2) << "\n";
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";  // file names need not be UTF-8
     return 0;
   }
   std::cout << path << ": " << scan->stacks.size() << " series";

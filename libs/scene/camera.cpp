@@ -17,7 +17,8 @@ std::optional<Error> Camera::validate() const {
   if (!(zoom > 0.0) || !std::isfinite(zoom)) return field_error("zoom", "must be a positive number");
   if (!std::isfinite(azimuth_deg)) return field_error("azimuth_deg", "must be finite");
   if (!std::isfinite(elevation_deg)) return field_error("elevation_deg", "must be finite");
-  if (projection == Projection::perspective && !(fov_deg > 0.5 && fov_deg < 179.0))
+  // Inclusive, as the command line's option check: 179 degrees is a usable (extreme) frustum.
+  if (projection == Projection::perspective && !(fov_deg >= 0.5 && fov_deg <= 179.0))
     return field_error("fov_deg", "must lie between 0.5 and 179 degrees");
   return std::nullopt;
 }

@@ -1,5 +1,7 @@
 #include "bench/head_mesh.h"
 
+#include <zlib.h>
+
 #include <itkShrinkImageFilter.h>
 #include <itkBinaryBallStructuringElement.h>
 #include <itkBinaryFillholeImageFilter.h>
@@ -40,8 +42,9 @@ using FloatImage = itk::Image<float, 3>;
 using MaskImage = itk::Image<unsigned char, 3>;
 using LabelImage = itk::Image<unsigned int, 3>;
 
-// Cache format: magic, counts, float xyz per vertex, uint32 triple per face.
-constexpr char kMagic[8] = {'R', 'V', 'X', 'M', 'E', 'S', 'H', '1'};
+// Cache format: magic, counts, float xyz per vertex, uint32 triple per face, then the CRC-32 of
+// everything before it (a truncated or corrupted file is rebuilt, never read as geometry).
+constexpr char kMagic[8] = {'R', 'V', 'X', 'M', 'E', 'S', 'H', '2'};
 constexpr int kExtractVersion = 6;
 constexpr unsigned kShrink = 2;  // bump when extraction or decimation changes
 
@@ -79,40 +82,46 @@ TriangleMesh from_openmesh(OMesh& om, const std::string& name) {
   return m;
 }
 
-Status write_cached(const std::string& path, const TriangleMesh& m) {
-  return write_atomically(path, [&](const std::string& temp) -> Status {
-    std::ofstream out(temp, std::ios::binary);
-    const std::uint64_t nv = m.vertices.size(), nf = m.triangles.size();
-    out.write(kMagic, 8);
-    out.write(reinterpret_cast<const char*>(&nv), 8);
-    out.write(reinterpret_cast<const char*>(&nf), 8);
-    out.write(reinterpret_cast<const char*>(m.vertices.data()), std::streamsize(nv * sizeof(glm::vec3)));
-    out.write(reinterpret_cast<const char*>(m.triangles.data()), std::streamsize(nf * sizeof(glm::uvec3)));
-    out.close();
-    if (!out) return Error{path + ": cannot write"};
-    return Ok{};
-  });
+}  // namespace
+
+Status write_mesh_cache(const std::string& path, const TriangleMesh& m) {
+  std::string bytes;
+  const std::uint64_t nv = m.vertices.size(), nf = m.triangles.size();
+  bytes.append(kMagic, 8);
+  bytes.append(reinterpret_cast<const char*>(&nv), 8);
+  bytes.append(reinterpret_cast<const char*>(&nf), 8);
+  bytes.append(reinterpret_cast<const char*>(m.vertices.data()), nv * sizeof(glm::vec3));
+  bytes.append(reinterpret_cast<const char*>(m.triangles.data()), nf * sizeof(glm::uvec3));
+  const std::uint32_t crc = std::uint32_t(crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), uInt(bytes.size())));
+  bytes.append(reinterpret_cast<const char*>(&crc), 4);
+  return write_text_atomically(path, bytes);
 }
 
-// A damaged or foreign cache file is not an error: it is regenerated.
-bool read_cached(const std::string& path, TriangleMesh& m) {
-  std::ifstream in(path, std::ios::binary);
+bool read_mesh_cache(const std::string& path, TriangleMesh& m) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) return false;
-  char magic[8];
+  const auto size = std::uint64_t(in.tellg());
+  if (size < 28 || size > (1ull << 34)) return false;
+  std::string bytes(size, '\0');
+  in.seekg(0);
+  in.read(bytes.data(), std::streamsize(size));
+  if (!in) return false;
   std::uint64_t nv = 0, nf = 0;
-  in.read(magic, 8);
-  in.read(reinterpret_cast<char*>(&nv), 8);
-  in.read(reinterpret_cast<char*>(&nf), 8);
-  if (!in || std::memcmp(magic, kMagic, 8) != 0 || nv > (1ull << 28) || nf > (1ull << 28)) return false;
+  std::uint32_t crc = 0;
+  std::memcpy(&nv, bytes.data() + 8, 8);
+  std::memcpy(&nf, bytes.data() + 16, 8);
+  if (std::memcmp(bytes.data(), kMagic, 8) != 0 || nv > (1ull << 28) || nf > (1ull << 28) ||
+      size != 24 + nv * sizeof(glm::vec3) + nf * sizeof(glm::uvec3) + 4)
+    return false;
+  std::memcpy(&crc, bytes.data() + size - 4, 4);
+  if (crc != std::uint32_t(crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), uInt(size - 4)))) return false;
   m.vertices.resize(nv);
   m.triangles.resize(nf);
-  in.read(reinterpret_cast<char*>(m.vertices.data()), std::streamsize(nv * sizeof(glm::vec3)));
-  in.read(reinterpret_cast<char*>(m.triangles.data()), std::streamsize(nf * sizeof(glm::uvec3)));
-  if (!in) return false;
+  std::memcpy(m.vertices.data(), bytes.data() + 24, nv * sizeof(glm::vec3));
+  std::memcpy(m.triangles.data(), bytes.data() + 24 + nv * sizeof(glm::vec3), nf * sizeof(glm::uvec3));
   return m.validate().empty();
 }
 
-}  // namespace
 
 std::string head_mesh_cache_dir() {
   if (const char* d = std::getenv("RVX_CACHE_DIR"); d && *d) return d;
@@ -313,7 +322,7 @@ Result<std::vector<TriangleMesh>> cached_head_meshes(const std::string& mri_path
   std::vector<TriangleMesh> out(face_counts.size());
   std::vector<std::size_t> missing;
   for (std::size_t i = 0; i < face_counts.size(); ++i) {
-    if (read_cached(cache_path(face_counts[i]), out[i])) {
+    if (read_mesh_cache(cache_path(face_counts[i]), out[i])) {
       out[i].name = "head " + std::to_string(out[i].triangles.size()) + " faces";
     } else {
       missing.push_back(i);
@@ -323,12 +332,12 @@ Result<std::vector<TriangleMesh>> cached_head_meshes(const std::string& mri_path
 
   // Full surface: cached too (the expensive step).
   TriangleMesh full;
-  if (!read_cached(cache_path(0), full)) {
+  if (!read_mesh_cache(cache_path(0), full)) {
     if (log) *log += "extracting the head surface of " + mri_path + "\n";
     auto extracted = extract_head_surface(mri_path, params);
     if (!extracted) return Error{extracted.error()};
     full = std::move(extracted.value());
-    if (auto st = write_cached(cache_path(0), full); !st) return Error{st.error()};
+    if (auto st = write_mesh_cache(cache_path(0), full); !st) return Error{st.error()};
   }
   // Coarser meshes are decimated from the next finer one: the chain costs one decimation.
   std::sort(missing.begin(), missing.end(),
@@ -342,7 +351,7 @@ Result<std::vector<TriangleMesh>> cached_head_meshes(const std::string& mri_path
     if (!resampled) return Error{resampled.error()};
     out[i] = std::move(resampled.value());
     out[i].name = "head " + std::to_string(out[i].triangles.size()) + " faces";
-    if (auto st = write_cached(cache_path(face_counts[i]), out[i]); !st) return Error{st.error()};
+    if (auto st = write_mesh_cache(cache_path(face_counts[i]), out[i]); !st) return Error{st.error()};
     if (face_counts[i] <= full.triangles.size()) {
       previous = out[i];
       source = &previous;
