@@ -1,6 +1,7 @@
 #include "io/dicom_attributes.h"
 
 #include <dcmtk/dcmdata/dcrledrg.h>
+#include <dcmtk/dcmdata/dcvr.h>
 #include <dcmtk/dcmjpeg/djdecode.h>
 #include <dcmtk/dcmjpls/djdecode.h>
 #include <dcmtk/oflog/oflog.h>
@@ -16,10 +17,39 @@ void init_dcmtk() {
   static std::once_flag once;
   std::call_once(once, [] {
     OFLog::configure(OFLogger::OFF_LOG_LEVEL);
+    // Explicit-VR files rewritten by tools that did not know a tag carry it as UN (pydicom's
+    // rtdose_rle.dcm): read such values by their dictionary VR.
+    dcmEnableUnknownVRConversion.set(OFTrue);
     DJDecoderRegistration::registerCodecs();
     DJLSDecoderRegistration::registerCodecs();
     DcmRLEDecoderRegistration::registerCodecs();
   });
+}
+
+namespace {
+
+bool valid_utf8(const std::string& in) {
+  for (std::size_t i = 0; i < in.size();) {
+    const unsigned char c = static_cast<unsigned char>(in[i]);
+    const std::size_t extra = c < 0x80 ? 0 : (c & 0xe0) == 0xc0 ? 1 : (c & 0xf0) == 0xe0 ? 2 : (c & 0xf8) == 0xf0 ? 3 : 9;
+    if (extra == 9 || i + extra >= in.size() + (extra == 0)) return false;
+    for (std::size_t k = 1; k <= extra; ++k)
+      if ((static_cast<unsigned char>(in[i + k]) & 0xc0) != 0x80) return false;
+    i += extra + 1;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string to_utf8(const std::string& in) {
+  if (valid_utf8(in)) return in;
+  std::string out;
+  for (unsigned char c : in) {
+    if (c < 0x80) out += char(c);
+    else out += char(0xc0 | (c >> 6)), out += char(0x80 | (c & 0x3f));
+  }
+  return out;
 }
 
 std::string get_string(DcmItem* item, const DcmTagKey& key) {
@@ -27,7 +57,7 @@ std::string get_string(DcmItem* item, const DcmTagKey& key) {
   if (item && item->findAndGetOFStringArray(key, s).good()) {
     std::string r = s.c_str();
     while (!r.empty() && (r.back() == ' ' || r.back() == '\0')) r.pop_back();
-    return r;
+    return to_utf8(r);
   }
   return {};
 }

@@ -14,8 +14,11 @@ namespace rvx::dicom {
 // reported through the readers' messages instead.
 void init_dcmtk();
 
+// Text as UTF-8: valid UTF-8 stays, anything else is taken as ISO 8859-1 (ISO_IR 100, the most
+// common SpecificCharacterSet besides ASCII), so names like "Schädel" reach JSON intact.
+std::string to_utf8(const std::string& in);
 // The attribute's value(s) as text (multiple values joined by '\'), trailing blanks and NULs
-// removed; empty when absent.
+// removed, as UTF-8; empty when absent.
 std::string get_string(DcmItem* item, const DcmTagKey& key);
 // The first n values as finite numbers; false (out untouched) when absent, short or invalid.
 bool get_doubles(DcmItem* item, const DcmTagKey& key, double* out, int n);

@@ -18,8 +18,9 @@
 namespace rvx {
 namespace {
 
+// As UTF-8 (see dicom::to_utf8), without the padding blanks.
 std::string trimmed(const OFString& s) {
-  std::string r = s.c_str();
+  std::string r = dicom::to_utf8(s.c_str());
   while (!r.empty() && (r.back() == ' ' || r.back() == '\0')) r.pop_back();
   while (!r.empty() && r.front() == ' ') r.erase(r.begin());
   return r;

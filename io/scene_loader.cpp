@@ -22,7 +22,7 @@ Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control
   if (request.volume_path.empty() && !request.series_uid.empty())
     return field_error("series_uid", "'" + request.series_uid + "' needs a DICOM folder in volume_path");
   if (!request.volume_path.empty()) {
-    auto volume = read_volume(request.volume_path, request.series_uid, control);
+    auto volume = read_volume(request.volume_path, request.series_uid, control, DicomOptions{request.strict_spacing});
     if (!volume) return Error{volume.error(), "volume_path"};
     scene.volume = std::move(volume.value());
     const auto [lo, hi] = scene.volume->value_range();
@@ -55,6 +55,9 @@ Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control
                                                request.level.value_or(0.5 * (lo + hi)));
     else
       scene.transfer_function = apply_window_level(scene.transfer_function, request.window, request.level);
+    // Extreme values can push the stretched table's points out of range: name the fields.
+    if (auto why = scene.transfer_function.validate(); !why.empty())
+      return field_error(request.window ? "window" : "level", "the window/level give an unusable classification table (" + why + ")");
   }
   if (!request.labels_path.empty()) {
     if (!scene.volume) return field_error("labels_path", "a label volume needs an intensity volume (volume_path)");

@@ -35,6 +35,12 @@ std::vector<OptionSpec> make_specs() {
                  j.scene.series_uid = v;
                  return std::string();
                }});
+  s.push_back({"--strict-spacing", "strict_spacing", nullptr,
+               "refuse DICOM series whose slice spacing varies (default: resample them onto an even grid, with a note)",
+               [](RenderJob& j, const std::string&) {
+                 j.scene.strict_spacing = true;
+                 return std::string();
+               }});
   s.push_back({"--mesh", "meshes.path", "PATH", "add a mesh (OFF, OBJ, STL, PLY) in patient mm; repeatable",
                [](RenderJob& j, const std::string& v) {
                  j.scene.demo = false;

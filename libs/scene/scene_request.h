@@ -47,6 +47,7 @@ struct TargetSphere {
 struct SceneRequest {
   std::string volume_path;        // empty: no volume (unless demo); file or DICOM folder
   std::string series_uid;         // DICOM series (or "UID#n" stack) to load; empty: the only one
+  bool strict_spacing = false;    // refuse variable DICOM slice spacing instead of resampling it
   std::vector<MeshRequest> meshes;
   std::string transfer_function_path;  // a preset name (ct-bone, ...) or a JSON file; empty: default
   std::optional<double> window, level;  // remap the table, or a greyscale ramp (see classification.h)

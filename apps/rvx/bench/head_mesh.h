@@ -37,6 +37,11 @@ Result<std::vector<TriangleMesh>> cached_head_meshes(const std::string& mri_path
                                                      const std::vector<std::size_t>& face_counts,
                                                      std::string* log = nullptr);
 
+// The cache file format: written atomically with a CRC-32; read_mesh_cache is false (and the
+// mesh is rebuilt) for a missing, truncated, corrupted or foreign file.
+Status write_mesh_cache(const std::string& path, const TriangleMesh& mesh);
+bool read_mesh_cache(const std::string& path, TriangleMesh& mesh);
+
 // $RVX_CACHE_DIR, else $XDG_CACHE_HOME/rendervox, else ~/.cache/rendervox.
 std::string head_mesh_cache_dir();
 
