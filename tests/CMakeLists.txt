@@ -49,6 +49,7 @@ rvx_test(render_tests SOURCES render/caster_test.cpp render/tiles_test.cpp
          render/volume/compositor_test.cpp render/volume/volume_sampler_test.cpp render/volume/accuracy_test.cpp
          render/volume/empty_space_test.cpp render/volume/label_render_test.cpp render/volume/shading_test.cpp
          render/volume/non_finite_test.cpp render/concurrency_test.cpp render/volume/preintegration_test.cpp
+         render/volume/beam_highlight_test.cpp
          LIBS rvx_render TBB::tbb)
 rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/surface/intersect_test.cpp
          render/surface/bounding_rects_test.cpp

@@ -56,7 +56,34 @@ struct Frame {
   std::unique_ptr<FrameCache> own_cache;
   EmptySpaceView ess_view;
   std::vector<glm::vec3> face_normals;  // unit, world; only when shading
+  // Beam highlighting (empty when no beam is highlighted): CompositeParams' tables.
+  std::vector<std::int8_t> beam_slot_of_mesh;
+  std::vector<BeamTint> beam_tints;
 };
+
+// The highlighted beams' slots and tints: each beam with highlighting on and a surface among the
+// meshes gets a slot, up to kMaxHighlightedBeams.
+void set_beam_highlighting(const Scene& scene, Frame& frame) {
+  std::vector<int> slot_of_beam(scene.beams.size(), -1);
+  std::vector<std::int8_t> slot_of_mesh(scene.meshes.size(), -1);
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+    const int b = scene.meshes[m].beam;
+    if (b < 0 || std::size_t(b) >= scene.beams.size()) continue;
+    const Beam& beam = scene.beams[std::size_t(b)];
+    if (!beam.highlight || !(beam.tint_strength > 0.f)) continue;
+    if (slot_of_beam[std::size_t(b)] < 0) {
+      if (frame.beam_tints.size() == std::size_t(kMaxHighlightedBeams)) continue;
+      slot_of_beam[std::size_t(b)] = int(frame.beam_tints.size());
+      frame.beam_tints.push_back({beam.color, std::min(beam.tint_strength, 1.f)});
+    }
+    slot_of_mesh[m] = std::int8_t(slot_of_beam[std::size_t(b)]);
+  }
+  if (frame.beam_tints.empty()) return;
+  frame.beam_slot_of_mesh = std::move(slot_of_mesh);
+  frame.params.beam_slot_of_mesh = frame.beam_slot_of_mesh.data();
+  frame.params.beam_tint = frame.beam_tints.data();
+  frame.params.faces = frame.faces->faces.data();
+}
 
 // Entry and exit of the ray in the volume's index-space box, slab method.
 VolumeSpan volume_span(const Frame& f, const Ray& ray) {
@@ -255,6 +282,8 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   frame.params.ert_threshold = float(settings.ert_threshold);
   frame.params.opacity_correction = settings.opacity_correction;
   frame.params.ert_mean_fill = settings.ert_mean_fill;
+  set_beam_highlighting(scene, frame);
+  stats.beams_highlighted = frame.beam_tints.size();
 
   const PixelRect scene_rect = projected_scene_bounds(scene, frame.view, frame.faces);
   const std::vector<Tile> tiles =

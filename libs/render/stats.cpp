@@ -29,6 +29,7 @@ std::string RenderStats::to_json() const {
   u("faces", faces);
   u("beams", beams);
   u("beam_faces", beam_faces);
+  u("beams_highlighted", beams_highlighted);
   s("plan_label", plan_label);
   s("treatment_machine", treatment_machine);
   u("cells", cells);

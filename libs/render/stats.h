@@ -19,6 +19,7 @@ struct RenderStats {
   std::uint64_t faces = 0;
   std::uint64_t beams = 0;              // radiotherapy beams in the scene
   std::uint64_t beam_faces = 0;         // of `faces`, those of the beams' surfaces
+  std::uint64_t beams_highlighted = 0;  // beams whose anatomy is tinted (surface hits decide inside)
   std::string plan_label;               // RTPlanLabel(s) the beams come from, comma separated
   std::string treatment_machine;        // TreatmentMachineName(s), comma separated
   std::uint64_t cells = 0;              // viewport cells (grid method)

@@ -13,13 +13,21 @@
 // could change the pixel by at most 1 - threshold per channel. The stopped ray is closed with
 // its mean colour (colour / alpha, alpha 1), an estimate of what lies behind whose error has
 // the same bound and is much smaller behind homogeneous tissue (ert_mean_fill).
+//
+// Beam highlighting: a sample inside a radiotherapy beam takes on the beam's tint. Inside is
+// known from the ray's hits on the beams' closed surfaces (BeamInside), so it changes only at
+// hits: the hit-free runs between them are tinted as a whole, and a sample split by a beam's
+// boundary is split like at any surface, its parts with the corrected opacity and the tint of
+// their side. No point-in-beam test per sample.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
 
 #include "render/surface/hits.h"
+#include "render/surface/intersect.h"
 #include "render/volume/accumulator.h"
 #include "render/volume/classification_lut.h"
 #include "render/volume/empty_space.h"
@@ -35,6 +43,15 @@ struct CompositeCounters {
   std::uint64_t samples_skipped = 0;
   std::uint64_t rays_terminated_early = 0;
 };
+
+// A highlighted beam's tint: samples inside move `strength` of the way to `rgb`.
+struct BeamTint {
+  glm::vec3 rgb{0.f, 1.f, 0.f};
+  float strength = 0.f;
+};
+// Beams a ray tracks for highlighting (the first ones with highlighting on; others keep their
+// surface but tint nothing).
+inline constexpr int kMaxHighlightedBeams = 64;
 
 // Frame-constant inputs of the per-ray loop.
 struct CompositeParams {
@@ -54,6 +71,12 @@ struct CompositeParams {
   // Every segment through composite_segment, one sample at a time: the reference the fast runs
   // (four lanes, registers, shading inside the run) are tested against bit for bit.
   bool reference_path = false;
+  // Beam highlighting (null when no beam is highlighted): per mesh the slot of the highlighted
+  // beam whose surface it is (-1: none), per slot its tint, and the faces, whose normals say
+  // whether a hit enters or leaves the (outward-oriented) beam surface.
+  const std::int8_t* beam_slot_of_mesh = nullptr;
+  const BeamTint* beam_tint = nullptr;
+  const BadouelFace* faces = nullptr;
 };
 
 // The volume part of a ray in index space: p(t) = origin_idx + t * dir_idx for t in [t0, t1].
@@ -124,6 +147,56 @@ struct Segments {
   float start(int k) const { return t0 + float(k) * s; }
 };
 
+// The highlighted beams a ray is inside and their mixed tint. Each hit on a beam's closed,
+// outward-oriented surface enters (n . d < 0) or leaves it: the count of pieces entered minus
+// left is positive inside, which is entry/exit parity for one piece and the union for
+// overlapping pieces (an arc's control points). A second crossing in the same sense at the same
+// t is the same crossing found on both faces of an edge (a non-watertight test) and counts once;
+// a leaving crossing with nothing entered (an entry lost on an edge) leaves the count at 0.
+// Overlapping beams mix: strength 1 - prod(1 - s_i), colour the strength-weighted mean.
+struct BeamInside {
+  std::uint64_t inside = 0;   // slots with a positive count
+  std::uint64_t touched = 0;  // slots whose count and last crossing below are set
+  std::uint64_t last_entered = 0;
+  std::uint32_t changes = 0;  // bumped whenever the tint changes
+  BeamTint tint{glm::vec3(0.f), 0.f};
+  std::int16_t count[kMaxHighlightedBeams];
+  float last_t[kMaxHighlightedBeams];
+
+  [[gnu::always_inline]] glm::vec4 apply(const glm::vec4& c) const {
+    return glm::vec4(glm::vec3(c) + tint.strength * (tint.rgb - glm::vec3(c)), c.a);
+  }
+
+  [[gnu::noinline]] void cross(int slot, float t, bool entering, const BeamTint* tints) {
+    const std::uint64_t bit = std::uint64_t(1) << slot;
+    if (!(touched & bit)) {
+      touched |= bit;
+      count[slot] = 0;
+      last_t[slot] = -std::numeric_limits<float>::infinity();
+    } else if (bool(last_entered & bit) == entering &&
+               std::abs(t - last_t[slot]) <= 1e-5f * std::max(1.f, std::abs(t))) {
+      return;
+    }
+    last_t[slot] = t;
+    last_entered = entering ? last_entered | bit : last_entered & ~bit;
+    if (entering) ++count[slot];
+    else if (count[slot] > 0) --count[slot];
+    const std::uint64_t now = count[slot] > 0 ? inside | bit : inside & ~bit;
+    if (now == inside) return;
+    inside = now;
+    ++changes;
+    glm::vec3 weighted(0.f);
+    float sum = 0.f, clear = 1.f;
+    for (std::uint64_t m = inside; m; m &= m - 1) {
+      const BeamTint& b = tints[std::countr_zero(m)];
+      weighted += b.strength * b.rgb;
+      sum += b.strength;
+      clear *= 1.f - b.strength;
+    }
+    tint = sum > 0.f ? BeamTint{weighted / sum, 1.f - clear} : BeamTint{glm::vec3(0.f), 0.f};
+  }
+};
+
 // Samples classified and passed over, kept in locals during the march and added to the
 // frame's counters once per ray.
 struct MarchCounts {
@@ -145,12 +218,18 @@ inline bool terminates(RayAccumulator& acc, const CompositeParams& p) {
   return true;
 }
 
-// One surface hit: the face's mesh colour and opacity, shaded by the face normal when shading.
+// One surface hit: the face's mesh colour and opacity, shaded by the face normal when shading;
+// a highlighted beam's face also moves the ray into or out of that beam.
 // Out of line: it has several callers on the rarer paths, and inlined copies grow the general
 // segment step around the gradient's calls (more registers to save there).
 [[gnu::noinline]] inline void composite_surface(const SurfaceHit& hit, const CompositeParams& p, const glm::vec3& dir_world,
-                              RayAccumulator& acc) {
-  const glm::vec4& c = p.mesh_rgba[p.mesh_of_face[hit.face]];
+                              RayAccumulator& acc, BeamInside& beams) {
+  const std::uint32_t mesh = p.mesh_of_face[hit.face];
+  if (p.beam_slot_of_mesh) {
+    const int slot = p.beam_slot_of_mesh[mesh];
+    if (slot >= 0) beams.cross(slot, hit.t, glm::dot(p.faces[hit.face].normal, dir_world) < 0.f, p.beam_tint);
+  }
+  const glm::vec4& c = p.mesh_rgba[mesh];
   if (p.shading && p.face_normal)
     acc.add(p.phong.shade(glm::vec3(c), glm::dot(p.face_normal[hit.face], dir_world)), c.a);
   else
@@ -160,9 +239,9 @@ inline bool terminates(RayAccumulator& acc, const CompositeParams& p) {
 // The surface hits before `t` (all that are left for t = +infinity); true when the ray
 // terminated.
 [[gnu::always_inline]] inline bool composite_surfaces_before(float t, HitCursor& hits, const CompositeParams& p,
-                                      const glm::vec3& dir_world, RayAccumulator& acc) {
+                                      const glm::vec3& dir_world, RayAccumulator& acc, BeamInside& beams) {
   while (hits.more() && hits.hits[hits.next].t < t) {
-    composite_surface(hits.hits[hits.next++], p, dir_world, acc);
+    composite_surface(hits.hits[hits.next++], p, dir_world, acc, beams);
     if (terminates(acc, p)) return true;
   }
   return false;
@@ -201,7 +280,8 @@ struct StepEnd {
 // registers (RunAccumulator), four at a time where FourSamples applies, lit inside the run when
 // Shaded. It computes exactly what composite_segment does for them, without that step's tests
 // for hits and partial length. Stops before the last segment or one holding a hit (`next_hit_t`),
-// or when the ray terminates (`last`: the segment that terminated it).
+// or when the ray terminates (`last`: the segment that terminated it). Tinted: every sample
+// inside the beams of `tint` (constant between hits).
 // A classified sample's colour lit by the gradient at `pos` (p.shading), exactly as
 // composite_segment lights it; transparent samples are not lit (they add nothing).
 template <class Sampler>
@@ -215,11 +295,11 @@ template <class Sampler>
   return c;
 }
 
-template <bool Shaded, class Model>
+template <bool Shaded, bool Tinted, class Model>
 [[gnu::always_inline]] inline StepEnd composite_hit_free_run(const Model& model, const Segments& seg,
                                                              const CompositeParams& p, const glm::vec3& dir_world,
                                                              float next_hit_t, int k, RayAccumulator& acc,
-                                                             MarchCounts& counts) {
+                                                             MarchCounts& counts, const BeamInside& beams) {
   const auto& sampler = *model.sampler;
   const CellLocator cells = sampler.cells;
   const EmptySpaceView* const ess = p.ess;
@@ -257,8 +337,12 @@ template <bool Shaded, class Model>
         if constexpr (Shaded) {
           for (; l < 4; ++l) {
             const float mid = (t0 + float(k + l) * s) + 0.5f * s;  // as locate4 places lane l
-            if (run.add(lit(sampler, p, dir_world, o + mid * d, model.lut->rgba_step[index[l]]), ert)) break;
+            glm::vec4 c = model.lut->rgba_step[index[l]];
+            if constexpr (Tinted) c = beams.apply(c);
+            if (run.add(lit(sampler, p, dir_world, o + mid * d, c), ert)) break;
           }
+        } else if constexpr (Tinted) {
+          while (l < 4 && !run.add(beams.apply(model.lut->rgba_step[index[l]]), ert)) ++l;
         } else {
           while (l < 4 && !run.add(model.lut->rgba_step[index[l]], ert)) ++l;
         }
@@ -288,6 +372,7 @@ template <bool Shaded, class Model>
     }
     ++classified;
     glm::vec4 c = model.classify(cell);
+    if constexpr (Tinted) c = beams.apply(c);
     if constexpr (Shaded) c = lit(sampler, p, dir_world, o + mid * d, c);
     if (run.add(c, ert)) {
       stopped = true;
@@ -299,14 +384,35 @@ template <bool Shaded, class Model>
   return {k, stopped};
 }
 
+// A sample's colour tinted as the beams the ray is in now and shaded: what composite_hit_free_run
+// makes of it. Out of line: called only where a ray is inside a beam or crosses one, it keeps the
+// general segment step as small as without beams.
+template <class Sampler>
+[[gnu::noinline]] glm::vec3 beam_tinted_colour(const Sampler& sampler, const CompositeParams& p, const glm::vec3& dir_world,
+                                               const glm::vec3& pos, const glm::vec4& c, const BeamInside& beams) {
+  const glm::vec4 t = beams.tint.strength > 0.f ? beams.apply(c) : c;
+  return glm::vec3(p.shading ? lit(sampler, p, dir_world, pos, t) : t);
+}
+
+// A hit-free run inside highlighted beams. Out of line, so that the runs of rays in no beam are
+// inlined into composite_volume exactly as in a scene without beams.
+template <class Model>
+[[gnu::noinline]] StepEnd composite_tinted_run(const Model& model, const Segments& seg, const CompositeParams& p,
+                                               const glm::vec3& dir_world, float next_hit_t, int k, RayAccumulator& acc,
+                                               MarchCounts& counts, const BeamInside& beams) {
+  return p.shading ? composite_hit_free_run<true, true>(model, seg, p, dir_world, next_hit_t, k, acc, counts, beams)
+                   : composite_hit_free_run<false, true>(model, seg, p, dir_world, next_hit_t, k, acc, counts, beams);
+}
+
 // Segment k in general: possibly the short last one, possibly shaded, possibly split by
-// surface hits (each part with the corrected opacity, or the naive merge without correction).
-// Returns the last segment consumed (more than k after an empty-space skip) and whether the ray
+// surface hits (each part with the corrected opacity, or the naive merge without correction),
+// each part tinted as the beams it lies in. Returns the last segment consumed (more than k after an empty-space skip) and whether the ray
 // terminated.
 template <class Model>
 [[gnu::always_inline]] inline StepEnd composite_segment(const Model& model, const Segments& seg,
                                                         const CompositeParams& p, const VolumeSpan& span, int k,
-                                                        HitCursor& hits, RayAccumulator& acc, MarchCounts& counts) {
+                                                        HitCursor& hits, RayAccumulator& acc, MarchCounts& counts,
+                                                        BeamInside& beams) {
   const auto& sampler = *model.sampler;
   const float s = seg.s;
   const float seg_start = seg.start(k);
@@ -328,7 +434,8 @@ template <class Model>
     c = model.classify(cell);
     ++counts.samples;
   }
-  const glm::vec3 rgb(p.shading ? lit(sampler, p, span.dir_world, pos, c) : c);
+  glm::vec3 rgb(p.shading ? lit(sampler, p, span.dir_world, pos, c) : c);
+  if (beams.tint.strength > 0.f) rgb = beam_tinted_colour(sampler, p, span.dir_world, pos, c, beams);
   const float inv_s = seg.inv_s;
   if (!hit_here) {
     // No branch on the sample's opacity: it flips at every tissue boundary, so it is
@@ -340,15 +447,21 @@ template <class Model>
       const SurfaceHit& hit = hits.hits[hits.next++];
       const float part = hit.t - cur;
       if (part > 0.f && c.a > 0.f) acc.add(rgb, corrected_opacity(c.a, part * inv_s));
-      composite_surface(hit, p, span.dir_world, acc);
+      const std::uint32_t tint_changes = beams.changes;
+      composite_surface(hit, p, span.dir_world, acc, beams);
+      if (beams.changes != tint_changes) rgb = beam_tinted_colour(sampler, p, span.dir_world, pos, c, beams);
       cur = std::max(cur, hit.t);
     }
     const float rest = seg_end - cur;
     if (rest > 0.f && c.a > 0.f) acc.add(rgb, corrected_opacity(c.a, rest * inv_s));
   } else {
-    while (hits.more() && hits.hits[hits.next].t < mid) composite_surface(hits.hits[hits.next++], p, span.dir_world, acc);
+    const std::uint32_t tint_changes = beams.changes;
+    while (hits.more() && hits.hits[hits.next].t < mid)
+      composite_surface(hits.hits[hits.next++], p, span.dir_world, acc, beams);
+    if (beams.changes != tint_changes) rgb = beam_tinted_colour(sampler, p, span.dir_world, pos, c, beams);
     acc.add(rgb, len < s ? corrected_opacity(c.a, len * inv_s) : c.a);
-    while (hits.more() && hits.hits[hits.next].t < seg_end) composite_surface(hits.hits[hits.next++], p, span.dir_world, acc);
+    while (hits.more() && hits.hits[hits.next].t < seg_end)
+      composite_surface(hits.hits[hits.next++], p, span.dir_world, acc, beams);
   }
   return {k, terminates(acc, p)};
 }
@@ -362,9 +475,10 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
                                 const CompositeParams& p, CompositeCounters& counters) {
   using namespace compositing;
   RayAccumulator acc;
+  BeamInside beams;
   HitCursor hits{hit_list.hits, hit_list.count};
   if (model && span.t1 > span.t0) {
-    if (composite_surfaces_before(span.t0, hits, p, span.dir_world, acc)) {
+    if (composite_surfaces_before(span.t0, hits, p, span.dir_world, acc, beams)) {
       ++counters.rays_terminated_early;  // the volume was left
       return acc;
     }
@@ -373,8 +487,11 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
     for (int k = 0; k < seg.count; ++k) {
       if (!p.reference_path) {
         const StepEnd run =
-            p.shading ? composite_hit_free_run<true>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts)
-                      : composite_hit_free_run<false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts);
+            beams.tint.strength > 0.f
+                ? composite_tinted_run(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams)
+            : p.shading
+                ? composite_hit_free_run<true, false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams)
+                : composite_hit_free_run<false, false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams);
         k = run.last;
         if (run.terminated) {
           terminates(acc, p);  // closes the ray (mean fill)
@@ -384,7 +501,7 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
         }
         if (k == seg.count) break;  // an empty-space skip reached the end of the span
       }
-      const StepEnd step = composite_segment(*model, seg, p, span, k, hits, acc, counts);
+      const StepEnd step = composite_segment(*model, seg, p, span, k, hits, acc, counts, beams);
       k = step.last;
       if (step.terminated) {
         counts.flush(counters);
@@ -394,7 +511,7 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
     }
     counts.flush(counters);
   }
-  if (composite_surfaces_before(std::numeric_limits<float>::infinity(), hits, p, span.dir_world, acc) &&
+  if (composite_surfaces_before(std::numeric_limits<float>::infinity(), hits, p, span.dir_world, acc, beams) &&
       hits.more())
     ++counters.rays_terminated_early;
   return acc;
