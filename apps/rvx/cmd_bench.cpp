@@ -16,6 +16,9 @@ int bench(const Args& args) {
                  "       rvx bench peers [--json FILE.json] [--quick] [--threads N] [--data DIR]\n"
                  "  peers   one-time work, first frames, VTK's CPU ray caster side by side (where\n"
                  "          packaging/install-bench-peers.sh installed it), CT targets, cost growth\n"
+                 "       rvx bench beams [--json FILE.json] [--quick] [--threads N] [--rounds N]\n"
+                 "  beams   radiotherapy beams' cost: a CT-sized head with 0, 1, 4, 9 highlighted beams and a\n"
+                 "          60-leaf-pair MLC beam, interleaved (see rvx bench beams --help)\n"
                  "  --quick    paper sizes only, fewer repetitions (under a minute)\n"
                  "  --data     folder with ch2.nii.gz and ch2bet.nii.gz (default /usr/share/mricron/templates)\n"
                  "Generated head meshes are cached in $RVX_CACHE_DIR, $XDG_CACHE_HOME/rendervox or\n"
@@ -24,6 +27,7 @@ int bench(const Args& args) {
   }
   if (args[0] == "stability") return bench_stability(args);
   if (args[0] == "peers") return bench_peers(args);
+  if (args[0] == "beams") return bench_beams(args);
   if (args[0] != "paper") return fail("bench: unknown benchmark '" + args[0] + "' (see rvx bench --help)");
   PaperBenchOptions opt;
   std::string json_path;

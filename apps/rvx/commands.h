@@ -18,6 +18,7 @@ int bench(const Args& args);
 int plan(const Args& args);
 int bench_stability(const Args& args);  // rvx bench stability
 int bench_peers(const Args& args);      // rvx bench peers
+int bench_beams(const Args& args);      // rvx bench beams
 
 // Prints "rvx: <message>" on stderr and returns 1: every failure is one clear line.
 int fail(const std::string& message);

@@ -42,6 +42,17 @@ TEST(RvxBench, StabilityOptions) {
   EXPECT_NE(threads.output().find("--threads"), std::string::npos) << threads.output();
 }
 
+TEST(RvxBench, BeamsOptions) {
+  EXPECT_EQ(run_rvx("bench beams --help").exit_code, 0);
+  for (const char* bad : {"--bogus", "--threads 0", "--rounds -2", "--rounds x", "--json out.txt"}) {
+    const RvxRun r = run_rvx(std::string("bench beams ") + bad);
+    EXPECT_EQ(r.exit_code, 1) << bad;
+    const std::string out = r.output();
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  }
+  EXPECT_NE(run_rvx("bench beams --rounds 0").output().find("--rounds: expected a positive count"), std::string::npos);
+}
+
 TEST(RvxBench, PeersOptions) {
   EXPECT_EQ(run_rvx("bench peers --help").exit_code, 0);
   for (const char* bad : {"--bogus", "--only vtk,nosuch", "--threads 0", "--json out.txt"}) {

@@ -28,6 +28,7 @@ add_library(rvx_bench
   vtk_peer.h vtk_peer.cpp
   image_compare.h image_compare.cpp
   peers_bench.h peers_bench.cpp
+  beams_bench.h beams_bench.cpp
 )
 target_include_directories(rvx_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_bench PUBLIC rvx_render rvx_io PRIVATE TBB::tbb ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools
