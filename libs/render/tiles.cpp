@@ -11,17 +11,20 @@ namespace rvx {
 
 BoundingSphere scene_bounds(const Scene& scene, const PreparedFaces* faces) {
   if (!faces || faces->mesh_lo.size() != scene.meshes.size()) return scene.bounds();
-  // As Scene::bounds: the volume's corners and every mesh vertex.
+  // As Scene::bounds: the volume's corners and every mesh vertex, beams only when nothing else.
   glm::dvec3 lo(std::numeric_limits<double>::max()), hi(std::numeric_limits<double>::lowest());
   if (scene.volume)
     for (const auto& c : scene.volume->geometry.world_corners()) {
       lo = glm::min(lo, c);
       hi = glm::max(hi, c);
     }
-  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
-    if (scene.meshes[m].vertices.empty()) continue;
-    lo = glm::min(lo, faces->mesh_lo[m]);
-    hi = glm::max(hi, faces->mesh_hi[m]);
+  for (const bool beams : {false, true}) {
+    if (beams && lo.x <= hi.x) break;
+    for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+      if (scene.meshes[m].vertices.empty() || (scene.meshes[m].beam >= 0) != beams) continue;
+      lo = glm::min(lo, faces->mesh_lo[m]);
+      hi = glm::max(hi, faces->mesh_hi[m]);
+    }
   }
   if (lo.x > hi.x) return {glm::dvec3(0.0), 1.0};
   return {0.5 * (lo + hi), std::max(0.5 * glm::length(hi - lo), 1e-3)};

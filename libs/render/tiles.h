@@ -16,7 +16,8 @@ struct PreparedFaces;
 // `faces`: the scene's prepared faces, whose mesh boxes then spare a pass over the vertices.
 PixelRect projected_scene_bounds(const Scene& scene, const View& view, const PreparedFaces* faces = nullptr);
 
-// Scene::bounds(), from the prepared faces' mesh boxes when given (the same values).
+// Scene::bounds() (beam surfaces only when nothing else), from the prepared faces' mesh boxes
+// when given (the same values).
 BoundingSphere scene_bounds(const Scene& scene, const PreparedFaces* faces);
 
 struct Tile {

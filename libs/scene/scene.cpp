@@ -12,8 +12,12 @@ BoundingSphere Scene::bounds() const {
   };
   if (volume)
     for (const auto& c : volume->geometry.world_corners()) grow(c);
-  for (const auto& mesh : meshes)
-    for (const auto& v : mesh.world_vertices()) grow(v);
+  for (const bool beams : {false, true}) {
+    if (beams && lo.x <= hi.x) break;
+    for (const auto& mesh : meshes)
+      if ((mesh.beam >= 0) == beams)
+        for (const auto& v : mesh.world_vertices()) grow(v);
+  }
   if (lo.x > hi.x) return {glm::dvec3(0.0), 1.0};
   return {0.5 * (lo + hi), std::max(0.5 * glm::length(hi - lo), 1e-3)};
 }

@@ -29,7 +29,9 @@ struct Scene {
   std::vector<Beam> beams;
   glm::vec3 background{0.f, 0.f, 0.f};
 
-  // Box of the volume and all mesh vertices (world mm), as a sphere about the box centre.
+  // The sphere the camera frames: the box of the volume and the mesh vertices (world mm), as a
+  // sphere about the box centre; beam surfaces count only when there is nothing else (a beam's
+  // prism reaches past the patient, and adding or hiding one must not move the view).
   BoundingSphere bounds() const;
   // Empty string if the scene can be rendered; otherwise the first problem. mesh_geometry false
   // skips the walk over every mesh vertex and triangle (see TriangleMesh::validate).

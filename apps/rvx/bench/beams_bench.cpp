@@ -69,18 +69,24 @@ struct Case {
   std::vector<Beam> beams;
 };
 
+// Highlighting only (surfaces off, their hits still decide inside): the volume is sampled as
+// without beams, so the difference is what the beams cost. Drawn surfaces (opacity 0.25 per
+// crossing) also stop rays earlier, which makes frames faster, not slower: shown in a row of
+// their own.
 std::vector<Case> cases() {
-  std::vector<Case> c;
-  c.push_back({"no beams", {}});
-  c.push_back({"1 beam", {jaw_beam(1, 90.0, 0.0)}});
-  std::vector<Beam> four;
+  auto highlight_only = [](std::vector<Beam> beams) {
+    for (Beam& b : beams) b.show_surface = false;
+    return beams;
+  };
+  std::vector<Beam> four, nine;
   for (int i = 0; i < 4; ++i) four.push_back(jaw_beam(i + 1, 45.0 + 90.0 * i, 0.0));
-  c.push_back({"4 beams", four});
-  std::vector<Beam> nine;
   for (int i = 0; i < 9; ++i) nine.push_back(jaw_beam(i + 1, 40.0 * i, i % 3 == 2 ? 30.0 : 0.0));
-  c.push_back({"9 beams", nine});
-  c.push_back({"MLC, 60 leaf pairs", {mlc_beam(1)}});
-  return c;
+  return {{"no beams", {}},
+          {"1 beam", highlight_only({jaw_beam(1, 90.0, 0.0)})},
+          {"4 beams", highlight_only(four)},
+          {"9 beams", highlight_only(nine)},
+          {"MLC, 60 leaf pairs", highlight_only({mlc_beam(1)})},
+          {"4 beams + surfaces", four}};
 }
 
 std::string load_average() {
@@ -162,18 +168,23 @@ Result<std::string> run_beams_bench(const BeamsBenchOptions& o, std::ostream& ou
   j["load"] = load_average();
   out << "Beams in a " << ct.dims.x << "x" << ct.dims.y << "x" << ct.dims.z << " head CT (ct-bone, shaded), "
       << camera.width << "x" << camera.height << ", " << runs[0].last.threads << " threads, grid/"
-      << runs[0].last.intersect << "; every beam highlighted, surface opacity 0.25; interleaved, medians of "
-      << rounds << " (load " << load_average() << ")\n";
+      << runs[0].last.intersect << "; every beam highlighted (tint 0.35), surfaces off but in the last row (0.25 per "
+      << "crossing); interleaved, medians of " << rounds << " (load " << load_average() << ")\n"
+      << "  on beams: the frame's excess over no beams; beam hits: the caster's ray-triangle time (CPU, all threads)\n"
+      << "  over the frame's CPU time\n";
   out << cell("case", 20) << cell("beams", 7) << cell("beam faces", 12) << cell("frame", 11) << cell("vs none", 9)
-      << cell("on beams", 10) << cell("hits/ray", 10) << "\n";
+      << cell("on beams", 10) << cell("beam hits", 11) << cell("hits/ray", 10) << cell("samples", 12) << "\n";
   for (const Run& r : runs) {
     const double ms = median(r.ms);
     const double ratio = none_ms > 0.0 ? ms / none_ms : 0.0;
     const double share = ms > 0.0 ? std::max(0.0, ms - none_ms) / ms : 0.0;
     const double hits = r.last.rays ? double(r.last.intercepted_faces) / double(r.last.rays) : 0.0;
+    const double cpu_ms = ms * std::max(1, r.last.threads);
+    const double geometry_share = cpu_ms > 0.0 ? r.last.geometry_ms / cpu_ms : 0.0;
     out << cell(r.c.name, 20) << cell(std::to_string(r.last.beams), 7) << cell(thousands(double(r.last.beam_faces)), 12)
         << cell(fixed(ms, 1) + " ms", 11) << cell(fixed(ratio, 3), 9) << cell(fixed(100.0 * share, 1) + " %", 10)
-        << cell(fixed(hits, 2), 10) << "\n";
+        << cell(fixed(100.0 * geometry_share, 1) + " %", 11) << cell(fixed(hits, 2), 10)
+        << cell(thousands(double(r.last.samples)), 12) << "\n";
     j["cases"].push_back({{"case", r.c.name},
                           {"beams", r.last.beams},
                           {"beams_highlighted", r.last.beams_highlighted},
@@ -182,15 +193,19 @@ Result<std::string> run_beams_bench(const BeamsBenchOptions& o, std::ostream& ou
                           {"frame_ms_all", r.ms},
                           {"over_no_beams", ratio},
                           {"share_on_beams", share},
+                          {"beam_hit_share_of_cpu", geometry_share},
+                          {"surfaces", r.c.beams.empty() || r.c.beams[0].show_surface},
                           {"hits_per_ray", hits},
                           {"samples", r.last.samples}});
   }
   const double four = none_ms > 0.0 ? median(runs[2].ms) / none_ms : 0.0;
-  const bool met = four <= 1.15;
-  out << "target: 4 beams with highlighting within 15 % of no beams: " << fixed(100.0 * (four - 1.0), 1) << " % ("
-      << (met ? "met" : "missed") << ")\n";
+  const double four_drawn = none_ms > 0.0 ? median(runs[5].ms) / none_ms : 0.0;
+  const bool met = four <= 1.15 && four_drawn <= 1.15;
+  out << "target: 4 beams with highlighting within 15 % of no beams: " << fixed(100.0 * (four - 1.0), 1)
+      << " % (surfaces drawn: " << fixed(100.0 * (four_drawn - 1.0), 1) << " %) (" << (met ? "met" : "missed") << ")\n";
   j["target_4_beams_within"] = 0.15;
   j["four_beams_over_none"] = four;
+  j["four_beams_with_surfaces_over_none"] = four_drawn;
   j["target_met"] = met;
   return j.dump(2);
 }

@@ -1,9 +1,11 @@
 #pragma once
 // `rvx bench beams`: what radiotherapy beams cost in a frame. A CT-sized head with 0, 1, 4 and 9
-// jaw beams and one 60-leaf-pair MLC beam, all highlighted, rendered interleaved (one frame of
-// each case per round, so the machine's load drifts alike for all); per case the frame's median,
-// the beams' faces, and the share of the frame the beams take (its excess over the frame without
-// beams). The target: 4 beams with highlighting within 15 % of no beams.
+// jaw beams and one 60-leaf-pair MLC beam, all highlighted (surfaces off, so the volume is sampled
+// as without beams; 4 beams once more with their surfaces drawn), rendered interleaved (one frame
+// of each case per round, so the machine's load drifts alike for all); per case the frame's
+// median, the beams' faces, the share of the frame the beams take (its excess over the frame
+// without beams) and the caster's ray-triangle share. The target: 4 beams with
+// highlighting within 15 % of no beams.
 #include <iosfwd>
 #include <string>
 

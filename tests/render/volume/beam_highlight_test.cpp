@@ -528,6 +528,21 @@ TEST(BeamHighlight, SurfaceMethodsAndCompositingPathsAgreeWithBeams) {
                              render_scene(plain, Projection::parallel, 25.0).image));
 }
 
+TEST(BeamHighlight, BeamsDoNotMoveTheView) {
+  // A wide lateral beam reaches far past the cube; the camera still frames the cube alone.
+  const Scene cube = cube_scene();
+  const Scene with_beam = with_beams({beam(90, -150, 150, -150, 150)});
+  ASSERT_FALSE(with_beam.meshes.empty());
+  const BoundingSphere a = cube.bounds(), b = with_beam.bounds();
+  EXPECT_EQ(a.center, b.center);
+  EXPECT_EQ(a.radius_mm, b.radius_mm);
+  EXPECT_DOUBLE_EQ(b.radius_mm, 0.5 * std::sqrt(3.0) * kCube);
+  // Beams alone are framed by their own surfaces.
+  Scene beams_only = with_beam;
+  beams_only.volume.reset();
+  EXPECT_GT(beams_only.bounds().radius_mm, b.radius_mm);
+}
+
 TEST(BeamHighlight, StatsCountTheHighlightedBeams) {
   Beam a = beam(0, -10, 10, -10, 10), b = beam(90, -10, 10, -10, 10), c = beam(180, -10, 10, -10, 10);
   b.highlight = false;
