@@ -15,6 +15,7 @@ int info(const Args& args);
 int convert(const Args& args);
 int chart(const Args& args);
 int bench(const Args& args);
+int plan(const Args& args);
 int bench_stability(const Args& args);  // rvx bench stability
 int bench_peers(const Args& args);      // rvx bench peers
 

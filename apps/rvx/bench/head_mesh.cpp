@@ -7,19 +7,12 @@
 #include <itkBinaryFillholeImageFilter.h>
 #include <itkBinaryMorphologicalClosingImageFilter.h>
 #include <itkBinaryMorphologicalOpeningImageFilter.h>
-#include <itkBinaryMask3DMeshSource.h>
 #include <itkBinaryThresholdImageFilter.h>
 #include <itkConnectedComponentImageFilter.h>
 #include <itkConstantPadImageFilter.h>
 #include <itkImage.h>
 #include <itkImageFileReader.h>
-#include <itkMesh.h>
 #include <itkRelabelComponentImageFilter.h>
-
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
-#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
-#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
 #include <algorithm>
 #include <cstdio>
@@ -32,12 +25,12 @@
 #include <unordered_map>
 
 #include "io/atomic_file.h"
+#include "io/mask_surface.h"
 #include "io/volume_io.h"
 
 namespace rvx {
 namespace {
 
-using OMesh = OpenMesh::TriMesh_ArrayKernelT<>;
 using FloatImage = itk::Image<float, 3>;
 using MaskImage = itk::Image<unsigned char, 3>;
 using LabelImage = itk::Image<unsigned int, 3>;
@@ -47,40 +40,6 @@ using LabelImage = itk::Image<unsigned int, 3>;
 constexpr char kMagic[8] = {'R', 'V', 'X', 'M', 'E', 'S', 'H', '2'};
 constexpr int kExtractVersion = 6;
 constexpr unsigned kShrink = 2;  // bump when extraction or decimation changes
-
-OMesh to_openmesh(const TriangleMesh& m, std::size_t* dropped) {
-  OMesh om;
-  std::vector<OMesh::VertexHandle> vh;
-  vh.reserve(m.vertices.size());
-  for (const auto& v : m.vertices) vh.push_back(om.add_vertex(OMesh::Point(v.x, v.y, v.z)));
-  *dropped = 0;
-  for (const auto& t : m.triangles) {
-    const auto f = om.add_face(vh[t.x], vh[t.y], vh[t.z]);
-    if (!f.is_valid()) ++*dropped;  // non-manifold configuration
-  }
-  return om;
-}
-
-TriangleMesh from_openmesh(OMesh& om, const std::string& name) {
-  om.garbage_collection();
-  TriangleMesh m;
-  m.name = name;
-  m.vertices.reserve(om.n_vertices());
-  for (const auto& v : om.vertices()) {
-    const auto p = om.point(v);
-    m.vertices.push_back({p[0], p[1], p[2]});
-  }
-  m.triangles.reserve(om.n_faces());
-  for (const auto& f : om.faces()) {
-    // Walk the face's three halfedges (a circulator can loop forever on damaged topology).
-    auto h = om.halfedge_handle(f);
-    glm::uvec3 t;
-    for (int i = 0; i < 3; ++i, h = om.next_halfedge_handle(h)) t[i] = unsigned(om.to_vertex_handle(h).idx());
-    if (om.next_halfedge_handle(h) != om.next_halfedge_handle(om.halfedge_handle(f))) continue;
-    m.triangles.push_back(t);
-  }
-  return m;
-}
 
 }  // namespace
 
@@ -206,34 +165,24 @@ Result<TriangleMesh> extract_head_surface(const std::string& mri_path, const Hea
     fill->SetInput(largest->GetOutput());
     fill->SetForegroundValue(1);
     fill->FullyConnectedOn();
-    using ItkMesh = itk::Mesh<double, 3>;
-    auto mesher = itk::BinaryMask3DMeshSource<MaskImage, ItkMesh>::New();
-    mesher->SetInput(fill->GetOutput());
-    mesher->SetObjectValue(1);
-    mesher->Update();
-    ItkMesh::Pointer mesh = mesher->GetOutput();
-    // The mesh source reports physical points; the image chain kept the original index space as
-    // physical space (origin 0, unit spacing; shrinking and padding keep it consistent).
-    TriangleMesh out;
-    out.name = "head";
-    const glm::dmat4 to_world = geom.index_to_world_matrix();
-    std::vector<unsigned> remap(mesh->GetNumberOfPoints(), ~0u);
-    out.vertices.reserve(mesh->GetNumberOfPoints());
-    for (auto it = mesh->GetPoints()->Begin(); it != mesh->GetPoints()->End(); ++it) {
-      const auto p = it.Value();
-      remap[it.Index()] = unsigned(out.vertices.size());
-      out.vertices.push_back(glm::vec3(to_world * glm::dvec4(p[0], p[1], p[2], 1.0)));
-    }
-    for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it) {
-      const auto* cell = it.Value();
-      if (cell->GetNumberOfPoints() != 3) continue;
-      const auto* ids = cell->GetPointIds();
-      const glm::uvec3 t(remap[ids[0]], remap[ids[1]], remap[ids[2]]);
-      if (t.x == t.y || t.y == t.z || t.x == t.z) continue;
-      out.triangles.push_back(t);
-    }
-    if (out.triangles.empty()) return Error{mri_path + ": no surface above threshold " + std::to_string(threshold)};
-    return out;
+    fill->Update();
+    // The mask's voxels, placed in LPS: the chain kept the original index space as physical
+    // space (origin 0, unit spacing), so a mask voxel's physical point is an original index.
+    MaskImage::Pointer mask = fill->GetOutput();
+    const auto region = mask->GetLargestPossibleRegion();
+    MaskImage::PointType first;
+    mask->TransformIndexToPhysicalPoint(region.GetIndex(), first);
+    const auto spacing = mask->GetSpacing();
+    VolumeGeometry mask_grid;
+    for (int a = 0; a < 3; ++a) mask_grid.dims[a] = int(region.GetSize()[a]);
+    mask_grid.origin_mm = geom.index_to_world({first[0], first[1], first[2]});
+    mask_grid.spacing_mm = geom.spacing_mm * glm::dvec3(spacing[0], spacing[1], spacing[2]);
+    mask_grid.direction = geom.direction;
+    const unsigned char* buffer = mask->GetBufferPointer();
+    const std::vector<std::uint8_t> inside(buffer, buffer + mask_grid.voxel_count());
+    auto surface = mask_surface(mask_grid, inside, "head");
+    if (!surface) return Error{mri_path + ": no surface above threshold " + std::to_string(threshold)};
+    return surface;
   } catch (const itk::ExceptionObject& e) {
     return Error{mri_path + ": surface extraction failed (" + std::string(e.GetDescription()) + ")"};
   }
@@ -263,35 +212,18 @@ TriangleMesh split_at_edge_midpoints(const TriangleMesh& m) {
 }
 
 Result<TriangleMesh> resample_mesh_faces(const TriangleMesh& mesh, std::size_t target_faces) {
-  std::size_t dropped = 0;
-  OMesh om = to_openmesh(mesh, &dropped);
-  if (om.n_faces() == 0) return Error{"mesh '" + mesh.name + "' has no usable faces"};
   // Above the mesh's own count: decimate to target / 4^k, then k 1-to-4 splits at the edge
   // midpoints (exactly four faces of one; the surface itself is unchanged, as a finer scan's
   // mesh of the same head would be, where smoothing subdivision would add folds and area).
   int subdivisions = 0;
   std::size_t decimate_to = target_faces;
-  while (decimate_to > om.n_faces()) {
+  while (decimate_to > mesh.triangles.size()) {
     decimate_to = (decimate_to + 3) / 4;
     ++subdivisions;
   }
-  if (om.n_faces() > decimate_to) {
-    // Quadric error orders the collapses; the normal-flipping constraint refuses collapses that
-    // fold faces over (which would leave zero-area slivers and inner folds).
-    om.request_face_normals();
-    om.update_face_normals();
-    OpenMesh::Decimater::DecimaterT<OMesh> decimater(om);
-    OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
-    OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle no_flip;
-    decimater.add(quadric);
-    decimater.add(no_flip);
-    decimater.module(quadric).unset_max_err();
-    decimater.module(no_flip).set_max_normal_deviation(60.0);
-    decimater.initialize();
-    decimater.decimate_to_faces(0, decimate_to);
-    om.garbage_collection();
-  }
-  TriangleMesh out = from_openmesh(om, mesh.name);
+  auto decimated = decimate_mesh(mesh, decimate_to);
+  if (!decimated) return Error{decimated.error()};
+  TriangleMesh out = std::move(decimated.value());
   for (int k = 0; k < subdivisions; ++k) out = split_at_edge_midpoints(out);
   out.rgba = mesh.rgba;
   out.transform = mesh.transform;
