@@ -176,6 +176,26 @@ std::vector<OptionSpec> make_specs() {
                  j.settings.empty_space_skipping = false;
                  return std::string();
                }});
+  s.push_back({"--classify", "classify", "point|preintegrated",
+               "segment classification: one sample at the midpoint, or pre-integrated between the "
+               "samples at both ends (catches thin shells and narrow table bands)",
+               [](RenderJob& j, const std::string& v) {
+                 if (v == "point") j.settings.classify = SegmentClassification::point;
+                 else if (v == "preintegrated") j.settings.classify = SegmentClassification::preintegrated;
+                 else return "expected point or preintegrated, got '" + v + "'";
+                 return std::string();
+               }});
+  s.push_back({"--jitter", "jitter", nullptr,
+               "per-pixel phase of the sampling start (deterministic): no contour rings, fine noise instead",
+               [](RenderJob& j, const std::string&) {
+                 j.settings.jitter = true;
+                 return std::string();
+               }});
+  s.push_back({"--no-jitter", "jitter", nullptr, "the same sampling phase for every pixel",
+               [](RenderJob& j, const std::string&) {
+                 j.settings.jitter = false;
+                 return std::string();
+               }});
   s.push_back({"--shading", "shading", nullptr, "Phong lighting: volume gradient normals, mesh face normals "
                "(default: flat)",
                [](RenderJob& j, const std::string&) {

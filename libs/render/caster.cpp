@@ -56,6 +56,10 @@ struct Frame {
   std::unique_ptr<FrameCache> own_cache;
   EmptySpaceView ess_view;
   std::vector<glm::vec3> face_normals;  // unit, world; only when shading
+  // Pre-integrated classification: the scene's table and the labels' (from the cache).
+  const PreIntegrationTable* pre = nullptr;
+  const LabelPreIntegration* label_pre = nullptr;
+  bool jitter = false;
 };
 
 // Entry and exit of the ray in the volume's index-space box, slab method.
@@ -93,9 +97,9 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
   std::unique_ptr<TableModel<Voxel>> table_model;
   std::unique_ptr<LabelModel<Voxel>> label_model;
   if (sampler && frame.label_lookup.labels)
-    label_model = std::make_unique<LabelModel<Voxel>>(LabelModel<Voxel>{sampler.get(), frame.label_lookup});
+    label_model = std::make_unique<LabelModel<Voxel>>(LabelModel<Voxel>{sampler.get(), frame.label_lookup, frame.label_pre});
   else if (sampler)
-    table_model = std::make_unique<TableModel<Voxel>>(TableModel<Voxel>{sampler.get(), &frame.lut});
+    table_model = std::make_unique<TableModel<Voxel>>(TableModel<Voxel>{sampler.get(), &frame.lut, frame.pre});
   const bool has_faces = frame.faces->size() > 0;
   std::atomic<std::size_t> next{0};
   tbb::parallel_for(
@@ -130,6 +134,7 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
                 VolumeSpan span;
                 if (sampler) span = volume_span(frame, rays[i]);
                 else span.dir_world = glm::vec3(rays[i].dir);
+                if (frame.jitter) span.phase = sampling_phase(x0 + i, y);
                 const RayAccumulator acc =
                     label_model ? composite_volume(label_model.get(), span, st.row.hits[i], frame.params, st.composite)
                                 : composite_volume(table_model.get(), span, st.row.hits[i], frame.params, st.composite);
@@ -153,6 +158,10 @@ std::optional<Error> RenderSettings::validate() const {
   if (tile_px <= 0) return field_error("tile_px", "must be positive");
   if (threads < 0) return field_error("threads", "must not be negative");
   return std::nullopt;
+}
+
+const char* to_string(SegmentClassification c) {
+  return c == SegmentClassification::point ? "point" : "preintegrated";
 }
 
 double effective_step_mm(const Scene& scene, const RenderSettings& settings) {
@@ -179,6 +188,8 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   stats.height = std::uint64_t(camera.height);
   stats.method = to_string(settings.method);
   stats.intersect = to_string(settings.intersect);
+  stats.classify = to_string(settings.classify);
+  stats.jitter = settings.jitter;
 
   Frame frame;
   frame.scene = &scene;
@@ -210,6 +221,13 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
       frame.label_lookup = {scene.labels->labels.data(), frame.label_classes.classes.data(),
                             std::uint32_t(frame.label_classes.classes.size())};
     }
+    if (settings.classify == SegmentClassification::preintegrated) {
+      // Kept in the cache: rebuilt only when the classification changes.
+      PreIntegrationCache& pre = frame.cache->parts().preintegration;
+      frame.pre = &pre.table(scene.transfer_function);
+      if (scene.labels) frame.label_pre = &pre.labels(scene.labels->table);
+      frame.params.preintegrated = true;
+    }
     if (settings.empty_space_skipping) {
       const EmptySpaceMap& map =
           frame.cache->parts().empty_space.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
@@ -237,6 +255,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   frame.params.ert_threshold = float(settings.ert_threshold);
   frame.params.opacity_correction = settings.opacity_correction;
   frame.params.ert_mean_fill = settings.ert_mean_fill;
+  frame.jitter = settings.jitter;
 
   const PixelRect scene_rect = projected_scene_bounds(scene, frame.view, frame.faces);
   const std::vector<Tile> tiles =

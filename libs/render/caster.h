@@ -17,6 +17,12 @@ namespace rvx {
 class FrameCache;
 struct PreparedFaces;
 
+// How a segment of the ray is classified: by one sample at its midpoint (`point`), or from the
+// samples at its two ends, integrating the table between them (`preintegrated`, Engel, Kraus and
+// Ertl 2001; catches thin shells and narrow table bands that point samples step over).
+enum class SegmentClassification { point, preintegrated };
+const char* to_string(SegmentClassification c);
+
 struct RenderSettings {
   SurfaceMethod method = SurfaceMethod::grid;
   IntersectTest intersect = IntersectTest::badouel;
@@ -34,6 +40,10 @@ struct RenderSettings {
   bool ert_mean_fill = true;
   bool empty_space_skipping = true;  // same image either way; off only to measure
   bool shading = false;              // gradient Phong for volume samples, face-normal Phong for meshes
+  SegmentClassification classify = SegmentClassification::point;
+  // A per-pixel phase of the sampling start (deterministic, see sampling_phase): the contour
+  // rings a fixed phase draws on every iso-surface become fine noise.
+  bool jitter = false;
   // Keeps the empty-space bricks and the surface buffers between frames (see frame_cache.h);
   // null: built afresh for each frame.
   FrameCache* cache = nullptr;

@@ -4,11 +4,13 @@
 #include "render/surface/bounding_rects.h"
 #include "render/surface/viewport_grid.h"
 #include "render/volume/empty_space.h"
+#include "render/volume/preintegration.h"
 
 namespace rvx {
 
 struct FrameCache::Parts {
   EmptySpaceCache empty_space;
+  PreIntegrationCache preintegration;
   BoundingRects rects;
   ViewportGrid grid;
 };

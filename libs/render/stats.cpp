@@ -16,6 +16,8 @@ std::string RenderStats::to_json() const {
   u("height", height);
   s("method", method);
   s("intersect", intersect);
+  s("classify", classify);
+  o << "  \"jitter\": " << (jitter ? "true" : "false") << ",\n";
   u("threads", std::uint64_t(threads));
   d("step_mm", step_mm);
   u("faces", faces);

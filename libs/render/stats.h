@@ -20,6 +20,8 @@ struct RenderStats {
   std::uint64_t cells = 0;              // viewport cells (grid method)
   std::string method;
   std::string intersect;
+  std::string classify;  // point or preintegrated
+  bool jitter = false;
   double step_mm = 0.0;
   double preprocess_ms = 0.0;  // projection, rectangles, cell lists, classification tables
   double geometry_ms = 0.0;    // intersection work, summed over threads (CPU time)

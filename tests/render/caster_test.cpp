@@ -168,6 +168,32 @@ TEST(Caster, TilesStartFromTheCentre) {
   for (std::size_t i = 1; i < order.size(); ++i) EXPECT_LE(dist2(order[i - 1]), dist2(order[i]));
 }
 
+// Pre-integrated classification and the per-pixel jitter keep the caster's guarantees: the image
+// is bitwise the same with and without empty-space skipping and whatever the thread count.
+TEST(Caster, PreintegratedAndJitteredFramesAreExact) {
+  const Scene scene = make_demo_scene();
+  for (const auto classify : {SegmentClassification::point, SegmentClassification::preintegrated})
+    for (const bool jitter : {false, true})
+      for (const bool shading : {false, true}) {
+        RenderSettings s;
+        s.classify = classify;
+        s.jitter = jitter;
+        s.shading = shading;
+        s.tile_px = 8;
+        Image with_ess, without_ess, one_thread;
+        s.threads = 2;
+        ASSERT_TRUE(render(scene, demo_camera(64), s, with_ess).ok());
+        s.empty_space_skipping = false;
+        ASSERT_TRUE(render(scene, demo_camera(64), s, without_ess).ok());
+        s.threads = 1;
+        ASSERT_TRUE(render(scene, demo_camera(64), s, one_thread).ok());
+        const std::size_t bytes = with_ess.pixels.size() * sizeof(glm::vec4);
+        const std::string what = std::string(to_string(classify)) + (jitter ? " jitter" : "") + (shading ? " shading" : "");
+        EXPECT_EQ(std::memcmp(with_ess.pixels.data(), without_ess.pixels.data(), bytes), 0) << what;
+        EXPECT_EQ(std::memcmp(one_thread.pixels.data(), without_ess.pixels.data(), bytes), 0) << what;
+      }
+}
+
 // A float volume may hold NaN and infinities (readers keep them): the classification reads
 // them as the table's first entry (NaN) or its ends (+-Inf), never outside the table, and no
 // pixel becomes NaN, with or without shading and skipping.

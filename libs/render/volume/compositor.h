@@ -7,6 +7,15 @@
 // composites to the same total whatever surfaces lie inside it. Without correction the sample is
 // composited whole at its midpoint, before or after the hit (the naive merge, kept to measure).
 //
+// Pre-integrated classification (CompositeParams::preintegrated, see preintegration.h) takes the
+// samples at the segments' ends instead and classifies each segment from its pair: a surface hit
+// splits the segment at the value interpolated between the ends, each part pre-integrated over
+// its own length (so the parts keep exactly the whole segment's opacity).
+//
+// The segments' phase: with VolumeSpan::phase > 0 (per-pixel jitter) the grid of segment
+// boundaries starts phase * s before the entry, so the first segment is shorter; a fixed phase
+// for all pixels turns every iso-surface into the contour rings of the sampling shells.
+//
 // Empty-space skipping passes over samples in bricks the classification makes transparent
 // (they would add exactly nothing), jumping to the brick's exit when no surface lies between.
 // Early termination stops once the accumulated opacity reaches the threshold: what is left
@@ -25,6 +34,7 @@
 #include "render/volume/empty_space.h"
 #include "render/volume/four_samples.h"
 #include "render/volume/label_classifier.h"
+#include "render/volume/preintegration.h"
 #include "render/volume/shading.h"
 #include "render/volume/volume_sampler.h"
 
@@ -51,6 +61,9 @@ struct CompositeParams {
   PhongParams phong;
   glm::mat3 gradient_to_world{1.f};      // index-space gradient -> world (inverse transpose)
   const glm::vec3* face_normal = nullptr;  // per face, unit, world
+  // Segments classified from their two end samples (the models' `pre` tables) instead of their
+  // midpoint.
+  bool preintegrated = false;
 };
 
 // The volume part of a ray in index space: p(t) = origin_idx + t * dir_idx for t in [t0, t1].
@@ -59,7 +72,20 @@ struct VolumeSpan {
   glm::vec3 dir_idx;
   float t0 = 0.f, t1 = -1.f;  // empty when t1 <= t0
   glm::vec3 dir_world{0.f, 1.f, 0.f};  // the ray's direction, for shading
+  // In [0, 1): the segment grid starts phase * step before t0 (0: at t0, every pixel alike).
+  float phase = 0.f;
 };
+
+// The per-pixel phase of the sampling start (RenderSettings::jitter): interleaved gradient noise
+// (Jimenez 2014), a function of the pixel alone, so images are bitwise the same whatever the
+// thread count or tile order, and neighbouring pixels get well-spread phases (the rings of a
+// fixed phase become fine noise, not a coarser pattern).
+inline float sampling_phase(int x, int y) {
+  const double f = 0.06711056 * double(x) + 0.00583715 * double(y);
+  const double g = 52.9829189 * (f - std::floor(f));
+  const float phase = float(g - std::floor(g));
+  return phase < 1.f ? phase : 0.f;
+}
 
 // Samples after one in an occupied brick that skip the brick test (see composite_hit_free_run);
 // about half the samples a ray takes through a 4-cell brick at the default step.
@@ -76,7 +102,27 @@ struct TableModel {
   using voxel_type = Voxel;
   const VolumeSampler<Voxel>* sampler;
   const ClassificationLut* lut;
+  const PreIntegrationTable* pre = nullptr;  // with CompositeParams::preintegrated
   glm::vec4 classify(const SampleCell& c) const { return lut->lookup(sampler->interpolate(c)); }
+
+  // Pre-integrated: a segment end, and a segment between two of them.
+  struct End {
+    float value;
+    TablePoint point;
+  };
+  End end(const SampleCell& c) const {
+    const float v = sampler->interpolate(c);
+    return {v, pre->locate(v)};
+  }
+  // The end at fraction f of the way from a to b (a surface hit inside a segment).
+  End between(const End& a, const End& b, float f) const {
+    const float v = a.value + (b.value - a.value) * f;
+    return {v, pre->locate(v)};
+  }
+  template <class Mid>
+  glm::vec4 segment(const End& front, const End& back, float length_mm, float /*step_fraction*/, Mid&&) const {
+    return pre->segment(front.point, back.point, length_mm);
+  }
 };
 
 template <class Voxel>
@@ -84,8 +130,40 @@ struct LabelModel {
   using voxel_type = Voxel;
   const VolumeSampler<Voxel>* sampler;
   LabelLookup labels;
+  const LabelPreIntegration* pre = nullptr;  // with CompositeParams::preintegrated
   glm::vec4 classify(const SampleCell& c) const {
     return labels.classify(sampler->cells, c, sampler->interpolate(c));
+  }
+
+  // Pre-integrated: a segment end is its intensity and, where the 8 voxels around it carry one
+  // label, that label. A segment with the same single label at both ends is pre-integrated with
+  // that label's table; one that touches a label boundary is classified at its midpoint (the
+  // mask-weighted blend of label_classifier.h, opacity corrected for its length).
+  static constexpr std::uint32_t kMixed = 0xffffffffu;
+  struct End {
+    float value;
+    std::uint32_t label;  // kMixed at a boundary
+  };
+  End end(const SampleCell& c) const {
+    const CellLocator& g = sampler->cells;
+    const Label* b = labels.labels + c.base;
+    const Label l0 = b[0];
+    const bool one = l0 == b[g.di] && l0 == b[g.dj] && l0 == b[g.dj + g.di] && l0 == b[g.dk] &&
+                     l0 == b[g.dk + g.di] && l0 == b[g.dk + g.dj] && l0 == b[g.dk + g.dj + g.di];
+    return {sampler->interpolate(c), one ? std::uint32_t(l0) : kMixed};
+  }
+  End between(const End& a, const End& b, float f) const {
+    return {a.value + (b.value - a.value) * f, a.label == b.label ? a.label : kMixed};
+  }
+  // mid(): the midpoint's cell and intensity, computed only for boundary segments.
+  template <class Mid>
+  glm::vec4 segment(const End& front, const End& back, float length_mm, float step_fraction, Mid&& mid) const {
+    if (front.label == back.label && front.label != kMixed)
+      return pre->segment(Label(front.label), front.value, back.value, length_mm);
+    const auto [cell, value] = mid();
+    glm::vec4 c = labels.classify(sampler->cells, cell, value);
+    c.a = 1.f - std::pow(1.f - c.a, step_fraction);
+    return c;
   }
 };
 
@@ -106,19 +184,23 @@ struct HitCursor {
 // counter store, which the compiler must assume may alias them).
 struct Segments {
   glm::vec3 o, d;  // index-space origin and direction
-  float t0, t1;    // the span
+  float t0, t1;    // the segment grid's origin (the entry less phase * s) and the span's exit
+  float entry;     // the span's entry, where the first segment starts
   float s, inv_s;  // the step and its inverse
-  int count;       // ceil((t1 - t0) / s); only the last one can be shorter than s
+  int count;       // ceil((t1 - t0) / s); only the first (with a phase) and last can be shorter
+  bool first_partial;  // the first segment starts after t0 (phase > 0)
   // The same in double, for the brick exits.
   glm::dvec3 o_idx, d_idx, inv_d;
   double inv_s_d;
 
   Segments(const VolumeSpan& span, float step)
-      : o(span.origin_idx), d(span.dir_idx), t0(span.t0), t1(span.t1), s(step), inv_s(1.f / step),
-        count(int(std::ceil((span.t1 - span.t0) * inv_s))), o_idx(span.origin_idx), d_idx(span.dir_idx),
-        inv_d(1.0 / d_idx), inv_s_d(1.0 / double(step)) {}
+      : o(span.origin_idx), d(span.dir_idx), t0(span.t0 - span.phase * step), t1(span.t1), entry(span.t0), s(step),
+        inv_s(1.f / step), count(int(std::ceil((span.t1 - t0) * inv_s))), first_partial(t0 < entry),
+        o_idx(span.origin_idx), d_idx(span.dir_idx), inv_d(1.0 / d_idx), inv_s_d(1.0 / double(step)) {}
 
   float start(int k) const { return t0 + float(k) * s; }
+  // Where segment k begins and where segment k - 1 ends: the grid clipped to the span.
+  float boundary(int k) const { return k == 0 ? entry : (k >= count ? t1 : start(k)); }
 };
 
 // Samples classified and passed over, kept in locals during the march and added to the
@@ -283,12 +365,13 @@ template <class Model>
                                                         HitCursor& hits, RayAccumulator& acc, MarchCounts& counts) {
   const auto& sampler = *model.sampler;
   const float s = seg.s;
-  const float seg_start = seg.start(k);
-  // Only the last segment is short; deciding by index keeps rounding in seg_start + s from
-  // making every segment "partial" (and paying a pow for it).
+  // Only the first (with a phase) and the last segment are short; deciding by index keeps
+  // rounding in seg_start + s from making every segment "partial" (and paying a pow for it).
+  const bool first_partial = k == 0 && seg.first_partial;
   const bool last_segment = k + 1 == seg.count;
-  const float seg_end = last_segment ? seg.t1 : seg_start + s;
-  const float len = last_segment ? seg.t1 - seg_start : s;
+  const float seg_start = first_partial ? seg.entry : seg.start(k);
+  const float seg_end = last_segment ? seg.t1 : seg.start(k) + s;
+  const float len = last_segment || first_partial ? seg_end - seg_start : s;
   const float mid = seg_start + 0.5f * len;
   const glm::vec3 pos = seg.o + mid * seg.d;
   const SampleCell cell = sampler.cells.locate(pos);
@@ -332,6 +415,114 @@ template <class Model>
   return {k, terminates(acc, p)};
 }
 
+// The whole march, pre-integrated: each segment [boundary(k), boundary(k + 1)] classified from
+// the samples at its two ends (the back one becomes the next segment's front), split at the
+// surface hits inside it. Where the front lies in an empty brick, the segments that lie wholly
+// in the empty cube around it and end before the next hit are passed over: the values along
+// such a segment all lie in the ranges of empty bricks (the interpolated field is continuous),
+// so the table gives exactly 0 for it and the image is bitwise the one without skipping.
+// Returns the last segment composited and whether the ray terminated there.
+template <class Model>
+StepEnd composite_preintegrated(const Model& model, const Segments& seg, const CompositeParams& p,
+                                const VolumeSpan& span, HitCursor& hits, RayAccumulator& acc, MarchCounts& counts) {
+  using End = typename Model::End;
+  const auto& sampler = *model.sampler;
+  const CellLocator cells = sampler.cells;
+  const EmptySpaceView* const ess = p.ess;
+  const glm::vec3 o = seg.o, d = seg.d;
+  const int count = seg.count;
+  std::uint64_t samples = 0, skipped = 0;
+  auto end_at = [&](float t, SampleCell& cell) {
+    cell = cells.locate(o + t * d);
+    ++samples;
+    return model.end(cell);
+  };
+  bool have_front = false;
+  End front{};
+  SampleCell front_cell{};
+  // As in composite_hit_free_run: after a front in an occupied brick the next few go unchecked.
+  int unchecked = 0;
+  StepEnd result{count - 1, false};
+  for (int k = 0; k < count; ++k) {
+    const float a = k == 0 ? seg.entry : seg.start(k);
+    const float b = k + 1 == count ? seg.t1 : seg.start(k + 1);
+    if (!have_front) {
+      front = end_at(a, front_cell);
+      have_front = true;
+    }
+    if (ess) {
+      if (unchecked > 0) {
+        --unchecked;
+      } else if (ess->empty(front_cell)) {
+        // Segments k..m end by boundary(m + 1) <= min(exit, next hit), one segment of slack
+        // for rounding (the brick exit is pulled in by 0.01 voxel already); an exit at
+        // infinity, where the cube reaches a face of the volume, ends at the last segment.
+        const double exit = ess->exit_t(front_cell, seg.o_idx, seg.d_idx, seg.inv_d);
+        const double limit = std::min(exit, double(hits.next_t()));
+        const double x = std::min((limit - double(seg.t0)) * seg.inv_s_d - 2.0, double(count - 1));
+        if (x >= double(k)) {
+          const int m = int(x);
+          skipped += std::uint64_t(m - k + 1);
+          k = m;
+          have_front = false;
+          continue;
+        }
+      } else {
+        unchecked = kUncheckedAfterOccupied;
+      }
+    }
+    SampleCell back_cell;
+    const End back = end_at(b, back_cell);
+    const float len = b - a;
+    // The midpoint, for shading and for label boundaries.
+    auto mid = [&] {
+      const SampleCell c = cells.locate(o + (a + 0.5f * len) * d);
+      return std::pair<SampleCell, float>(c, sampler.interpolate(c));
+    };
+    auto part = [&](const End& f, const End& e, float l) {
+      glm::vec4 c = model.segment(f, e, l, l * seg.inv_s, mid);
+      if (p.shading && c.a > 0.f) {
+        const glm::vec3 g = p.gradient_to_world * sampler.gradient(o + (a + 0.5f * len) * d);
+        const float g_len = glm::length(g);
+        if (g_len > 1e-6f && g_len < std::numeric_limits<float>::infinity())
+          c = glm::vec4(p.phong.shade(glm::vec3(c), glm::dot(g, span.dir_world) / g_len), c.a);
+      }
+      acc.add(glm::vec3(c), c.a);
+    };
+    if (!(hits.more() && hits.hits[hits.next].t < b)) {
+      part(front, back, len);
+    } else if (p.opacity_correction) {
+      float cur = a;
+      End cur_end = front;
+      while (hits.more() && hits.hits[hits.next].t < b) {
+        const SurfaceHit& hit = hits.hits[hits.next++];
+        if (hit.t > cur) {
+          const End at_hit = model.between(front, back, (hit.t - a) / len);
+          part(cur_end, at_hit, hit.t - cur);
+          cur = hit.t;
+          cur_end = at_hit;
+        }
+        composite_surface(hit, p, span.dir_world, acc);
+      }
+      if (b > cur) part(cur_end, back, b - cur);
+    } else {
+      const float m = a + 0.5f * len;
+      while (hits.more() && hits.hits[hits.next].t < m) composite_surface(hits.hits[hits.next++], p, span.dir_world, acc);
+      part(front, back, len);
+      while (hits.more() && hits.hits[hits.next].t < b) composite_surface(hits.hits[hits.next++], p, span.dir_world, acc);
+    }
+    if (terminates(acc, p)) {
+      result = {k, true};
+      break;
+    }
+    front = back;
+    front_cell = back_cell;
+  }
+  counts.samples += samples;
+  counts.skipped += skipped;
+  return result;
+}
+
 }  // namespace compositing
 
 // One ray: the surfaces before the volume, the march through it (hit-free runs and general
@@ -349,27 +540,36 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
     }
     const Segments seg(span, p.step_mm);
     MarchCounts counts;
-    for (int k = 0; k < seg.count; ++k) {
-      if (!p.shading) {
-        const StepEnd run = composite_hit_free_run(*model, seg, p, hits.next_t(), k, acc, counts);
-        k = run.last;
-        if (run.terminated) {
-          terminates(acc, p);  // closes the ray (mean fill)
-          counts.flush(counters);
-          ++counters.rays_terminated_early;  // the run ends before the last segment: samples were left
-          return acc;
-        }
-        if (k == seg.count) break;  // an empty-space skip reached the end of the span
-      }
-      const StepEnd step = composite_segment(*model, seg, p, span, k, hits, acc, counts);
-      k = step.last;
-      if (step.terminated) {
-        counts.flush(counters);
-        if (k + 1 < seg.count || hits.more()) ++counters.rays_terminated_early;
+    if (p.preintegrated) {
+      const StepEnd end = composite_preintegrated(*model, seg, p, span, hits, acc, counts);
+      counts.flush(counters);
+      if (end.terminated) {
+        if (end.last + 1 < seg.count || hits.more()) ++counters.rays_terminated_early;
         return acc;
       }
+    } else {
+      for (int k = 0; k < seg.count; ++k) {
+        if (!p.shading && !(k == 0 && seg.first_partial)) {
+          const StepEnd run = composite_hit_free_run(*model, seg, p, hits.next_t(), k, acc, counts);
+          k = run.last;
+          if (run.terminated) {
+            terminates(acc, p);  // closes the ray (mean fill)
+            counts.flush(counters);
+            ++counters.rays_terminated_early;  // the run ends before the last segment: samples were left
+            return acc;
+          }
+          if (k == seg.count) break;  // an empty-space skip reached the end of the span
+        }
+        const StepEnd step = composite_segment(*model, seg, p, span, k, hits, acc, counts);
+        k = step.last;
+        if (step.terminated) {
+          counts.flush(counters);
+          if (k + 1 < seg.count || hits.more()) ++counters.rays_terminated_early;
+          return acc;
+        }
+      }
+      counts.flush(counters);
     }
-    counts.flush(counters);
   }
   if (composite_surfaces_before(std::numeric_limits<float>::infinity(), hits, p, span.dir_world, acc) &&
       hits.more())

@@ -19,7 +19,6 @@ PreIntegrationTable::PreIntegrationTable(const TransferFunction& tf, int size) {
   const double span = std::max(last - first, 1e-9);
   lo_ = float(first);
   scale_ = float((size - 1) / span);
-  h_ = 1.0 / double(scale_);  // the spacing the float index actually uses
   last_knot_ = float(size - 1);
   last_cell_ = float(size);
   const double unit = tf.opacity_unit_distance_mm > 0.0 ? tf.opacity_unit_distance_mm : 1.0;
@@ -34,87 +33,51 @@ PreIntegrationTable::PreIntegrationTable(const TransferFunction& tf, int size) {
     opaque_before_[std::size_t(i) + 1] = opaque_before_[std::size_t(i)] + (c.a > 0.f);
   }
 
-  // Cell i spans knots i - 1 .. i; the two outer cells hold their end knot's values.
+  // Cell i spans knots i - 1 .. i; the two outer cells hold their end knot's values. Lanes:
+  // extinction tau(x) = tau0 + dtau x, and rgb(x) tau(x) = c0 tau0 + (c0 dtau + dc tau0) x +
+  // dc dtau x^2 per channel.
   cells_.resize(std::size_t(size) + 1);
-  double t = 0.0;
-  glm::dvec3 k(0.0);
-  auto fill = [&](Cell& cell, double tau0, double tau1, const glm::dvec3& c0, const glm::dvec3& c1) {
-    cell.t0 = t;
-    for (int ch = 0; ch < 3; ++ch) cell.k0[ch] = k[ch];
+  auto fill = [](Cell& cell, double tau0, double tau1, const glm::dvec3& c0, const glm::dvec3& c1) {
     const double dtau = tau1 - tau0;
-    cell.tau = float(tau0);
-    cell.dtau = float(dtau);
+    cell.a[0] = float(tau0);
+    cell.b[0] = float(dtau);
+    cell.c[0] = 0.f;
     for (int ch = 0; ch < 3; ++ch) {
       const double dc = c1[ch] - c0[ch];
-      cell.a[ch] = float(c0[ch] * tau0);
-      cell.b[ch] = float(c0[ch] * dtau + dc * tau0);
-      cell.c[ch] = float(dc * dtau);
+      cell.a[ch + 1] = float(c0[ch] * tau0);
+      cell.b[ch + 1] = float(c0[ch] * dtau + dc * tau0);
+      cell.c[ch + 1] = float(dc * dtau);
+    }
+    for (int l = 0; l < 4; ++l) {
+      cell.b2[l] = cell.b[l] * 0.5f;
+      cell.c3[l] = cell.c[l] * (1.f / 3.f);
     }
   };
-  // Cell 0 ends at knot 0 where T = K = 0: it starts one spacing before with constant values.
-  {
-    Cell& c0 = cells_[0];
-    t = -h_ * tau[0];
-    k = -h_ * tau[0] * rgb[0];
-    fill(c0, tau[0], tau[0], rgb[0], rgb[0]);
-    t = 0.0;
-    k = glm::dvec3(0.0);
-  }
-  for (int i = 1; i < size; ++i) {
+  // The integral over a whole cell (x = 0..1), from the float coefficients the lookups use, so
+  // the running integral continues exactly what the cells' own polynomials give.
+  auto whole = [](const Cell& c, int l) { return double(c.a[l]) + double(c.b2[l]) + double(c.c3[l]); };
+  // Cell 0 ends at knot 0 where the running integrals are 0: it starts one spacing before.
+  fill(cells_[0], tau[0], tau[0], rgb[0], rgb[0]);
+  for (int l = 0; l < 4; ++l) cells_[0].p[l] = -whole(cells_[0], l);
+  double run[4] = {0.0, 0.0, 0.0, 0.0};
+  for (int i = 1; i <= size; ++i) {
     Cell& c = cells_[std::size_t(i)];
-    fill(c, tau[std::size_t(i - 1)], tau[std::size_t(i)], rgb[std::size_t(i - 1)], rgb[std::size_t(i)]);
-    // Advance by the exact integral over the whole cell (x = 1), from the float coefficients
-    // the lookups use, so T and K are continuous from cell to cell.
-    t = integral_t(c, 1.0);
-    k = integral_k(c, 1.0);
+    if (i < size) fill(c, tau[std::size_t(i - 1)], tau[std::size_t(i)], rgb[std::size_t(i - 1)], rgb[std::size_t(i)]);
+    else fill(c, tau.back(), tau.back(), rgb.back(), rgb.back());
+    for (int l = 0; l < 4; ++l) {
+      c.p[l] = run[l];
+      run[l] += whole(c, l);
+    }
   }
-  fill(cells_[std::size_t(size)], tau.back(), tau.back(), rgb.back(), rgb.back());
-}
-
-double PreIntegrationTable::integral_t(const Cell& c, double x) const {
-  return c.t0 + h_ * x * (double(c.tau) + 0.5 * double(c.dtau) * x);
-}
-
-glm::dvec3 PreIntegrationTable::integral_k(const Cell& c, double x) const {
-  glm::dvec3 r;
-  for (int ch = 0; ch < 3; ++ch)
-    r[ch] = c.k0[ch] + h_ * x * (double(c.a[ch]) + x * (0.5 * double(c.b[ch]) + x * (double(c.c[ch]) / 3.0)));
-  return r;
-}
-
-glm::vec4 PreIntegrationTable::segment(TablePoint front, TablePoint back, float length_mm) const {
-  float tau_mean;
-  glm::vec3 ct_mean;
-  if (front.cell == back.cell) {
-    // Means over [xf, xb] inside one cell, from the polynomials directly: no cancellation of
-    // the running integrals, and defined when the two ends are equal.
-    const Cell& c = cells_[front.cell];
-    const float xf = front.x, xb = back.x;
-    const float x1 = 0.5f * (xf + xb);                       // mean of x
-    const float x2 = (xf * xf + xf * xb + xb * xb) / 3.f;    // mean of x^2
-    tau_mean = c.tau + c.dtau * x1;
-    for (int ch = 0; ch < 3; ++ch) ct_mean[ch] = c.a[ch] + c.b[ch] * x1 + c.c[ch] * x2;
-  } else {
-    const Cell& cf = cells_[front.cell];
-    const Cell& cb = cells_[back.cell];
-    const double dv = h_ * ((double(back.cell) - double(front.cell)) + (double(back.x) - double(front.x)));
-    const double inv = 1.0 / dv;
-    tau_mean = float((integral_t(cb, back.x) - integral_t(cf, front.x)) * inv);
-    ct_mean = glm::vec3((integral_k(cb, back.x) - integral_k(cf, front.x)) * inv);
-  }
-  if (!(tau_mean > 0.f)) return glm::vec4(0.f);
-  const float alpha = -std::expm1(-tau_mean * length_mm);
-  return glm::vec4(ct_mean / tau_mean, alpha);
 }
 
 glm::vec4 PreIntegrationTable::color_extinction(float value) const {
   const TablePoint p = locate(value);
   const Cell& c = cells_[p.cell];
-  const float tau = c.tau + c.dtau * p.x;
-  if (!(tau > 0.f)) return glm::vec4(0.f);
-  glm::vec3 ct;
-  for (int ch = 0; ch < 3; ++ch) ct[ch] = c.a[ch] + c.b[ch] * p.x + c.c[ch] * p.x * p.x;
-  return glm::vec4(ct / tau, tau);
+  float g[4];
+  for (int l = 0; l < 4; ++l) g[l] = c.a[l] + c.b[l] * p.x + c.c[l] * p.x * p.x;
+  if (!(g[0] > 0.f)) return glm::vec4(0.f);
+  return glm::vec4(g[1] / g[0], g[2] / g[0], g[3] / g[0], g[0]);
 }
 
 bool PreIntegrationTable::transparent(float vlo, float vhi) const {

@@ -28,6 +28,10 @@
 #include <cstdint>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <glm/glm.hpp>
 
 #include "scene/classification.h"
@@ -53,19 +57,80 @@ class PreIntegrationTable {
     float f = (value - lo_) * scale_;
     // Far values (and infinities) are held at +-2^40 knot spacings, where the outer cells'
     // constant classification is all that matters; NaN compares false and reads as far below.
-    f = f > -kFar ? (f < kFar ? f : kFar) : -kFar;
-    const float c = std::floor(f);
+    f = f > -kFar ? f : -kFar;
+    f = f < kFar ? f : kFar;
     // Cells 1..size-1 are the knot intervals, 0 and size the constant ends; cell i starts at
-    // knot i - 1.
-    const float cell = c >= 0.f ? (c < last_knot_ ? c + 1.f : last_cell_) : 0.f;
-    return {std::uint32_t(cell), f - (cell - 1.f)};
+    // knot i - 1, so the cell is floor(f) + 1 clamped to [0, size]: a truncation once shifted
+    // to be non-negative (std::floor is a branchy sequence without SSE4.1).
+    const int cell = int(std::min(std::max(f + 1.f, 0.f), last_cell_));
+    return {std::uint32_t(cell), f - float(cell - 1)};
   }
 
   // Colour (not premultiplied) and opacity of a segment of `length_mm` whose value runs linearly
   // from `front` to `back`. Opacity exactly 0 when the table is transparent over the range.
-  glm::vec4 segment(TablePoint front, TablePoint back, float length_mm) const;
+  // The four integrals (extinction, and colour times extinction per channel) go as one vector:
+  //   same cell: the mean of the integrand a + b x + c x^2 over [xf, xb], from its moments
+  //              (no cancellation, defined for equal ends);
+  //   else:      (P_b - P_f + I_b(xb) - I_f(xf)) / (cells + xb - xf), P the running integral at
+  //              each cell's start (double: it grows along the table, the differences are small),
+  //              I(x) = x (a + x (b/2 + x c/3)) the integral inside a cell; all in knot spacings.
+  [[gnu::always_inline]] glm::vec4 segment(TablePoint front, TablePoint back, float length_mm) const {
+    const Cell& cf = cells_[front.cell];
+    const float xf = front.x, xb = back.x;
+#if defined(__SSE2__)
+    __m128 mean;
+    if (front.cell == back.cell) {
+      const __m128 x1 = _mm_set1_ps(0.5f * (xf + xb));                           // mean of x
+      const __m128 x2 = _mm_set1_ps((xf * xf + xf * xb + xb * xb) * (1.f / 3.f));  // mean of x^2
+      mean = _mm_add_ps(_mm_add_ps(_mm_load_ps(cf.a), _mm_mul_ps(_mm_load_ps(cf.b), x1)),
+                        _mm_mul_ps(_mm_load_ps(cf.c), x2));
+    } else {
+      const Cell& cb = cells_[back.cell];
+      const __m128 dp = _mm_movelh_ps(_mm_cvtpd_ps(_mm_sub_pd(_mm_load_pd(cb.p), _mm_load_pd(cf.p))),
+                                      _mm_cvtpd_ps(_mm_sub_pd(_mm_load_pd(cb.p + 2), _mm_load_pd(cf.p + 2))));
+      auto inside = [](const Cell& c, float x) {
+        const __m128 xv = _mm_set1_ps(x);
+        return _mm_mul_ps(xv, _mm_add_ps(_mm_load_ps(c.a),
+                                         _mm_mul_ps(xv, _mm_add_ps(_mm_load_ps(c.b2), _mm_mul_ps(xv, _mm_load_ps(c.c3))))));
+      };
+      const float cells = float(int(back.cell) - int(front.cell));
+      const float inv = 1.f / (cells + (xb - xf));
+      mean = _mm_mul_ps(_mm_add_ps(dp, _mm_sub_ps(inside(cb, xb), inside(cf, xf))), _mm_set1_ps(inv));
+    }
+    const float tau = _mm_cvtss_f32(mean);
+    if (!(tau > 0.f)) return glm::vec4(0.f);
+    alignas(16) float m[4];
+    _mm_store_ps(m, _mm_mul_ps(mean, _mm_set1_ps(1.f / tau)));
+    return {m[1], m[2], m[3], one_minus_exp_neg(tau * length_mm)};
+#else
+    float mean[4];
+    if (front.cell == back.cell) {
+      const float x1 = 0.5f * (xf + xb), x2 = (xf * xf + xf * xb + xb * xb) * (1.f / 3.f);
+      for (int l = 0; l < 4; ++l) mean[l] = cf.a[l] + cf.b[l] * x1 + cf.c[l] * x2;
+    } else {
+      const Cell& cb = cells_[back.cell];
+      const float inv = 1.f / (float(int(back.cell) - int(front.cell)) + (xb - xf));
+      for (int l = 0; l < 4; ++l) {
+        const float ib = xb * (cb.a[l] + xb * (cb.b2[l] + xb * cb.c3[l]));
+        const float i_f = xf * (cf.a[l] + xf * (cf.b2[l] + xf * cf.c3[l]));
+        mean[l] = (float(cb.p[l] - cf.p[l]) + (ib - i_f)) * inv;
+      }
+    }
+    const float tau = mean[0];
+    if (!(tau > 0.f)) return glm::vec4(0.f);
+    const float r = 1.f / tau;
+    return {mean[1] * r, mean[2] * r, mean[3] * r, one_minus_exp_neg(tau * length_mm)};
+#endif
+  }
   glm::vec4 segment(float front, float back, float length_mm) const {
     return segment(locate(front), locate(back), length_mm);
+  }
+  // 1 - exp(-y) for y >= 0: its series below 1/8 (no cancellation, no call; error < 1e-9
+  // relative), 1 - expf(-y) above (relative error < 1e-6 there).
+  [[gnu::always_inline]] static float one_minus_exp_neg(float y) {
+    if (y < 0.125f)
+      return y * (1.f - y * (0.5f - y * (1.f / 6.f - y * (1.f / 24.f - y * (1.f / 120.f - y * (1.f / 720.f))))));
+    return 1.f - std::exp(-y);
   }
   // The table at one value: colour and extinction per mm (the limit of a segment with equal ends).
   glm::vec4 color_extinction(float value) const;
@@ -76,21 +141,20 @@ class PreIntegrationTable {
   int size() const { return size_; }
 
  private:
-  struct Cell {
-    double t0;        // T at the cell's left end
-    double k0[3];     // K at the cell's left end
-    float tau, dtau;  // extinction at the left end and its change over the cell, per mm
-    // rgb * tau over the cell: a + b x + c x^2 per channel
-    float a[3], b[3], c[3];
+  // Lanes: extinction (per mm) and red, green, blue times extinction; x in knot spacings.
+  struct alignas(16) Cell {
+    double p[4];  // running integral at the cell's start (x = 0), in knot spacings
+    float a[4];   // integrand a + b x + c x^2 over the cell
+    float b[4];
+    float c[4];
+    float b2[4];  // b / 2 and c / 3, for the integral inside the cell
+    float c3[4];
   };
-  double integral_t(const Cell& c, double x) const;
-  glm::dvec3 integral_k(const Cell& c, double x) const;
 
   static constexpr float kFar = 1099511627776.f;  // 2^40
   float lo_ = 0.f, scale_ = 0.f;
   float last_knot_ = 0.f;  // size - 1
   float last_cell_ = 0.f;  // size
-  double h_ = 1.0;         // knot spacing in value units
   int size_ = 0;
   std::vector<Cell> cells_;              // size + 1
   std::vector<std::uint32_t> opaque_before_;  // knots before i with extinction > 0
@@ -114,7 +178,7 @@ struct LabelPreIntegration {
   std::vector<LabelPreClass> classes;    // by label value; values past the end are hidden
 
   // Colour and opacity of a segment of one label whose intensity runs from front to back.
-  glm::vec4 segment(Label l, TablePoint front, TablePoint back, float length_mm) const {
+  glm::vec4 segment(Label l, float front, float back, float length_mm) const {
     if (l >= classes.size()) return glm::vec4(0.f);
     const LabelPreClass& c = classes[l];
     if (c.table) return c.table->segment(front, back, length_mm);

@@ -300,7 +300,7 @@ TEST(PreIntegration, CacheRebuildsOnlyWhenTheClassificationChanges) {
   const LabelPreIntegration& lp = cache.labels(labels);
   cache.labels(labels);
   EXPECT_EQ(cache.label_builds, 1);
-  const TablePoint a = cache.table(tf).locate(100.f);
+  const float a = 100.f;
   EXPECT_EQ(lp.segment(1, a, a, 1.f), cache.table(tf).segment(100.f, 100.f, 1.f));
   EXPECT_NEAR(lp.segment(2, a, a, 0.5f).a, 1.0 - std::pow(0.7, 0.5), 1e-6);  // corrected opacity
   EXPECT_EQ(lp.segment(2, a, a, 0.5f).g, 1.f);
