@@ -202,7 +202,9 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   if (use_prepared) {
     frame.faces = settings.prepared_faces;
   } else {
+    const auto faces_start = Clock::now();
     frame.owned_faces = prepare_faces(scene.meshes);
+    stats.faces_prepare_ms = ms_since(faces_start);
   }
   stats.faces = frame.faces->size();
   // From the prepared mesh boxes: a million-vertex mesh is not walked again for its bounds.
@@ -213,6 +215,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   const double step = effective_step_mm(scene, settings);
   stats.step_mm = step;
   if (scene.volume) {
+    const auto lut_start = Clock::now();
     frame.lut = ClassificationLut(scene.transfer_function, step);
     frame.world_to_index = scene.volume->geometry.world_to_index_matrix();
     frame.box_hi = glm::dvec3(scene.volume->geometry.dims) - 0.5;
@@ -228,10 +231,13 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
       if (scene.labels) frame.label_pre = &pre.labels(scene.labels->table);
       frame.params.preintegrated = true;
     }
+    stats.lut_ms = ms_since(lut_start);
     if (settings.empty_space_skipping) {
-      const EmptySpaceMap& map =
-          frame.cache->parts().empty_space.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
-                    scene.labels ? &frame.label_classes : nullptr);
+      EmptySpaceCache& ess = frame.cache->parts().empty_space;
+      const EmptySpaceMap& map = ess.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
+                                         scene.labels ? &frame.label_classes : nullptr);
+      stats.bricks_ms = ess.last_bricks_ms;
+      stats.occupancy_ms = ess.last_map_ms;
       frame.ess_view = view_of(map);
       frame.params.ess = &frame.ess_view;
     }
@@ -240,6 +246,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
     frame.params.gradient_to_world = glm::mat3(glm::transpose(glm::inverse(index_to_world)));
   }
   frame.params.shading = settings.shading;
+  frame.params.reference_path = settings.reference_compositing;
   if (settings.shading) {
     frame.face_normals.reserve(frame.faces->size());
     for (const auto& f : frame.faces->faces) {
@@ -261,8 +268,10 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   const std::vector<Tile> tiles =
       centre_out_tiles(scene_rect, camera.width, camera.height, settings.tile_px);
 
+  const auto surface_start = Clock::now();
   SurfaceMethodSet methods{{}, frame.cache->parts().rects, frame.cache->parts().grid};
   stats.cells = methods.prepare(settings.method, *frame.faces, frame.view, settings.cells);
+  stats.surface_prepare_ms = ms_since(surface_start);
   stats.preprocess_ms = ms_since(frame_start);
 
   tbb::enumerable_thread_specific<ThreadState> states;

@@ -44,6 +44,9 @@ struct RenderSettings {
   // A per-pixel phase of the sampling start (deterministic, see sampling_phase): the contour
   // rings a fixed phase draws on every iso-surface become fine noise.
   bool jitter = false;
+  // Every volume sample one at a time through the compositor's general step: the reference its
+  // fast paths are tested against (the same image, bit for bit); off except to test and measure.
+  bool reference_compositing = false;
   // Keeps the empty-space bricks and the surface buffers between frames (see frame_cache.h);
   // null: built afresh for each frame.
   FrameCache* cache = nullptr;
