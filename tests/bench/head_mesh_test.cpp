@@ -5,7 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <unistd.h>
 
 #include "bench/head_mesh.h"
 #include "io/volume_io.h"
@@ -119,3 +121,27 @@ TEST(HeadMeshInput, MissingFileIsAnErrorNamingIt) {
 
 }  // namespace
 }  // namespace rvx
+
+TEST(HeadMeshCache, CorruptedOrTruncatedCacheIsNeverReadAsGeometry) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("rvx_cache_" + std::to_string(::getpid()) + ".bin")).string();
+  const rvx::TriangleMesh box = rvx::make_box({0, 0, 0}, {1, 2, 3});
+  ASSERT_TRUE(rvx::write_mesh_cache(path, box).ok());
+  rvx::TriangleMesh back;
+  ASSERT_TRUE(rvx::read_mesh_cache(path, back));
+  EXPECT_EQ(back.vertices, box.vertices);
+  EXPECT_EQ(back.triangles, box.triangles);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // One flipped bit inside a vertex coordinate: still a valid mesh, caught by the checksum.
+  std::string flipped = bytes;
+  flipped[24 + 5] ^= 0x10;
+  std::ofstream(path, std::ios::binary) << flipped;
+  EXPECT_FALSE(rvx::read_mesh_cache(path, back));
+  std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() - 10);
+  EXPECT_FALSE(rvx::read_mesh_cache(path, back));
+  std::filesystem::remove(path);
+}

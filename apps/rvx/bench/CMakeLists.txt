@@ -1,3 +1,4 @@
+find_package(ZLIB REQUIRED)
 # Studies and benchmarks behind `rvx bench` and `rvx chart`: bench scenes (the seed paper's Colin27
 # scene and its head surface: ITK segmentation, OpenMesh decimation, a cache), the measurements
 # (paper tables, surface pass, Embree peer, speed-accuracy study), their reports (tables, JSON,
@@ -30,7 +31,7 @@ add_library(rvx_bench
 )
 target_include_directories(rvx_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_bench PUBLIC rvx_render rvx_io PRIVATE TBB::tbb ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json ZLIB::ZLIB)
 # The VTK peer's script runs from the source tree in a build, from share/rendervox when installed.
 target_compile_definitions(rvx_bench PRIVATE RVX_VTK_PEER_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/vtk_peer.py")
 install(FILES vtk_peer.py DESTINATION share/rendervox)

@@ -11,7 +11,7 @@ ClassificationLut::ClassificationLut(const TransferFunction& tf, double step_mm,
   const double span = std::max(last - first, 1e-9);
   lo = float(first);
   scale = float((size - 1) / span);
-  rgba_step.resize(std::size_t(size));
+  rgba_step.assign(std::size_t(size) + 1, glm::vec4(0.f));  // the last: NaN's transparent entry
   last_index = float(size - 1);
   const double exponent = step_mm / tf.opacity_unit_distance_mm;
   for (int i = 0; i < size; ++i) {
@@ -23,8 +23,8 @@ ClassificationLut::ClassificationLut(const TransferFunction& tf, double step_mm,
     if (a > 0.0 && !(c.a > 0.f)) c.a = std::numeric_limits<float>::denorm_min();
     rgba_step[std::size_t(i)] = c;
   }
-  opaque_before.assign(std::size_t(size) + 1, 0);
-  for (int i = 0; i < size; ++i)
+  opaque_before.assign(std::size_t(size) + 2, 0);
+  for (int i = 0; i <= size; ++i)
     opaque_before[std::size_t(i) + 1] = opaque_before[std::size_t(i)] + (rgba_step[std::size_t(i)].a > 0.f);
 }
 

@@ -19,7 +19,9 @@ namespace rvx {
 // converted from "per unit distance" to "per sample step".
 struct ClassificationLut {
   float lo = 0.f, scale = 0.f;
-  std::vector<glm::vec4> rgba_step;  // rgb, opacity of one full step
+  // rgb, opacity of one full step; one entry more than the table's size: the transparent entry
+  // that NaN samples get (a NaN voxel, or +inf and -inf interpolated together).
+  std::vector<glm::vec4> rgba_step;
   // opaque_before[i]: entries before i with opacity > 0; answers "transparent over a value range"
   // in O(1) for empty-space skipping.
   std::vector<std::uint32_t> opaque_before;
@@ -29,13 +31,13 @@ struct ClassificationLut {
   ClassificationLut(const TransferFunction& tf, double step_mm, int size = 4096);
 
   // min(max(.)) as in CellLocator::locate; the bound is kept since this runs per sample. f lies
-  // in [0, size - 1], so the 32-bit conversion is exact; float -> 64-bit unsigned needs a
-  // compare and branch per call on x86-64.
-  // max(0, x) returns 0 for a NaN x (a float volume may hold NaN): entry 0, never an index
-  // outside the table.
+  // in [0, size], so the 32-bit conversion is exact; float -> 64-bit unsigned needs a compare and
+  // branch per call on x86-64. NaN fails every comparison and goes to the transparent entry
+  // (without the test, min/max pass it through and the conversion indexes far outside).
   std::size_t index(float value) const {
-    const float f = std::min(std::max(0.f, (value - lo) * scale + 0.5f), last_index);
-    return std::size_t(std::uint32_t(std::int32_t(f)));
+    const float f = (value - lo) * scale + 0.5f;
+    const float g = f == f ? std::min(std::max(f, 0.f), last_index) : last_index + 1.f;
+    return std::size_t(std::uint32_t(std::int32_t(g)));
   }
   const glm::vec4& lookup(float value) const { return rgba_step[index(value)]; }
 #if defined(__SSE2__)
@@ -45,7 +47,10 @@ struct ClassificationLut {
                                                       _mm_set1_ps(0.5f)),
                                            _mm_setzero_ps()),
                                 _mm_set1_ps(last_index));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_cvttps_epi32(f));
+    // maxps turns NaN into 0; such lanes take the transparent entry instead, as in index().
+    const __m128 ordered = _mm_cmpord_ps(value, value);
+    const __m128 g = _mm_or_ps(_mm_and_ps(ordered, f), _mm_andnot_ps(ordered, _mm_set1_ps(last_index + 1.f)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_cvttps_epi32(g));
   }
 #endif
 
