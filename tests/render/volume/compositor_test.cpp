@@ -3,10 +3,13 @@
 // a length l, 1 - (1 - a)^(l / unit).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "render/caster.h"
 #include "render/volume/compositor.h"
+#include "scene/demo_scene.h"
 
 namespace rvx {
 namespace {
@@ -98,6 +101,34 @@ TEST(Compositing, WithoutCorrectionTheSplitSampleIsCompositedWhole) {
   s.step_mm = 0.5;
   s.opacity_correction = false;
   expect_pixel(centre_pixel(slab_scene(7.3), s), expected(8.0));
+}
+
+// Pre-integrated classification of the homogeneous slab is the analytic pixel: the segment
+// split by the triangle keeps exactly its corrected opacity in its two parts, whatever the step
+// and the per-pixel phase (a homogeneous slab does not depend on where the samples fall).
+TEST(Compositing, PreintegratedSlabIsTheAnalyticPixelAtAnyStepAndPhase) {
+  for (const bool jitter : {false, true})
+    for (double step : {0.5, 0.7, 1.3, 3.0}) {
+      RenderSettings s;
+      s.classify = SegmentClassification::preintegrated;
+      s.jitter = jitter;
+      s.step_mm = step;
+      SCOPED_TRACE("step " + std::to_string(step) + (jitter ? " jitter" : ""));
+      expect_pixel(centre_pixel(slab_scene(7.3), s), expected(7.8));
+      expect_pixel(centre_pixel(slab_scene(-5.0), s), expected(-5.5));
+      expect_pixel(centre_pixel(slab_scene(25.0), s), expected(25.5));
+    }
+}
+
+// Jitter moves the samples, not the physics: point-sampled, the corrected slab pixel is the
+// analytic one for every phase too.
+TEST(Compositing, JitteredPointSamplingOfTheSlabIsTheAnalyticPixel) {
+  for (double step : {0.5, 1.3}) {
+    RenderSettings s;
+    s.jitter = true;
+    s.step_mm = step;
+    expect_pixel(centre_pixel(slab_scene(7.3), s), expected(7.8));
+  }
 }
 
 TEST(Compositing, OpacityCorrectionFormula) {
@@ -198,6 +229,63 @@ TEST(Compositor, TerminationClosesWithTheMeanColour) {
   acc.alpha = 0.95f;
   ASSERT_TRUE(compositing::terminates(acc, p));
   EXPECT_EQ(acc.alpha, 0.95f);  // left as it is
+}
+
+// With a table constant over all values, pre-integration has nothing to integrate: every
+// segment is the point sample's colour at the corrected opacity of its length, so both modes
+// give the same image (to float rounding) through a volume with surfaces splitting segments.
+TEST(Compositor, PreintegratedConstantTableIsPointSampling) {
+  Scene scene = make_demo_scene();
+  scene.transfer_function.opacity_unit_distance_mm = 1.0;
+  scene.transfer_function.points = {{-1000.0, {0.8f, 0.6f, 0.4f, 0.02f}}, {3000.0, {0.8f, 0.6f, 0.4f, 0.02f}}};
+  Camera cam;
+  cam.width = cam.height = 48;
+  cam.azimuth_deg = 30.0;
+  cam.elevation_deg = 15.0;
+  for (const bool jitter : {false, true}) {
+    RenderSettings s;
+    s.ert_threshold = 1.0;
+    s.jitter = jitter;
+    Image point, pre;
+    ASSERT_TRUE(render(scene, cam, s, point).ok());
+    s.classify = SegmentClassification::preintegrated;
+    ASSERT_TRUE(render(scene, cam, s, pre).ok());
+    double worst = 0.0, alpha_sum = 0.0;
+    for (std::size_t i = 0; i < point.pixels.size(); ++i) {
+      for (int c = 0; c < 4; ++c) worst = std::max(worst, double(std::abs(point.pixels[i][c] - pre.pixels[i][c])));
+      alpha_sum += point.pixels[i].a;
+    }
+    EXPECT_GT(alpha_sum, 100.0);  // the volume is visible, not an empty frame
+    EXPECT_LT(worst, 2e-5) << (jitter ? "jitter" : "fixed phase");
+  }
+}
+
+// The per-pixel phase is a function of the pixel alone, in [0, 1), and spreads evenly: its
+// mean over a tile is 1/2 and neighbours differ (no flat patches that would keep rings).
+TEST(Compositor, SamplingPhaseIsDeterministicUniformAndVaried) {
+  double sum = 0.0;
+  int same_as_left = 0;
+  const int n = 64;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const float f = sampling_phase(x, y);
+      ASSERT_GE(f, 0.f);
+      ASSERT_LT(f, 1.f);
+      ASSERT_EQ(f, sampling_phase(x, y));
+      sum += f;
+      if (x > 0 && std::abs(f - sampling_phase(x - 1, y)) < 0.02f) ++same_as_left;
+    }
+  EXPECT_NEAR(sum / double(n * n), 0.5, 0.02);
+  EXPECT_LT(same_as_left, n * n / 25);  // 0.02 apart by chance: 4 % of uniform pairs
+  // Bitwise reproducible renders: the same frame twice.
+  RenderSettings s;
+  s.jitter = true;
+  Camera cam;
+  cam.width = cam.height = 32;
+  Image a, b;
+  ASSERT_TRUE(render(make_demo_scene(), cam, s, a).ok());
+  ASSERT_TRUE(render(make_demo_scene(), cam, s, b).ok());
+  EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)), 0);
 }
 
 }  // namespace
