@@ -1,19 +1,23 @@
 // rvx chart speed-accuracy: the speed-accuracy study (bench/speed_accuracy) on the paper scene,
 // the CT-like demo and the generated head CT, written as SVG and CSV. Argument handling and file
 // writing only.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "commands.h"
 #include "io/atomic_file.h"
+#include "io/png.h"
 #include "bench/ct_phantom.h"
 #include "bench/paper_scene.h"
 #include "cli/options.h"
 #include "cli/parse.h"
 #include "bench/speed_accuracy.h"
+#include "bench/vtk_peer.h"
 #include "scene/demo_scene.h"
 
 namespace rvx::cmd {
@@ -22,8 +26,11 @@ namespace {
 const char* kUsage =
     "usage: rvx chart speed-accuracy -o FILE.svg [options]\n"
     "Renders each scene with steps 4, 2, 1, 1/2, 1/4 voxel, opacity correction on/off, empty-space\n"
-    "skipping on/off and ERT 1.0/0.99/0.9, times each (median of --repeat), compares it with a\n"
-    "reference at 1/16 voxel and writes the chart (FILE.svg) and the table (FILE.csv beside it).\n\n"
+    "skipping on/off and ERT 1.0/0.99/0.9, and with pre-integrated classification and per-pixel\n"
+    "jitter, times each (median of --repeat), compares it with a reference at 1/16 voxel (RMSE, max\n"
+    "error, rings: the 5x5-filtered error) and writes the chart (FILE.svg) and the table (FILE.csv\n"
+    "beside it). VTK's CPU ray caster joins as points on scenes without meshes when its peer is\n"
+    "installed (packaging/install-bench-peers.sh).\n\n"
     "  -o FILE.svg          output chart; FILE.csv is written next to it\n"
     "  --scenes LIST        comma-separated: paper, demo, ct (default paper,demo,ct; ct: a generated\n"
     "                       head CT with thin shells, 0.9 mm voxels, ct-bone table)\n"
@@ -33,6 +40,9 @@ const char* kUsage =
     "  --time wall|cpu      time basis: wall clock (default) or process CPU time (steadier on a\n"
     "                       shared machine; use with --threads 1)\n"
     "  --azimuth DEG, --elevation DEG   view (default 30, 15)\n"
+    "  --no-vtk             leave VTK's points out even when its peer is installed\n"
+    "  --images DIR         also write, per scene, the reference and the images of the settings at\n"
+    "                       1/2 voxel with ERT 0.99 (fixed phase, jitter, pre-integrated, both) as PNG\n"
     "  --brain PATH, --head PATH        paper scene files (default Colin27 from mricron-data)\n";
 
 }  // namespace
@@ -48,6 +58,8 @@ int chart(const Args& args) {
   opt.camera.width = opt.camera.height = 256;
   opt.camera.azimuth_deg = 30.0;
   opt.camera.elevation_deg = 15.0;
+  bool with_vtk = true;
+  std::string images_dir;
   RenderJob view;  // the view options, parsed by the render option table
   view.camera = opt.camera;
   for (std::size_t i = 1; i < args.size(); ++i) {
@@ -56,11 +68,16 @@ int chart(const Args& args) {
       std::cout << kUsage;
       return 0;
     }
+    if (a == "--no-vtk") {
+      with_vtk = false;
+      continue;
+    }
     if (i + 1 >= args.size()) return fail(a + ": missing value (see rvx chart --help)");
     const std::string& v = args[++i];
     if (a == "-o") out_svg = v;
     else if (a == "--scenes") scenes = v;
     else if (a == "--brain") brain = v;
+    else if (a == "--images") images_dir = v;
     else if (a == "--head") head = v;
     else if (a == "--time") {
       if (v != "wall" && v != "cpu") return fail("--time: expected wall or cpu, got '" + v + "'");
@@ -101,6 +118,44 @@ int chart(const Args& args) {
   }
   if (todo.empty()) return fail("--scenes: no scene given");
   opt.progress = [](const std::string& line) { std::cout << "  " << line << "\n" << std::flush; };
+  if (!images_dir.empty()) {
+    if (!fs::is_directory(images_dir)) return fail("--images: '" + images_dir + "' is not a folder");
+    // Scene names to file stems: the first word ("paper", "demo", "head"); labels to words.
+    opt.image = [images_dir](const std::string& scene, const std::string& label, const Image& img) {
+      const std::string stem = scene.substr(0, scene.find(' '));
+      std::string what;
+      if (label == "reference") what = "reference";
+      else if (label == "1/2v oc ess .99") what = "fixed";
+      else if (label == "1/2v oc ess .99 jit") what = "jitter";
+      else if (label == "1/2v oc ess .99 pre") what = "pre";
+      else if (label == "1/2v oc ess .99 pre jit") what = "pre_jitter";
+      else if (label == "VTK 1/2v") what = "vtk";
+      else return;
+      const std::string path = (fs::path(images_dir) / (stem + "_" + what + ".png")).string();
+      if (auto st = write_png(path, Rgb8Image{img.width, img.height, img.to_rgb8()}); !st)
+        std::cerr << "rvx chart: " << st.error() << "\n";
+    };
+  }
+  std::string vtk_note;
+  std::optional<VtkPeer> vtk;
+  const bool volume_only = std::any_of(todo.begin(), todo.end(), [](const auto& t) { return t.second.meshes.empty(); });
+  if (with_vtk && !volume_only) {
+    vtk_note = "VTK not run: every scene here has meshes (the VTK peer renders volumes only).";
+  } else if (with_vtk) {
+    auto peer = VtkPeer::start();
+    if (peer) {
+      vtk.emplace(std::move(*peer));
+      opt.vtk = &*vtk;
+      vtk_note = "VTK " + vtk->version() + " vtkFixedPointVolumeRayCastMapper (crosses): same volume, table, view, "
+                 "threads and reference, on scenes without meshes (the peer renders volumes only); time = its "
+                 "mapper's own median.";
+    } else {
+      vtk_note = "VTK peer absent (" + peer.error() + "): packaging/install-bench-peers.sh installs it.";
+    }
+  } else {
+    vtk_note = "VTK left out (--no-vtk).";
+  }
+  std::cout << vtk_note << "\n";
 
   std::vector<SpeedAccuracyRow> rows;
   for (const auto& [name, scene] : todo) {
@@ -116,7 +171,8 @@ int chart(const Args& args) {
           << "; time = median " << (opt.cpu_time ? "CPU" : "wall") << " time of " << opt.repeats << " frames (empty-space bricks built once per volume, kept between frames).";
   std::vector<std::string> notes = {machine.str(),
                                     "Error over pixels covered by the reference or the image, RGB in 0..1. "
-                                    "Paper-scene head surface: extracted from ch2.nii.gz, decimated to 9,184 faces."};
+                                    "Paper-scene head surface: extracted from ch2.nii.gz, decimated to 9,184 faces.",
+                                    vtk_note};
   for (const auto& line : speed_accuracy_summary(rows)) notes.push_back(line);
   const std::string svg = chart_to_svg(speed_accuracy_chart(rows, notes, opt.cpu_time));
   if (auto st = write_text_atomically(out_csv, speed_accuracy_csv(rows)); !st) return fail(st.error());

@@ -46,6 +46,18 @@ std::string marker(const ChartStyle& st, double x, double y, double r) {
     case 1: o << "<rect x=\"" << x - r << "\" y=\"" << y - r << "\" width=\"" << 2 * r << "\" height=\"" << 2 * r << "\"" << attrs << "/>"; break;
     case 2: o << "<polygon points=\"" << x << "," << y - 1.2 * r << " " << x - 1.1 * r << "," << y + 0.8 * r << " " << x + 1.1 * r << "," << y + 0.8 * r << "\"" << attrs << "/>"; break;
     case 3: o << "<polygon points=\"" << x << "," << y - 1.3 * r << " " << x + 1.1 * r << "," << y << " " << x << "," << y + 1.3 * r << " " << x - 1.1 * r << "," << y << "\"" << attrs << "/>"; break;
+    case 4: o << "<polygon points=\"" << x << "," << y + 1.2 * r << " " << x - 1.1 * r << "," << y - 0.8 * r << " " << x + 1.1 * r << "," << y - 0.8 * r << "\"" << attrs << "/>"; break;
+    case 5: {
+      o << "<polygon points=\"";
+      for (int k = 0; k < 6; ++k)
+        o << x + 1.15 * r * std::cos(k * 1.0471975511965976) << "," << y + 1.15 * r * std::sin(k * 1.0471975511965976) << " ";
+      o << "\"" << attrs << "/>";
+      break;
+    }
+    case 6:
+      o << "<path d=\"M" << x - r << "," << y - r << "L" << x + r << "," << y + r << "M" << x - r << "," << y + r << "L"
+        << x + r << "," << y - r << "\" fill=\"none\" stroke=\"" << st.color << "\" stroke-width=\"2.5\"/>";
+      break;
     default: o << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"" << r << "\"" << attrs << "/>"; break;
   }
   return o.str();

@@ -7,8 +7,10 @@
 #include <map>
 #include <sstream>
 
+#include "bench/vtk_peer.h"
 #include "render/caster.h"
 #include "render/frame_cache_parts.h"
+#include "render/tiles.h"
 #include "render/timing.h"
 #include "render/volume/label_classifier.h"
 
@@ -32,24 +34,22 @@ std::string ert_text(double t) {
   return s.substr(s.find('.'));
 }
 
-struct ErrorPair {
-  double rmse = 0.0, max_abs = 0.0;
-};
+// The configuration RenderSettings' defaults give (the step default: half the smallest voxel).
+SpeedAccuracyConfig default_config() {
+  const RenderSettings d;
+  SpeedAccuracyConfig c;
+  c.step_voxels = 0.5;
+  c.opacity_correction = d.opacity_correction;
+  c.ess = d.empty_space_skipping;
+  c.ert = d.ert_threshold;
+  c.classify = d.classify;
+  c.jitter = d.jitter;
+  return c;
+}
 
-ErrorPair image_error(const Image& img, const Image& ref) {
-  double sum = 0.0, worst = 0.0;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < ref.pixels.size(); ++i) {
-    const glm::vec4 &a = img.pixels[i], &b = ref.pixels[i];
-    if (!(a.a > 0.f || b.a > 0.f)) continue;
-    for (int c = 0; c < 3; ++c) {
-      const double d = double(a[c]) - double(b[c]);
-      sum += d * d;
-      worst = std::max(worst, std::abs(d));
-    }
-    n += 3;
-  }
-  return {n ? std::sqrt(sum / double(n)) : 0.0, worst};
+bool same_config(const SpeedAccuracyConfig& a, const SpeedAccuracyConfig& b) {
+  return a.step_voxels == b.step_voxels && a.opacity_correction == b.opacity_correction && a.ess == b.ess &&
+         a.ert == b.ert && a.classify == b.classify && a.jitter == b.jitter;
 }
 
 double max_change(const Image& a, const Image& b) {
@@ -64,12 +64,10 @@ bool identical(const Image& a, const Image& b) {
          std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)) == 0;
 }
 
-const SpeedAccuracyRow* find_row(const std::vector<SpeedAccuracyRow>& rows, const std::string& scene, double step,
-                                 bool oc, bool ess, double ert) {
+const SpeedAccuracyRow* find_row(const std::vector<SpeedAccuracyRow>& rows, const std::string& scene,
+                                 const SpeedAccuracyConfig& c) {
   for (const auto& r : rows)
-    if (r.scene == scene && r.config.step_voxels == step && r.config.opacity_correction == oc &&
-        r.config.ess == ess && r.config.ert == ert)
-      return &r;
+    if (r.scene == scene && r.peer.empty() && same_config(r.config, c)) return &r;
   return nullptr;
 }
 
@@ -82,9 +80,50 @@ std::vector<std::string> scenes_of(const std::vector<SpeedAccuracyRow>& rows) {
 
 }  // namespace
 
+ImageErrorPct speed_accuracy_error(const Image& img, const Image& ref) {
+  const int w = ref.width, h = ref.height;
+  // The error image, zero where neither image covers the pixel (both show the background).
+  std::vector<glm::dvec3> d(ref.pixels.size(), glm::dvec3(0.0));
+  std::vector<std::uint8_t> covered(ref.pixels.size(), 0);
+  double sum = 0.0, worst = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < ref.pixels.size(); ++i) {
+    const glm::vec4 &a = img.pixels[i], &b = ref.pixels[i];
+    if (!(a.a > 0.f || b.a > 0.f)) continue;
+    covered[i] = 1;
+    for (int c = 0; c < 3; ++c) {
+      d[i][c] = double(a[c]) - double(b[c]);
+      sum += d[i][c] * d[i][c];
+      worst = std::max(worst, std::abs(d[i][c]));
+    }
+    n += 3;
+  }
+  // 5 x 5 box filter of the error image (zero outside), RMS over the covered pixels.
+  constexpr int r = 2;
+  double ring_sum = 0.0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+      if (!covered[i]) continue;
+      glm::dvec3 m(0.0);
+      for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
+        for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx)
+          m += d[std::size_t(yy) * std::size_t(w) + std::size_t(xx)];
+      m /= double((2 * r + 1) * (2 * r + 1));
+      ring_sum += glm::dot(m, m);
+    }
+  ImageErrorPct e;
+  if (n) {
+    e.rmse = 100.0 * std::sqrt(sum / double(n));
+    e.ring = 100.0 * std::sqrt(ring_sum / double(n));
+  }
+  e.max_abs = 100.0 * worst;
+  return e;
+}
+
 std::string SpeedAccuracyConfig::label() const {
   return step_text(step_voxels) + "v " + (opacity_correction ? "oc" : "no-oc") + (ess ? " ess " : " ") +
-         ert_text(ert);
+         ert_text(ert) + (classify == SegmentClassification::preintegrated ? " pre" : "") + (jitter ? " jit" : "");
 }
 
 std::vector<SpeedAccuracyConfig> speed_accuracy_configs() {
@@ -94,6 +133,11 @@ std::vector<SpeedAccuracyConfig> speed_accuracy_configs() {
       for (double ert : {1.0, 0.99, 0.9})  // 1.0 first: the others are compared with it
         for (bool ess : {false, true})     // off first: on must reproduce it bitwise
           out.push_back({step, oc, ess, ert});
+  for (const auto classify : {SegmentClassification::point, SegmentClassification::preintegrated})
+    for (const bool jitter : {false, true}) {
+      if (classify == SegmentClassification::point && !jitter) continue;  // above
+      for (double step : {4.0, 2.0, 1.0, 0.5, 0.25}) out.push_back({step, true, true, 0.99, classify, jitter});
+    }
   return out;
 }
 
@@ -111,6 +155,7 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
     s.empty_space_skipping = false;
     auto st = render(scene, options.camera, s, reference);
     if (!st) return Error{name + ": reference: " + st.error()};
+    if (options.image) options.image(name, "reference", reference);
   }
   // The bricks are built once per volume, as an interactive session keeps them; their cost is
   // reported apart (ess_build_ms).
@@ -126,13 +171,19 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
   }
   std::vector<SpeedAccuracyRow> rows;
   // Images kept for the within-study checks, keyed by (step, oc, ess, ert).
-  std::map<std::tuple<double, bool, bool, double>, Image> kept;
+  using Key = std::tuple<double, bool, double, SegmentClassification, bool>;  // all but ESS
+  std::map<Key, Image> kept;
+  auto key = [](const SpeedAccuracyConfig& c, double ert) {
+    return Key{c.step_voxels, c.opacity_correction, ert, c.classify, c.jitter};
+  };
   for (const auto& cfg : options.configs) {
     RenderSettings s = base;
     s.step_mm = cfg.step_voxels * voxel;
     s.opacity_correction = cfg.opacity_correction;
     s.empty_space_skipping = cfg.ess;
     s.ert_threshold = cfg.ert;
+    s.classify = cfg.classify;
+    s.jitter = cfg.jitter;
     s.cache = &cache;
     std::vector<double> wall, cpu;
     Image img;
@@ -158,19 +209,21 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
     row.min_ms = times.front();
     row.median_wall_ms = wall[wall.size() / 2];
     row.median_cpu_ms = cpu[cpu.size() / 2];
-    const ErrorPair e = image_error(img, reference);
-    row.rmse_pct = 100.0 * e.rmse;
-    row.max_abs_pct = 100.0 * e.max_abs;
+    const ImageErrorPct e = speed_accuracy_error(img, reference);
+    row.rmse_pct = e.rmse;
+    row.max_abs_pct = e.max_abs;
+    row.ring_pct = e.ring;
     row.samples = last.samples;
     row.samples_skipped = last.samples_skipped;
     row.rays_terminated_early = last.rays_terminated_early;
-    auto full = kept.find({cfg.step_voxels, cfg.opacity_correction, false, 1.0});
+    auto full = kept.find(key(cfg, 1.0));
     if (full != kept.end()) row.ert_change_pct = 100.0 * max_change(img, full->second);
     if (cfg.ess) {
-      auto off = kept.find({cfg.step_voxels, cfg.opacity_correction, false, cfg.ert});
+      auto off = kept.find(key(cfg, cfg.ert));
       if (off != kept.end()) row.same_as_without_ess = identical(img, off->second);
     }
-    if (!cfg.ess) kept[{cfg.step_voxels, cfg.opacity_correction, false, cfg.ert}] = img;
+    if (!cfg.ess) kept[key(cfg, cfg.ert)] = img;
+    if (options.image) options.image(name, cfg.label(), img);
     if (options.progress) {
       std::ostringstream o;
       o << name << " " << cfg.label() << ": " << row.median_ms << " ms, RMSE " << row.rmse_pct << " %, max "
@@ -179,6 +232,54 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
     }
     rows.push_back(row);
   }
+  if (options.vtk && scene.meshes.empty()) {
+    // VTK on the same volume, table, view and threads; its 8-bit RGB against our reference, over
+    // the pixels either covers (VTK's background is black, as ours).
+    VtkPeer& peer = *options.vtk;
+    if (auto st = peer.load(*scene.volume); !st) return Error{name + ": VTK: " + st.error()};
+    const BoundingSphere bounds = scene_bounds(scene, nullptr);
+    const View view = make_view(options.camera, bounds.center, bounds.radius_mm);
+    for (double step : options.vtk_steps_voxels) {
+      VtkRenderSetup vs;
+      vs.table = scene.transfer_function;
+      vs.step_mm = step * voxel;
+      vs.threads = options.threads;
+      vs.width = options.camera.width;
+      vs.height = options.camera.height;
+      vs.camera = vtk_camera_of(view, scene.volume->geometry);
+      if (auto st = peer.setup(vs); !st) return Error{name + ": VTK setup: " + st.error()};
+      if (auto first = peer.render(1); !first) return Error{name + ": VTK: " + first.error()};  // warm-up
+      auto f = peer.render(std::max(1, options.repeats));
+      if (!f) return Error{name + ": VTK: " + f.error()};
+      auto img = peer.image();
+      if (!img) return Error{name + ": VTK image: " + img.error()};
+      for (auto& px : img->pixels) px.a = (px.r > 0.f || px.g > 0.f || px.b > 0.f) ? 1.f : 0.f;
+      std::vector<double> t = f->mapper_ms, w = f->wall_ms;
+      std::sort(t.begin(), t.end());
+      std::sort(w.begin(), w.end());
+      SpeedAccuracyRow row;
+      row.scene = name;
+      row.peer = "VTK " + peer.version();
+      row.config.step_voxels = step;
+      row.step_mm = vs.step_mm;
+      row.median_ms = t[t.size() / 2];
+      row.min_ms = t.front();
+      row.median_wall_ms = w[w.size() / 2];
+      row.median_cpu_ms = 0.0;  // not measured: another process
+      const ImageErrorPct e = speed_accuracy_error(*img, reference);
+      row.rmse_pct = e.rmse;
+      row.max_abs_pct = e.max_abs;
+      row.ring_pct = e.ring;
+      if (options.progress) {
+        std::ostringstream o;
+        o << name << " " << row.peer << " " << step_text(step) << "v: " << row.median_ms << " ms, RMSE "
+          << row.rmse_pct << " %, max " << row.max_abs_pct << " %";
+        options.progress(o.str());
+      }
+      if (options.image) options.image(name, "VTK " + step_text(step) + "v", *img);
+      rows.push_back(row);
+    }
+  }
   return rows;
 }
 
@@ -186,13 +287,15 @@ std::string speed_accuracy_csv(const std::vector<SpeedAccuracyRow>& rows) {
   std::ostringstream o;
   o << "scene,config,step_voxels,step_mm,opacity_correction,ess,ert,median_ms,min_ms,rmse_pct,max_abs_pct,"
        "samples,samples_skipped,rays_terminated_early,ert_change_pct,same_as_without_ess,ess_build_ms,"
-       "median_wall_ms,median_cpu_ms\n";
+       "median_wall_ms,median_cpu_ms,classify,jitter,peer,ring_pct\n";
   for (const auto& r : rows)
-    o << r.scene << "," << r.config.label() << "," << r.config.step_voxels << "," << r.step_mm << ","
+    o << r.scene << "," << (r.peer.empty() ? r.config.label() : r.peer + " " + step_text(r.config.step_voxels) + "v") << "," << r.config.step_voxels << "," << r.step_mm << ","
       << r.config.opacity_correction << "," << r.config.ess << "," << r.config.ert << "," << r.median_ms << ","
       << r.min_ms << "," << r.rmse_pct << "," << r.max_abs_pct << "," << r.samples << "," << r.samples_skipped
       << "," << r.rays_terminated_early << "," << r.ert_change_pct << "," << r.same_as_without_ess << ","
-      << r.ess_build_ms << "," << r.median_wall_ms << "," << r.median_cpu_ms << "\n";
+      << r.ess_build_ms << "," << r.median_wall_ms << "," << r.median_cpu_ms << ","
+      << (r.peer.empty() ? to_string(r.config.classify) : "") << "," << (r.peer.empty() && r.config.jitter) << ","
+      << r.peer << "," << r.ring_pct << "\n";
   return o.str();
 }
 
@@ -206,28 +309,62 @@ std::vector<std::string> speed_accuracy_summary(const std::vector<SpeedAccuracyR
       o.str("");
       o << "    ";
     };
-    const auto* def = find_row(rows, scene, 0.5, true, true, 0.99);
-    const auto* bare = find_row(rows, scene, 0.5, true, false, 1.0);
+    const SpeedAccuracyConfig dc = default_config();
+    SpeedAccuracyConfig bare_c = dc;
+    bare_c.ess = false;
+    bare_c.ert = 1.0;
+    const auto* def = find_row(rows, scene, dc);
+    const auto* bare = find_row(rows, scene, bare_c);
     if (def) {
-      o << scene << ": default (1/2 voxel, oc, ess, ERT .99) RMSE " << def->rmse_pct << " %, max "
-        << def->max_abs_pct << " %, " << def->median_ms << " ms";
+      o << scene << ": default (" << def->config.label() << ") RMSE " << def->rmse_pct << " %, max "
+        << def->max_abs_pct << " %, rings " << def->ring_pct << " %, " << def->median_ms << " ms";
       if (bare) {
         flush();
         o << "without ESS and ERT " << bare->median_ms << " ms (" << bare->median_ms / def->median_ms
           << "x), largest change " << def->ert_change_pct << " % (ERT bound 1 %)";
       }
+      // The rings of a fixed sampling phase against the per-pixel jitter, same step otherwise.
+      SpeedAccuracyConfig flip = dc;
+      flip.jitter = !dc.jitter;
+      const auto* other = find_row(rows, scene, flip);
+      const auto* fixed = dc.jitter ? other : def;
+      const auto* jit = dc.jitter ? def : other;
+      if (fixed && jit) {
+        flush();
+        o << "rings (5x5-filtered error): fixed phase " << fixed->ring_pct << " %, jitter " << jit->ring_pct
+          << " % (RMSE " << fixed->rmse_pct << " -> " << jit->rmse_pct << " %)";
+      }
     }
     const SpeedAccuracyRow* best = nullptr;
     for (const auto& r : rows)
-      if (r.scene == scene && r.rmse_pct <= 0.5 && (!best || r.median_ms < best->median_ms)) best = &r;
+      if (r.scene == scene && r.peer.empty() && r.rmse_pct <= 0.5 && (!best || r.median_ms < best->median_ms))
+        best = &r;
     flush();
-    if (best) o << "fastest with RMSE <= 0.5 %: " << best->config.label() << " (" << best->median_ms << " ms)";
+    if (best)
+      o << "fastest with RMSE <= 0.5 %: " << best->config.label() << " (" << best->median_ms << " ms, "
+        << best->rmse_pct << " %)";
     else o << "no setting reaches RMSE <= 0.5 %";
+    // VTK's points, when measured: its best error and its fastest under 0.5 %.
+    const SpeedAccuracyRow *vtk_best = nullptr, *vtk_fast = nullptr;
+    for (const auto& r : rows) {
+      if (r.scene != scene || r.peer.empty()) continue;
+      if (!vtk_best || r.rmse_pct < vtk_best->rmse_pct) vtk_best = &r;
+      if (r.rmse_pct <= 0.5 && (!vtk_fast || r.median_ms < vtk_fast->median_ms)) vtk_fast = &r;
+    }
+    if (vtk_best) {
+      flush();
+      o << vtk_best->peer << ": lowest RMSE " << vtk_best->rmse_pct << " % at " << step_text(vtk_best->config.step_voxels)
+        << " voxel (" << vtk_best->median_ms << " ms, its mapper's time)";
+      if (vtk_fast)
+        o << "; fastest with RMSE <= 0.5 %: " << step_text(vtk_fast->config.step_voxels) << " voxel ("
+          << vtk_fast->median_ms << " ms)";
+      else o << "; none under 0.5 % (8-bit output: ~0.1 % quantisation alone)";
+    }
     bool all_same = true;
     for (const auto& r : rows)
       if (r.scene == scene) all_same = all_same && r.same_as_without_ess;
     for (const auto& r : rows)
-      if (r.scene == scene) {
+      if (r.scene == scene && r.peer.empty()) {
         o << "; ESS bricks built once: " << r.ess_build_ms << " ms";
         break;
       }
@@ -237,7 +374,7 @@ std::vector<std::string> speed_accuracy_summary(const std::vector<SpeedAccuracyR
     std::vector<const SpeedAccuracyRow*> mine;
     std::vector<double> xs, ys;
     for (const auto& r : rows)
-      if (r.scene == scene) {
+      if (r.scene == scene && r.peer.empty()) {
         mine.push_back(&r);
         xs.push_back(r.rmse_pct);
         ys.push_back(r.median_ms);
@@ -262,7 +399,12 @@ Chart speed_accuracy_chart(const std::vector<SpeedAccuracyRow>& rows, std::vecto
   chart.notes = std::move(notes);
   const std::map<double, std::string> step_color = {
       {4.0, "#9467bd"}, {2.0, "#1f77b4"}, {1.0, "#2ca02c"}, {0.5, "#ff7f0e"}, {0.25, "#8c564b"}};
-  auto shape_of = [](double ert) { return ert >= 1.0 ? 0 : ert >= 0.99 ? 1 : 2; };
+  auto shape_of = [](const SpeedAccuracyRow& r) {
+    if (!r.peer.empty()) return 6;  // VTK: a cross
+    if (r.config.classify == SegmentClassification::preintegrated) return r.config.jitter ? 5 : 3;
+    if (r.config.jitter) return 4;
+    return r.config.ert >= 1.0 ? 0 : r.config.ert >= 0.99 ? 1 : 2;
+  };
   for (const auto& scene : scenes_of(rows))
     for (int metric = 0; metric < 2; ++metric) {
       ChartPanel p;
@@ -275,10 +417,10 @@ Chart speed_accuracy_chart(const std::vector<SpeedAccuracyRow>& rows, std::vecto
         ChartPoint pt;
         pt.x = std::max(metric == 0 ? r.rmse_pct : r.max_abs_pct, 1e-4);
         pt.y = r.median_ms;
-        pt.label = r.config.label();
+        pt.label = r.peer.empty() ? r.config.label() : "VTK " + step_text(r.config.step_voxels) + "v";
         pt.style.color = step_color.count(r.config.step_voxels) ? step_color.at(r.config.step_voxels) : "#7f7f7f";
         pt.style.filled = r.config.opacity_correction;
-        pt.style.shape = shape_of(r.config.ert);
+        pt.style.shape = shape_of(r);
         p.points.push_back(pt);
       }
       chart.panels.push_back(std::move(p));
@@ -288,6 +430,10 @@ Chart speed_accuracy_chart(const std::vector<SpeedAccuracyRow>& rows, std::vecto
   chart.legend.push_back({"ERT off (1.0)", {"#333", true, 0}, false});
   chart.legend.push_back({"ERT 0.99", {"#333", true, 1}, false});
   chart.legend.push_back({"ERT 0.9", {"#333", true, 2}, false});
+  chart.legend.push_back({"jitter (ERT 0.99)", {"#333", true, 4}, false});
+  chart.legend.push_back({"pre-integrated (ERT 0.99)", {"#333", true, 3}, false});
+  chart.legend.push_back({"pre-integrated + jitter (ERT 0.99)", {"#333", true, 5}, false});
+  chart.legend.push_back({"VTK fixed-point ray caster (8-bit output)", {"#333", true, 6}, false});
   chart.legend.push_back({"filled: opacity correction on; hollow: off", {"#333", false, 0}, false});
   chart.legend.push_back({"Pareto front (ringed points: best time for their error)", {"#d62728", false, 0}, true});
   chart.legend.push_back({"labels: step, oc/no-oc, ess (skipping on), ERT", {"#ffffff", false, 0}, false});
