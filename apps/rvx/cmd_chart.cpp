@@ -28,7 +28,7 @@ const char* kUsage =
     "Renders each scene with steps 4, 2, 1, 1/2, 1/4 voxel, opacity correction on/off, empty-space\n"
     "skipping on/off and ERT 1.0/0.99/0.9, and with pre-integrated classification and per-pixel\n"
     "jitter, times each (median of --repeat), compares it with a reference at 1/16 voxel (RMSE, max\n"
-    "error, rings: the 5x5-filtered error) and writes the chart (FILE.svg) and the table (FILE.csv\n"
+    "error, rings: the error neighbouring pixels share) and writes the chart (FILE.svg) and the table (FILE.csv\n"
     "beside it). VTK's CPU ray caster joins as points on scenes without meshes when its peer is\n"
     "installed (packaging/install-bench-peers.sh).\n\n"
     "  -o FILE.svg          output chart; FILE.csv is written next to it\n"
@@ -111,7 +111,7 @@ int chart(const Args& args) {
     } else if (name == "demo") {
       todo.emplace_back("demo (CT phantom + instrument)", make_demo_scene());
     } else if (name == "ct") {
-      todo.emplace_back("head CT phantom (thin shells, ct-bone)", make_head_ct_phantom());
+      todo.emplace_back("head CT phantom (thin shells; ct-bone)", make_head_ct_phantom());
     } else {
       return fail("--scenes: unknown scene '" + name + "' (expected paper, demo, ct)");
     }

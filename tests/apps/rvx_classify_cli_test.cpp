@@ -90,7 +90,7 @@ TEST_F(ClassifyCli, ChartWritesSvgAndCsv) {
   EXPECT_NE(table.find(",classify,jitter,peer,ring_pct\n"), std::string::npos);
   EXPECT_NE(table.find("1/2v oc ess .99 pre jit,"), std::string::npos);
   EXPECT_NE(r.output().find("bitwise identical"), std::string::npos) << r.output();
-  EXPECT_NE(r.output().find("rings (5x5-filtered error): fixed phase"), std::string::npos) << r.output();
+  EXPECT_NE(r.output().find("rings (coherent error, <= 0: none): fixed phase"), std::string::npos) << r.output();
   // The demo has a mesh, which the VTK peer cannot render: the chart says so instead of points.
   EXPECT_NE(s.str().find("VTK not run"), std::string::npos);
 }

@@ -98,27 +98,45 @@ ImageErrorPct speed_accuracy_error(const Image& img, const Image& ref) {
     }
     n += 3;
   }
-  // 5 x 5 box filter of the error image (zero outside), RMS over the covered pixels.
-  constexpr int r = 2;
-  double ring_sum = 0.0;
+  // Rings: the error's lag-1 autocovariance once its 9 x 9 local mean (the smooth bias) is taken
+  // out, over covered pixel pairs. A ring pattern of period P pixels gives cos(2 pi / P) of its
+  // power (> 0 for P > 4); pixel-to-pixel noise gives 0 or, for the jitter's interleaved
+  // gradient noise, less.
+  constexpr int r = 4;
+  std::vector<glm::dvec3> sat((std::size_t(w) + 1) * (std::size_t(h) + 1), glm::dvec3(0.0));
+  auto S = [&](int x, int y) -> glm::dvec3& { return sat[std::size_t(y) * std::size_t(w + 1) + std::size_t(x)]; };
+  for (int y = 0; y < h; ++y) {
+    glm::dvec3 row(0.0);
+    for (int x = 0; x < w; ++x) {
+      row += d[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+      S(x + 1, y + 1) = S(x + 1, y) + row;
+    }
+  }
+  std::vector<glm::dvec3> e(d.size(), glm::dvec3(0.0));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
+      const int x0 = std::max(0, x - r), x1 = std::min(w, x + r + 1), y0 = std::max(0, y - r), y1 = std::min(h, y + r + 1);
+      const glm::dvec3 mean = (S(x1, y1) - S(x0, y1) - S(x1, y0) + S(x0, y0)) / double((x1 - x0) * (y1 - y0));
       const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
-      if (!covered[i]) continue;
-      glm::dvec3 m(0.0);
-      for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
-        for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx)
-          m += d[std::size_t(yy) * std::size_t(w) + std::size_t(xx)];
-      m /= double((2 * r + 1) * (2 * r + 1));
-      ring_sum += glm::dot(m, m);
+      e[i] = d[i] - mean;
     }
-  ImageErrorPct e;
-  if (n) {
-    e.rmse = 100.0 * std::sqrt(sum / double(n));
-    e.ring = 100.0 * std::sqrt(ring_sum / double(n));
+  double cov = 0.0;
+  std::size_t pairs = 0;
+  for (int y = 0; y + 1 < h; ++y)
+    for (int x = 0; x + 1 < w; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+      if (!covered[i] || !covered[i + 1] || !covered[i + std::size_t(w)]) continue;
+      cov += 0.5 * (glm::dot(e[i], e[i + 1]) + glm::dot(e[i], e[i + std::size_t(w)])) / 3.0;
+      ++pairs;
+    }
+  ImageErrorPct q;
+  if (n) q.rmse = 100.0 * std::sqrt(sum / double(n));
+  if (pairs) {
+    const double c = cov / double(pairs);
+    q.ring = 100.0 * std::copysign(std::sqrt(std::abs(c)), c);
   }
-  e.max_abs = 100.0 * worst;
-  return e;
+  q.max_abs = 100.0 * worst;
+  return q;
 }
 
 std::string SpeedAccuracyConfig::label() const {
@@ -331,7 +349,7 @@ std::vector<std::string> speed_accuracy_summary(const std::vector<SpeedAccuracyR
       const auto* jit = dc.jitter ? def : other;
       if (fixed && jit) {
         flush();
-        o << "rings (5x5-filtered error): fixed phase " << fixed->ring_pct << " %, jitter " << jit->ring_pct
+        o << "rings (coherent error, <= 0: none): fixed phase " << fixed->ring_pct << " %, jitter " << jit->ring_pct
           << " % (RMSE " << fixed->rmse_pct << " -> " << jit->rmse_pct << " %)";
       }
     }

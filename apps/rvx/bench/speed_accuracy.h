@@ -42,9 +42,10 @@ struct SpeedAccuracyRow {
   double median_wall_ms = 0.0, median_cpu_ms = 0.0;
   // Against the reference, over pixels the reference or the image covers, RGB in 0..1, in %.
   double rmse_pct = 0.0, max_abs_pct = 0.0;
-  // The structured part of the error (the wood-grain rings of a fixed sampling phase): the RMS of
-  // the error image box-filtered over 5 x 5 pixels, in %. Pixel-to-pixel noise (what jitter
-  // turns the rings into) drops 5-fold in it; rings wider than a few pixels stay.
+  // The wood-grain rings of a fixed sampling phase: the error's part that neighbouring pixels
+  // share once its 9 x 9 local mean is taken out (signed root of the lag-1 autocovariance, %).
+  // Rings wider than 4 pixels count; pixel-to-pixel noise (what jitter turns them into) gives
+  // 0 or less.
   double ring_pct = 0.0;
   std::uint64_t samples = 0, samples_skipped = 0, rays_terminated_early = 0;
   double ert_change_pct = 0.0;   // largest change against the same settings with ERT 1.0
