@@ -192,12 +192,12 @@ std::vector<OptionSpec> make_specs() {
                  return std::string();
                }});
   s.push_back({"--jitter", "jitter", nullptr,
-               "per-pixel phase of the sampling start (deterministic): no contour rings, fine noise instead",
+               "per-pixel phase of the sampling start (deterministic; default): no contour rings, fine noise instead",
                [](RenderJob& j, const std::string&) {
                  j.settings.jitter = true;
                  return std::string();
                }});
-  s.push_back({"--no-jitter", "jitter", nullptr, "the same sampling phase for every pixel",
+  s.push_back({"--no-jitter", "jitter", nullptr, "the same sampling phase for every pixel (contour rings on iso-surfaces)",
                [](RenderJob& j, const std::string&) {
                  j.settings.jitter = false;
                  return std::string();

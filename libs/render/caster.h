@@ -42,8 +42,9 @@ struct RenderSettings {
   bool shading = false;              // gradient Phong for volume samples, face-normal Phong for meshes
   SegmentClassification classify = SegmentClassification::point;
   // A per-pixel phase of the sampling start (deterministic, see sampling_phase): the contour
-  // rings a fixed phase draws on every iso-surface become fine noise.
-  bool jitter = false;
+  // rings a fixed phase draws on every iso-surface become fine noise. On by default: it costs
+  // nothing per sample and the chart's error is the same or lower (docs/classification.md).
+  bool jitter = true;
   // Every volume sample one at a time through the compositor's general step: the reference its
   // fast paths are tested against (the same image, bit for bit); off except to test and measure.
   bool reference_compositing = false;

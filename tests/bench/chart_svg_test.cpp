@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "bench/chart_svg.h"
 #include "bench/speed_accuracy.h"
@@ -42,14 +43,43 @@ TEST(Chart, SvgHasPanelsPointsLabelsAndLegend) {
   EXPECT_EQ(rings, 2u);
 }
 
-TEST(SpeedAccuracy, SixtyConfigurationsEachOnce) {
+// 60 with the default classification and phase, 5 steps for each of the other three of
+// point/pre-integrated x fixed phase/jitter.
+TEST(SpeedAccuracy, SeventyFiveConfigurationsEachOnce) {
   const auto configs = speed_accuracy_configs();
-  ASSERT_EQ(configs.size(), 60u);
+  ASSERT_EQ(configs.size(), 75u);
   std::vector<std::string> labels;
   for (const auto& c : configs) labels.push_back(c.label());
   std::sort(labels.begin(), labels.end());
   EXPECT_EQ(std::unique(labels.begin(), labels.end()), labels.end());
-  EXPECT_EQ(configs.front().label(), "4v oc 1.0");
+  EXPECT_EQ(configs.front().label(), "4v oc 1.0 jit");
+  EXPECT_EQ(configs.back().label(), "1/4v oc ess .99 pre jit");
+}
+
+// The ring metric: a pattern shared by neighbours (rings of period 8 px) counts, an error that
+// alternates pixel to pixel gives a negative value, a constant bias (taken out by the local mean)
+// nothing.
+TEST(SpeedAccuracy, RingMetricSeparatesRingsFromPixelNoise) {
+  const int n = 64;
+  Image ref(n, n, glm::vec4(0.5f, 0.5f, 0.5f, 1.f));
+  auto with = [&](auto&& err) {
+    Image img = ref;
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) img.at(x, y) += glm::vec4(glm::vec3(err(x, y)), 0.f);
+    return speed_accuracy_error(img, ref);
+  };
+  const double pi = 3.14159265358979323846;
+  const ImageErrorPct rings = with([&](int x, int y) {
+    return 0.01f * float(std::cos(2.0 * pi * std::hypot(x - 32.0, y - 32.0) / 8.0));
+  });
+  const ImageErrorPct noise = with([](int x, int y) { return (x + y) % 2 ? 0.01f : -0.01f; });
+  const ImageErrorPct bias = with([](int, int) { return 0.01f; });
+  EXPECT_NEAR(rings.rmse, 100.0 * 0.01 / std::sqrt(2.0), 0.05);
+  EXPECT_GT(rings.ring, 0.4);   // most of the ring's 0.71 % RMS
+  EXPECT_LT(noise.ring, -0.5);  // the checkerboard: neighbours opposite
+  EXPECT_NEAR(noise.rmse, 1.0, 1e-4);
+  EXPECT_NEAR(bias.ring, 0.0, 1e-4);
+  EXPECT_NEAR(bias.rmse, 1.0, 1e-4);
 }
 
 TEST(SpeedAccuracy, SmallStudyOnDemoChecksItself) {

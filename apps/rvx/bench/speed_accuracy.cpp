@@ -153,7 +153,7 @@ std::vector<SpeedAccuracyConfig> speed_accuracy_configs() {
           out.push_back({step, oc, ess, ert});
   for (const auto classify : {SegmentClassification::point, SegmentClassification::preintegrated})
     for (const bool jitter : {false, true}) {
-      if (classify == SegmentClassification::point && !jitter) continue;  // above
+      if (classify == RenderSettings().classify && jitter == RenderSettings().jitter) continue;  // above
       for (double step : {4.0, 2.0, 1.0, 0.5, 0.25}) out.push_back({step, true, true, 0.99, classify, jitter});
     }
   return out;

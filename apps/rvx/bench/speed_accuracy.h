@@ -22,13 +22,14 @@ struct SpeedAccuracyConfig {
   bool opacity_correction = true;
   bool ess = true;
   double ert = 0.99;
-  SegmentClassification classify = SegmentClassification::point;
-  bool jitter = false;
+  SegmentClassification classify = RenderSettings().classify;
+  bool jitter = RenderSettings().jitter;
   std::string label() const;  // "1/2v oc ess .99", "1/2v oc ess .99 pre jit"
 };
 
-// Steps 4, 2, 1, 1/2, 1/4 voxel x correction on/off x ESS on/off x ERT 1.0/0.99/0.9 (60), then
-// the same steps with correction, ESS and ERT 0.99 pre-integrated, jittered, and both (15).
+// Steps 4, 2, 1, 1/2, 1/4 voxel x correction on/off x ESS on/off x ERT 1.0/0.99/0.9 with the
+// default classification and jitter (60), then the same steps with correction, ESS and ERT 0.99
+// for the other three of point/pre-integrated x fixed phase/jitter (15).
 std::vector<SpeedAccuracyConfig> speed_accuracy_configs();
 
 class VtkPeer;

@@ -100,6 +100,7 @@ TEST(Compositing, WithoutCorrectionTheSplitSampleIsCompositedWhole) {
   RenderSettings s;
   s.step_mm = 0.5;
   s.opacity_correction = false;
+  s.jitter = false;  // the segment grid starts at the slab's face
   expect_pixel(centre_pixel(slab_scene(7.3), s), expected(8.0));
 }
 
