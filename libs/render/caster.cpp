@@ -207,6 +207,17 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
     stats.faces_prepare_ms = ms_since(faces_start);
   }
   stats.faces = frame.faces->size();
+  stats.beams = scene.beams.size();
+  for (const auto& m : scene.meshes)
+    if (m.beam >= 0) stats.beam_faces += m.triangles.size();
+  auto add_name = [](std::string& list, const std::string& name) {
+    if (name.empty() || ("," + list + ",").find("," + name + ",") != std::string::npos) return;
+    list += (list.empty() ? "" : ",") + name;
+  };
+  for (const auto& b : scene.beams) {
+    add_name(stats.plan_label, b.plan_label);
+    add_name(stats.treatment_machine, b.machine);
+  }
   // From the prepared mesh boxes: a million-vertex mesh is not walked again for its bounds.
   const BoundingSphere bounds = scene_bounds(scene, frame.faces);
   frame.view = make_view(camera, bounds.center, bounds.radius_mm);
