@@ -26,10 +26,10 @@ namespace {
 const char* kUsage =
     "usage: rvx chart speed-accuracy -o FILE.svg [options]\n"
     "Renders each scene with steps 4, 2, 1, 1/2, 1/4 voxel, opacity correction on/off, empty-space\n"
-    "skipping on/off and ERT 1.0/0.99/0.9, and with pre-integrated classification and per-pixel\n"
-    "jitter, times each (median of --repeat), compares it with a reference at 1/16 voxel (RMSE, max\n"
-    "error, rings: the error neighbouring pixels share) and writes the chart (FILE.svg) and the table (FILE.csv\n"
-    "beside it). VTK's CPU ray caster joins as points on scenes without meshes when its peer is\n"
+    "skipping on/off and ERT 1.0/0.99/0.9, and with pre-integrated classification and a fixed\n"
+    "sampling phase, times each (median of --repeat), compares it with a reference at 1/16 voxel\n"
+    "(RMSE, max error, rings: the error neighbouring pixels share) and writes the chart (FILE.svg)\n"
+    "and the table (FILE.csv beside it). VTK's CPU ray caster joins as points on scenes without meshes when its peer is\n"
     "installed (packaging/install-bench-peers.sh).\n\n"
     "  -o FILE.svg          output chart; FILE.csv is written next to it\n"
     "  --scenes LIST        comma-separated: paper, demo, ct (default paper,demo,ct; ct: a generated\n"
@@ -40,6 +40,7 @@ const char* kUsage =
     "  --time wall|cpu      time basis: wall clock (default) or process CPU time (steadier on a\n"
     "                       shared machine; use with --threads 1)\n"
     "  --azimuth DEG, --elevation DEG   view (default 30, 15)\n"
+    "  --zoom F             magnification (default 1: the scene fills the image)\n"
     "  --no-vtk             leave VTK's points out even when its peer is installed\n"
     "  --images DIR         also write, per scene, the reference and the images of the settings at\n"
     "                       1/2 voxel with ERT 0.99 (fixed phase, jitter, pre-integrated, both) as PNG\n"
@@ -83,7 +84,7 @@ int chart(const Args& args) {
       if (v != "wall" && v != "cpu") return fail("--time: expected wall or cpu, got '" + v + "'");
       opt.cpu_time = v == "cpu";
     }
-    else if (a == "--size" || a == "--threads" || a == "--azimuth" || a == "--elevation") {
+    else if (a == "--size" || a == "--threads" || a == "--azimuth" || a == "--elevation" || a == "--zoom") {
       // As `rvx render` takes them: the same limits and messages.
       if (auto why = find_option(a)->apply(view, v); !why.empty()) return fail(a + ": " + why);
     } else if (a == "--repeat") {
@@ -167,7 +168,7 @@ int chart(const Args& args) {
   std::ostringstream machine;
   const unsigned threads = opt.threads > 0 ? unsigned(opt.threads) : std::thread::hardware_concurrency();
   machine << "One run, one machine: " << threads << " threads, " << opt.camera.width << "x" << opt.camera.height
-          << " pixels, azimuth " << opt.camera.azimuth_deg << ", elevation " << opt.camera.elevation_deg
+          << " pixels, azimuth " << opt.camera.azimuth_deg << ", elevation " << opt.camera.elevation_deg << ", zoom " << opt.camera.zoom
           << "; time = median " << (opt.cpu_time ? "CPU" : "wall") << " time of " << opt.repeats << " frames (empty-space bricks built once per volume, kept between frames).";
   std::vector<std::string> notes = {machine.str(),
                                     "Error over pixels covered by the reference or the image, RGB in 0..1. "
