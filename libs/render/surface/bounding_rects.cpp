@@ -10,15 +10,32 @@
 namespace rvx {
 namespace {
 
-constexpr double kMarginPx = 0.01;
+// The rectangles' margin: 0.01 px, or the reach of the rays' float arithmetic where that is more.
+// Rays and the intersection tests work in float on patient coordinates, so a hit can land a few
+// float ulps of the scene's coordinates (~|p| 2^-24 mm) away from where the exact projection puts
+// it; far from the origin (plans around -700 mm) at extreme zoom that is a pixel or more, and a
+// tighter rectangle would drop hits brute force finds.
+double margin_px(const View& view) {
+  const double reach_mm = glm::length(view.eye) + glm::length(view.center) + 3.0 * view.radius_mm;
+  const double err_mm = 16.0 * reach_mm * 0x1p-24;
+  double px;
+  if (view.projection == Projection::parallel) {
+    px = err_mm / view.pixel_size_mm;
+  } else {
+    const double nearest = std::max(glm::length(view.center - view.eye) - view.radius_mm, view.near_mm);
+    px = nearest > 0.0 ? err_mm * view.focal_px / nearest : 0.0;
+  }
+  return std::max(0.01, std::isfinite(px) ? px : 0.01);
+}
 
 // Pixels whose centres lie in [lo, hi] (with the margin), clipped to the viewport.
 PixelRect pixel_range(const View& view, double lo_x, double lo_y, double hi_x, double hi_y) {
   if (!std::isfinite(lo_x) || !std::isfinite(lo_y) || !std::isfinite(hi_x) || !std::isfinite(hi_y))
     return {0, 0, view.width - 1, view.height - 1};
   // Pixel x has its centre at x + 0.5.
-  const double x0 = std::ceil(lo_x - 0.5 - kMarginPx), x1 = std::floor(hi_x - 0.5 + kMarginPx);
-  const double y0 = std::ceil(lo_y - 0.5 - kMarginPx), y1 = std::floor(hi_y - 0.5 + kMarginPx);
+  const double m = margin_px(view);
+  const double x0 = std::ceil(lo_x - 0.5 - m), x1 = std::floor(hi_x - 0.5 + m);
+  const double y0 = std::ceil(lo_y - 0.5 - m), y1 = std::floor(hi_y - 0.5 + m);
   if (x1 < 0.0 || y1 < 0.0 || x0 > view.width - 1 || y0 > view.height - 1) return {};
   PixelRect r;
   r.x0 = int(std::max(x0, 0.0));
@@ -112,7 +129,7 @@ FaceRectProjector::FaceRectProjector(const View& view, const PreparedFaces& face
   // clipped result is the same), so the integer conversions are exact; pixel x has its centre
   // at x + 0.5, so x0 = ceil(lo - 0.5 - margin) and -x1 = ceil(-hi + 0.5 - margin).
   const float w1 = float(view.width + 1), h1 = float(view.height + 1);
-  const float m = float(kMarginPx);
+  const float m = float(margin_px(view));
 #if defined(__SSE2__)
   sign_hi_ = _mm_setr_ps(0.f, 0.f, -0.f, -0.f);
   clamp_lo_ = _mm_setr_ps(-2.f, -2.f, -w1, -h1);
