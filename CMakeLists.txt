@@ -35,7 +35,9 @@ if(RVX_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(RVX_SANITIZE)
-  add_compile_options(-fsanitize=${RVX_SANITIZE} -fno-omit-frame-pointer -g)
+  # -g1: line tables for the reports' stacks, small objects; the prefix map keeps ccache hits
+  # across checkouts (ccache hashes the working folder of -g builds otherwise).
+  add_compile_options(-fsanitize=${RVX_SANITIZE} -fno-omit-frame-pointer -g1 -fdebug-prefix-map=${PROJECT_SOURCE_DIR}=.)
   add_link_options(-fsanitize=${RVX_SANITIZE})
   if(RVX_SANITIZE MATCHES "undefined")
     add_compile_options(-fno-sanitize-recover=undefined)

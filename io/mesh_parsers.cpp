@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -20,6 +21,15 @@ using std::string_view;
 
 std::string str(string_view s) { return std::string(s.substr(0, 40)); }
 std::string num(std::uint64_t v) { return std::to_string(v); }
+// A number read from a file, for a message: whole numbers as integers, anything else (1e22, 0.5)
+// as written by %g; no conversion that could overflow.
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string((long long)v);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 // Numbers as a mesh file writes them: decimal only (no hex, no leading '+' beyond one).
 bool parse_double(string_view t, double& out) {
@@ -479,7 +489,7 @@ Result<TriangleMesh> parse_ply(string_view s) {
           return Error{where + ": list " + str(p.name) + " has an invalid length"};
         const std::uint64_t per = src.ascii() ? 2 : std::uint64_t(p.type.size);
         if (count > double(src.remaining() / per + 1))
-          return Error{where + ": list " + str(p.name) + " claims " + num(std::uint64_t(count)) +
+          return Error{where + ": list " + str(p.name) + " claims " + num(count) +
                        " entries, more than the file holds"};
         const bool face_list = is_face && int(pi) == indices;
         if (face_list) {
@@ -491,7 +501,7 @@ Result<TriangleMesh> parse_ply(string_view s) {
           if (!src.read(p.type, v)) return Error{where + ": " + src.why_failed() + " in list " + str(p.name)};
           if (face_list) {
             if (!(v >= 0) || v >= double(nv) || v != std::floor(v))
-              return Error{"face " + num(k) + " refers to vertex " + (std::isfinite(v) ? std::to_string((long long)v) : "nan") +
+              return Error{"face " + num(k) + " refers to vertex " + num(v) +
                            " but the file has " + num(nv) + " vertices"};
             b.poly.push_back(unsigned(v));
           }

@@ -266,6 +266,14 @@ std::size_t output_bytes(const RawLayout& l) {
   }
 }
 
+// The peak of a load: the voxels as read, and for float voxels also the copy in uint8, int16 or
+// uint16 that store_in_smallest_exact_type fills beside them (at most 2 bytes a voxel) before the
+// float buffer is freed.
+std::uint64_t peak_bytes(const RawLayout& l) {
+  const std::uint64_t out = output_bytes(l);
+  return l.count * (out == 4 ? out + 2 : out);
+}
+
 // Geometry from ITK, which turns NIfTI's qform/sform (RAS) and MetaImage's TransformMatrix into
 // LPS; only called on headers that passed our checks.
 Result<VolumeGeometry> itk_geometry(const std::string& path) {
@@ -333,7 +341,7 @@ Result<Volume> read_nifti(const std::string& path, bool gz) {
   l.scaled = h->scaled();
   l.slope = h->scl_slope;
   l.inter = h->scl_inter;
-  if (auto why = check_memory(l.count * output_bytes(l), "the voxels"); !why.empty()) return Error{why};
+  if (auto why = check_memory(peak_bytes(l), "the voxels"); !why.empty()) return Error{why};
   auto geometry = itk_geometry(path);
   if (!geometry) return Error{geometry.error()};
   GzSource src(path);
@@ -395,7 +403,7 @@ Result<Volume> read_metaimage(const std::string& path) {
     if (h->data_bytes > csize * kMaxDeflateRatio + 1024)
       return Error{where + " holds " + bytes_text(csize) + " compressed bytes, which cannot hold the " +
                    bytes_text(h->data_bytes) + " bytes of voxels the header needs (truncated or wrong DimSize)"};
-    if (auto why = check_memory(csize + l.count * output_bytes(l), "the voxels"); !why.empty()) return Error{why};
+    if (auto why = check_memory(std::max(csize + l.count * output_bytes(l), peak_bytes(l)), "the voxels"); !why.empty()) return Error{why};
     std::string compressed(csize, '\0');
     std::ifstream in(data_path, std::ios::binary);
     in.seekg(std::streamoff(offset));
@@ -405,7 +413,7 @@ Result<Volume> read_metaimage(const std::string& path) {
     if (size - offset < h->data_bytes)
       return Error{where + " holds " + bytes_text(size - offset) + " bytes of voxels but the header needs " +
                    bytes_text(h->data_bytes) + " (truncated or wrong DimSize)"};
-    if (auto why = check_memory(l.count * output_bytes(l), "the voxels"); !why.empty()) return Error{why};
+    if (auto why = check_memory(peak_bytes(l), "the voxels"); !why.empty()) return Error{why};
     auto gz = std::make_unique<GzSource>(data_path);
     if (!gz->ok() || !gz->skip(offset)) return Error{"cannot read " + data_path};
     src = std::move(gz);

@@ -10,13 +10,20 @@ find_package(nlohmann_json REQUIRED)
 include(GoogleTest)
 
 # One test executable per room (tests/ mirrors libs/, io/, apps/, gui/); cases are discovered, so
-# ctest lists each one.
+# ctest lists each one. SANITIZE: the readers', caster's and CLI's tests, which .ci/run also runs
+# in the ASan+UBSan tree (label `sanitize`, built by the target sanitize_tests; docs/robustness.md).
+set_property(GLOBAL PROPERTY RVX_SANITIZE_TESTS "")
 function(rvx_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "SANITIZE" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} rvx_test_support GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE RVX_RVX_EXE="$<TARGET_FILE:rvx>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  set(labels "")
+  if(T_SANITIZE)
+    set(labels sanitize)
+    set_property(GLOBAL APPEND PROPERTY RVX_SANITIZE_TESTS ${name})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS "${labels}")
 endfunction()
 
 # Golden-image comparison and other helpers shared by the test executables.
@@ -37,12 +44,12 @@ target_link_libraries(rvx_dicom_test_writer PUBLIC glm::glm DCMTK::dcmdata DCMTK
 target_include_directories(rvx_dicom_test_writer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
 
 # libs/scene
-rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/camera_test.cpp
+rvx_test(scene_tests SANITIZE SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/camera_test.cpp
          scene/classification_test.cpp scene/classification_presets_test.cpp scene/label_volume_test.cpp
          LIBS rvx_scene)
 
 # libs/render: the caster and tiles, the volume half, the surface half.
-rvx_test(render_tests SOURCES render/caster_test.cpp render/tiles_test.cpp
+rvx_test(render_tests SANITIZE SOURCES render/caster_test.cpp render/tiles_test.cpp
          render/volume/compositor_test.cpp render/volume/volume_sampler_test.cpp render/volume/accuracy_test.cpp
          render/volume/empty_space_test.cpp render/volume/label_render_test.cpp render/volume/shading_test.cpp
          render/volume/non_finite_test.cpp render/concurrency_test.cpp render/volume/preintegration_test.cpp
@@ -52,11 +59,11 @@ rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/su
          LIBS rvx_render rvx_bench TBB::tbb)
 
 # io/
-rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp io/atomic_file_test.cpp
+rvx_test(io_tests SANITIZE SOURCES io/png_test.cpp io/label_table_io_test.cpp io/atomic_file_test.cpp
          LIBS rvx_io rvx_render)
-rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp io/dicom_reader_test.cpp
+rvx_test(dicom_tests SANITIZE SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp io/dicom_reader_test.cpp
          LIBS rvx_io rvx_dicom_test_writer)
-rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/mesh_reader_test.cpp
+rvx_test(io_robustness_tests SANITIZE SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/mesh_reader_test.cpp
          io/volume_reader_test.cpp io/volume_exact_type_test.cpp
          LIBS rvx_io ZLIB::ZLIB)
 # Peak RSS of loading a 512x512x600 CT series; generates ~300 MB in the temp folder first.
@@ -66,12 +73,12 @@ add_test(NAME dicom_load_memory COMMAND dicom_load_memory)
 set_tests_properties(dicom_load_memory PROPERTIES LABELS slow TIMEOUT 900)
 
 # apps/rvx/bench: the studies' own parts (head-mesh extraction, chart).
-rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp bench/vtk_peer_test.cpp bench/stability_test.cpp
+rvx_test(bench_tests SANITIZE SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp bench/vtk_peer_test.cpp bench/stability_test.cpp
          LIBS rvx_bench)
 
 # The rvx executable as a user runs it: options, bad input, DICOM, classification, bench.
-rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_run_support nlohmann_json::nlohmann_json)
-rvx_test(dicom_cli_tests SOURCES apps/rvx_dicom_cli_test.cpp
+rvx_test(cli_tests SANITIZE SOURCES apps/rvx_cli_test.cpp LIBS rvx_run_support nlohmann_json::nlohmann_json)
+rvx_test(dicom_cli_tests SANITIZE SOURCES apps/rvx_dicom_cli_test.cpp
          LIBS rvx_run_support rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 rvx_test(classify_cli_tests SOURCES apps/rvx_classify_cli_test.cpp LIBS rvx_run_support)
 rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_run_support)
@@ -87,7 +94,7 @@ if(RVX_BUILD_GUI)
 endif()
 
 # Robustness corpus (issue 14): truncated, bit-flipped and hand-made files through rvx.
-rvx_test(robustness_corpus_tests SOURCES apps/rvx_robustness_corpus_test.cpp LIBS rvx_io)
+rvx_test(robustness_corpus_tests SANITIZE SOURCES apps/rvx_robustness_corpus_test.cpp LIBS rvx_io)
 target_compile_definitions(robustness_corpus_tests PRIVATE RVX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(robustness_corpus_tests rvx)
 
@@ -95,6 +102,10 @@ add_dependencies(robustness_corpus_tests rvx)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Architecture.IncludeRules
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.py ${PROJECT_SOURCE_DIR})
-rvx_test(robustness_cli_tests SOURCES apps/rvx_robustness_cli_test.cpp
+rvx_test(robustness_cli_tests SANITIZE SOURCES apps/rvx_robustness_cli_test.cpp
          LIBS rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 add_dependencies(robustness_cli_tests rvx)
+
+# The sanitizer stage's executables (and rvx, which the CLI tests run; fuzz replays in fuzz/).
+get_property(rvx_sanitize_tests GLOBAL PROPERTY RVX_SANITIZE_TESTS)
+add_custom_target(sanitize_tests DEPENDS ${rvx_sanitize_tests} rvx ${RVX_FUZZ_REPLAYS})

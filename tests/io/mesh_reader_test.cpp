@@ -71,6 +71,14 @@ TEST(MeshReaders, OutOfRangeIndicesAndNonFiniteCoordinatesAreRefused) {
   EXPECT_EQ(error_of(ply_head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 99\n", "ply"),
             "face 0 refers to vertex 99 but the file has 3 vertices");
   EXPECT_EQ(error_of(ply_head + "0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "ply"), "vertex 1 has a non-finite coordinate");
+  // Indices beyond any integer type (libFuzzer's mesh campaign: the message's conversion of
+  // 1.27778e+22 to an integer was undefined) and fractional ones are named as written.
+  const std::string ply_double = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                 "property float z\nelement face 1\nproperty list uchar double vertex_indices\nend_header\n";
+  std::string verts(36, '\0'), face(1, '\3');
+  for (const double i : {0.0, 1.0, 1.27778e22}) face.append(reinterpret_cast<const char*>(&i), 8);
+  EXPECT_EQ(error_of(ply_double + verts + face, "ply"), "face 0 refers to vertex 1.27778e+22 but the file has 3 vertices");
+  EXPECT_EQ(error_of(ply_head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 1.5\n", "ply"), "face 0 refers to vertex 1.5 but the file has 3 vertices");
   EXPECT_EQ(error_of("v 0 0 0\nv nan 10 0\nv 0 1 0\nf 1 2 3\n", "obj"), "line 2: vertex 1 has a non-finite coordinate");
   EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "obj"),
             "line 4: face 0 refers to vertex 4 but the file has 3 vertices");

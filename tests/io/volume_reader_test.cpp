@@ -7,12 +7,14 @@
 #include <zlib.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "io/input_file.h"
 #include "io/nifti_header.h"
 #include "io/volume_io.h"
 
@@ -305,4 +307,30 @@ TEST(NiftiReader, AllNanVolumeHasNoFiniteRange) {
   ASSERT_TRUE(s.ok()) << s.error();
   EXPECT_EQ(s->non_finite_count(), 2u);
   EXPECT_EQ(s->value_range(), (std::pair<double, double>{-2.0, 5.0}));
+}
+
+TEST(NiftiReader, MemoryCheckCountsTheNarrowedCopyOfFloatVoxels) {
+  // Float voxels that are whole numbers get a uint8/int16/uint16 copy beside the float buffer
+  // (store_in_smallest_exact_type), so a float load peaks at 6 bytes a voxel: a claim whose float
+  // buffer alone (0.9x the available memory) fits, but whose peak (1.35x) does not, is refused
+  // before anything is allocated. The gzip file is a header member and sparse zeros, just large
+  // enough for the 1032:1 deflate bound.
+  Dir d;
+  const std::uint64_t avail = available_memory_bytes();
+  ASSERT_GT(avail, 0u);
+  const std::uint64_t plane = 2048ull * 2048ull;
+  const std::uint64_t z = (avail * 9 / 10 / 4 + plane - 1) / plane;
+  if (z > 32767) GTEST_SKIP() << "more memory than a NIfTI-1 claim of 2048x2048x32767 floats needs";
+  std::string b = float_nifti({});
+  const std::int16_t dims[3] = {2048, 2048, std::int16_t(z)};
+  std::memcpy(&b[42], dims, 6);
+  const std::string gz = gzip_member(b);
+  write_bytes(d / "claim.nii.gz", gz);
+  const std::uint64_t voxels = plane * z;
+  fs::resize_file(d / "claim.nii.gz", (voxels * 4 + 352) / 1032 + 4096);
+  char need[32];
+  std::snprintf(need, sizeof need, "%.1f GiB", double(voxels * 6) / double(1ull << 30));
+  const auto r = read_volume(d / "claim.nii.gz");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().rfind(d / "claim.nii.gz" + ": needs " + need + " of memory for the voxels (", 0), 0u) << r.error();
 }
