@@ -228,7 +228,7 @@ Result<VoxelStorage> read_elements(ByteSource& src, const RawLayout& l, const Sh
     const std::size_t n = std::size_t(got) / std::size_t(eb);
     converted.resize(n);
     if (same && !l.swap) {
-      std::memcpy(converted.data(), chunk.data(), n * sizeof(T));
+      if (n > 0) std::memcpy(converted.data(), chunk.data(), n * sizeof(T));  // data() is null when empty
     } else {
       for (std::size_t i = 0; i < n; ++i) {
         double v = decode(l.elem, chunk.data() + i * std::size_t(eb), l.swap);

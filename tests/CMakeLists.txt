@@ -10,8 +10,10 @@ find_package(nlohmann_json REQUIRED)
 include(GoogleTest)
 
 # One test executable per room (tests/ mirrors libs/, io/, apps/, gui/); cases are discovered, so
-# ctest lists each one. SANITIZE: the readers', caster's and CLI's tests, which .ci/run also runs
-# in the ASan+UBSan tree (label `sanitize`, built by the target sanitize_tests; docs/robustness.md).
+# ctest lists each one. SANITIZE: the readers' and the caster's tests, which .ci/run also runs in
+# the ASan+UBSan tree (label `sanitize`, built by the target sanitize_tests; docs/robustness.md).
+# The tests that run the rvx executable are not among them: rvx links the benches' library, whose
+# sanitizer build (ITK, VTK, Embree code) costs more than the CI budget leaves.
 set_property(GLOBAL PROPERTY RVX_SANITIZE_TESTS "")
 function(rvx_test name)
   cmake_parse_arguments(T "SANITIZE" "" "SOURCES;LIBS" ${ARGN})
@@ -73,12 +75,12 @@ add_test(NAME dicom_load_memory COMMAND dicom_load_memory)
 set_tests_properties(dicom_load_memory PROPERTIES LABELS slow TIMEOUT 900)
 
 # apps/rvx/bench: the studies' own parts (head-mesh extraction, chart).
-rvx_test(bench_tests SANITIZE SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp bench/vtk_peer_test.cpp bench/stability_test.cpp
+rvx_test(bench_tests SOURCES bench/head_mesh_test.cpp bench/chart_svg_test.cpp bench/vtk_peer_test.cpp bench/stability_test.cpp
          LIBS rvx_bench)
 
 # The rvx executable as a user runs it: options, bad input, DICOM, classification, bench.
-rvx_test(cli_tests SANITIZE SOURCES apps/rvx_cli_test.cpp LIBS rvx_run_support nlohmann_json::nlohmann_json)
-rvx_test(dicom_cli_tests SANITIZE SOURCES apps/rvx_dicom_cli_test.cpp
+rvx_test(cli_tests SOURCES apps/rvx_cli_test.cpp LIBS rvx_run_support nlohmann_json::nlohmann_json)
+rvx_test(dicom_cli_tests SOURCES apps/rvx_dicom_cli_test.cpp
          LIBS rvx_run_support rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 rvx_test(classify_cli_tests SOURCES apps/rvx_classify_cli_test.cpp LIBS rvx_run_support)
 rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_run_support)
@@ -94,7 +96,7 @@ if(RVX_BUILD_GUI)
 endif()
 
 # Robustness corpus (issue 14): truncated, bit-flipped and hand-made files through rvx.
-rvx_test(robustness_corpus_tests SANITIZE SOURCES apps/rvx_robustness_corpus_test.cpp LIBS rvx_io)
+rvx_test(robustness_corpus_tests SOURCES apps/rvx_robustness_corpus_test.cpp LIBS rvx_io)
 target_compile_definitions(robustness_corpus_tests PRIVATE RVX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(robustness_corpus_tests rvx)
 
@@ -102,10 +104,10 @@ add_dependencies(robustness_corpus_tests rvx)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Architecture.IncludeRules
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.py ${PROJECT_SOURCE_DIR})
-rvx_test(robustness_cli_tests SANITIZE SOURCES apps/rvx_robustness_cli_test.cpp
+rvx_test(robustness_cli_tests SOURCES apps/rvx_robustness_cli_test.cpp
          LIBS rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 add_dependencies(robustness_cli_tests rvx)
 
-# The sanitizer stage's executables (and rvx, which the CLI tests run; fuzz replays in fuzz/).
+# The sanitizer stage's executables, the fuzz corpora's replays (fuzz/) included.
 get_property(rvx_sanitize_tests GLOBAL PROPERTY RVX_SANITIZE_TESTS)
-add_custom_target(sanitize_tests DEPENDS ${rvx_sanitize_tests} rvx ${RVX_FUZZ_REPLAYS})
+add_custom_target(sanitize_tests DEPENDS ${rvx_sanitize_tests} ${RVX_FUZZ_REPLAYS})

@@ -268,6 +268,16 @@ TEST(MetaImageReader, CompressedTruncatedDataAreRefused) {
   write_bytes(d / "zcut.mha", header + z.substr(0, z.size() / 2));
   const std::string why = read_volume(d / "zcut.mha").error();
   EXPECT_NE(why.find("bytes of voxels after decompression but the header needs 128"), std::string::npos) << why;
+  // A complete zlib stream of no bytes (libFuzzer's MetaImage campaign: the empty first chunk
+  // reached memcpy with a null pointer, undefined behaviour that the sanitizer tree reports).
+  uLongf e = compressBound(0);
+  std::string empty(e, '\0');
+  compress(reinterpret_cast<Bytef*>(empty.data()), &e, reinterpret_cast<const Bytef*>(""), 0);
+  empty.resize(e);
+  const std::string fheader = "NDims = 3\nDimSize = 4 3 2\nElementType = MET_FLOAT\nCompressedData = True\nElementDataFile = LOCAL\n";
+  write_bytes(d / "zempty.mha", fheader + empty);
+  const std::string none = read_volume(d / "zempty.mha").error();
+  EXPECT_NE(none.find("0 bytes of voxels after decompression but the header needs 96"), std::string::npos) << none;
 }
 
 TEST(MetaImageWriter, MhdNamesItsFinalDataFileAndLeavesNoTemporaries) {
