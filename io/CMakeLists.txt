@@ -1,5 +1,5 @@
 # Readers and writers. The only place that knows file formats and the libraries behind them.
-find_package(ITK REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta ITKIOGDCM)
+find_package(ITK REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta ITKIOGDCM ITKMesh)
 include(${ITK_USE_FILE})
 find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
@@ -28,10 +28,15 @@ add_library(rvx_io
   dicom_series.h dicom_series.cpp
   siemens_csa.h siemens_csa.cpp
   jpeg2000_frames.h jpeg2000_frames.cpp
+  dicom_attributes.h dicom_attributes.cpp
+  rt_plan.h rt_plan.cpp
+  rt_struct.h rt_struct.cpp
+  rt_scene.h rt_scene.cpp
+  mask_surface.h mask_surface.cpp
 )
 target_include_directories(rvx_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore PNG::PNG nlohmann_json::nlohmann_json
-  DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls ZLIB::ZLIB gdcmMSFF)
+target_link_libraries(rvx_io PUBLIC rvx_scene PRIVATE ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools PNG::PNG nlohmann_json::nlohmann_json
+  DCMTK::dcmdata DCMTK::dcmrt DCMTK::dcmjpeg DCMTK::dcmjpls ZLIB::ZLIB gdcmMSFF)
 target_compile_definitions(rvx_io PRIVATE _USE_MATH_DEFINES)
 
 # Debian's ITK 5.2 headers recognise only GCC (itk_compiler_detection.h stops with "Unsupported

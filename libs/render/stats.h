@@ -17,6 +17,10 @@ struct RenderStats {
   std::uint64_t intercepted_faces = 0;  // ray-triangle intersections found
   std::uint64_t hits_dropped = 0;       // hits beyond a ray's hit-list capacity (farthest dropped)
   std::uint64_t faces = 0;
+  std::uint64_t beams = 0;              // radiotherapy beams in the scene
+  std::uint64_t beam_faces = 0;         // of `faces`, those of the beams' surfaces
+  std::string plan_label;               // RTPlanLabel(s) the beams come from, comma separated
+  std::string treatment_machine;        // TreatmentMachineName(s), comma separated
   std::uint64_t cells = 0;              // viewport cells (grid method)
   std::string method;
   std::string intersect;
