@@ -43,6 +43,6 @@ target_compile_definitions(rvx_io PRIVATE _USE_MATH_DEFINES)
 # compiler" under clang); the fuzzing tree (clang) builds the files that include ITK as if
 # compiled by a GCC-compatible compiler, which clang is.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  set_source_files_properties(volume_io.cpp PROPERTIES COMPILE_OPTIONS
+  set_source_files_properties(volume_io.cpp mask_surface.cpp PROPERTIES COMPILE_OPTIONS
     "-U__clang__;-U__GNUC__;-D__GNUC__=5;-U__GNUC_MINOR__;-D__GNUC_MINOR__=0;-DGLM_COMPILER=0")
 endif()

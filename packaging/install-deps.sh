@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(
   # toolchain
   cmake ninja-build g++ ccache pkg-config
+  # the sanitizer stage of .ci/run and the fuzz harnesses (clang's ASan, UBSan, libFuzzer)
+  clang libclang-rt-dev
   # libraries
   libinsighttoolkit5-dev libdcmtk-dev libopenmesh-dev libglm-dev qt6-base-dev libtbb-dev
   libpng-dev zlib1g-dev nlohmann-json3-dev

@@ -17,3 +17,5 @@ foreach(h IN LISTS RVX_FUZZ_HARNESSES)
   endif()
 endforeach()
 set(RVX_FUZZ_REPLAYS ${replays} PARENT_SCOPE)
+# The sanitizer stage of .ci/run builds these in the clang ASan+UBSan tree (RVX_FUZZ).
+add_custom_target(fuzz_replays DEPENDS ${replays})
