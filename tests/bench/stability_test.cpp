@@ -55,5 +55,25 @@ TEST(Stability, QuickCases) {
   EXPECT_NE(json.find("\"targets\""), std::string::npos);
 }
 
+// Far from the origin at extreme zoom at the full report's size (128 px, zoom up to 1e4 around
+// -700 mm): the rectangles' margin covers the float rays' reach, so rects and grid find every
+// hit brute force finds (a 0.01 px margin dropped hits there: 3 odd-parity rays with the
+// watertight test, 3 pixels off brute force).
+TEST(Stability, FarFromOriginAtExtremeZoomMethodsAgree) {
+  StabilityOptions opt;
+  opt.only_case = "far from origin";
+  auto result = run_stability(opt);
+  ASSERT_TRUE(result.ok()) << result.error();
+  ASSERT_GE(result->size(), 6u * 5u);  // 5 variants x 2 tests x 3 methods
+  for (const auto& r : *result) {
+    ASSERT_EQ(r.case_name, "far from origin");
+    const std::string where = r.variant + " " + to_string(r.test) + " " + to_string(r.method);
+    if (r.test == IntersectTest::watertight) EXPECT_EQ(r.odd_rays, 0u) << where;
+    EXPECT_EQ(r.differ_from_brute, 0u) << where;
+    EXPECT_EQ(r.differ_across_threads, 0u) << where;
+    EXPECT_EQ(r.nonfinite_pixels, 0u) << where;
+  }
+}
+
 }  // namespace
 }  // namespace rvx

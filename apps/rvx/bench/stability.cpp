@@ -398,6 +398,7 @@ const char* test_name(IntersectTest t) { return to_string(t); }
 Result<std::vector<StabilityRow>> run_stability(const StabilityOptions& options) {
   std::vector<StabilityRow> rows;
   for (const Case& c : make_cases(options.quick)) {
+    if (!options.only_case.empty() && c.name != options.only_case) continue;
     RenderSettings ref_settings = c.reference_settings ? *c.reference_settings : c.settings;
     ref_settings.method = SurfaceMethod::brute;
     ref_settings.intersect = IntersectTest::watertight;

@@ -42,6 +42,7 @@ struct StabilityRow {
 struct StabilityOptions {
   int threads = 0;     // 0: all cores (compared with one thread)
   bool quick = false;  // smaller images, fewer variants (for tests)
+  std::string only_case;  // run only the case of this name ("far from origin"); empty: all
   std::function<void(const std::string&)> progress;  // one line per case variant
 };
 
