@@ -10,13 +10,22 @@ find_package(nlohmann_json REQUIRED)
 include(GoogleTest)
 
 # One test executable per room (tests/ mirrors libs/, io/, apps/, gui/); cases are discovered, so
-# ctest lists each one.
+# ctest lists each one. SANITIZE: the readers' and the caster's tests, which .ci/run also runs in
+# the ASan+UBSan tree (label `sanitize`, built by the target sanitize_tests; docs/robustness.md).
+# The tests that run the rvx executable are not among them: rvx links the benches' library, whose
+# sanitizer build (ITK, VTK, Embree code) costs more than the CI budget leaves.
+set_property(GLOBAL PROPERTY RVX_SANITIZE_TESTS "")
 function(rvx_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "SANITIZE" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} rvx_test_support GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE RVX_RVX_EXE="$<TARGET_FILE:rvx>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  set(labels "")
+  if(T_SANITIZE)
+    set(labels sanitize)
+    set_property(GLOBAL APPEND PROPERTY RVX_SANITIZE_TESTS ${name})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS "${labels}")
 endfunction()
 
 # Golden-image comparison and other helpers shared by the test executables.
@@ -39,13 +48,13 @@ target_link_libraries(rvx_dicom_test_writer PUBLIC glm::glm DCMTK::dcmdata DCMTK
 target_include_directories(rvx_dicom_test_writer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
 
 # libs/scene
-rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/camera_test.cpp
+rvx_test(scene_tests SANITIZE SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/camera_test.cpp
          scene/classification_test.cpp scene/classification_presets_test.cpp scene/label_volume_test.cpp
          scene/beam_test.cpp scene/structure_set_test.cpp
          LIBS rvx_scene)
 
 # libs/render: the caster and tiles, the volume half, the surface half.
-rvx_test(render_tests SOURCES render/caster_test.cpp render/tiles_test.cpp
+rvx_test(render_tests SANITIZE SOURCES render/caster_test.cpp render/tiles_test.cpp
          render/volume/compositor_test.cpp render/volume/volume_sampler_test.cpp render/volume/accuracy_test.cpp
          render/volume/empty_space_test.cpp render/volume/label_render_test.cpp render/volume/shading_test.cpp
          render/volume/non_finite_test.cpp render/concurrency_test.cpp render/volume/preintegration_test.cpp
@@ -58,11 +67,11 @@ rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/su
 rvx_test(cli_unit_tests SOURCES cli/rt_spec_test.cpp LIBS rvx_cli)
 
 # io/
-rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp io/atomic_file_test.cpp
+rvx_test(io_tests SANITIZE SOURCES io/png_test.cpp io/label_table_io_test.cpp io/atomic_file_test.cpp
          LIBS rvx_io rvx_render)
-rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp io/dicom_reader_test.cpp
+rvx_test(dicom_tests SANITIZE SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp io/dicom_reader_test.cpp
          LIBS rvx_io rvx_dicom_test_writer)
-rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/mesh_reader_test.cpp
+rvx_test(io_robustness_tests SANITIZE SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/mesh_reader_test.cpp
          io/volume_reader_test.cpp io/volume_exact_type_test.cpp
          LIBS rvx_io ZLIB::ZLIB)
 # Radiotherapy files: RT Plan, RT Structure Set, and the scenes they make.
@@ -109,3 +118,7 @@ add_test(NAME Architecture.IncludeRules
 rvx_test(robustness_cli_tests SOURCES apps/rvx_robustness_cli_test.cpp
          LIBS rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 add_dependencies(robustness_cli_tests rvx)
+
+# The sanitizer stage's executables, the fuzz corpora's replays (fuzz/) included.
+get_property(rvx_sanitize_tests GLOBAL PROPERTY RVX_SANITIZE_TESTS)
+add_custom_target(sanitize_tests DEPENDS ${rvx_sanitize_tests} ${RVX_FUZZ_REPLAYS})
