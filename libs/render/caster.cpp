@@ -65,6 +65,16 @@ struct Frame {
   bool jitter = false;
 };
 
+// Unit world normals of the faces (zero for a degenerate face), for shading and beam crossings.
+void set_face_normals(Frame& frame) {
+  frame.face_normals.reserve(frame.faces->size());
+  for (const auto& f : frame.faces->faces) {
+    const float len = glm::length(f.normal);
+    frame.face_normals.push_back(len > 0.f ? f.normal / len : glm::vec3(0.f));
+  }
+  frame.params.face_normal = frame.face_normals.data();
+}
+
 // The highlighted beams' slots and tints: each beam with highlighting on and a surface among the
 // meshes gets a slot, up to kMaxHighlightedBeams.
 void set_beam_highlighting(const Scene& scene, Frame& frame) {
@@ -86,7 +96,8 @@ void set_beam_highlighting(const Scene& scene, Frame& frame) {
   frame.beam_slot_of_mesh = std::move(slot_of_mesh);
   frame.params.beam_slot_of_mesh = frame.beam_slot_of_mesh.data();
   frame.params.beam_tint = frame.beam_tints.data();
-  frame.params.faces = frame.faces->faces.data();
+  // The faces' normals decide entering or leaving; built here when not shading.
+  if (frame.face_normals.empty()) set_face_normals(frame);
 }
 
 // Entry and exit of the ray in the volume's index-space box, slab method.
@@ -285,14 +296,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   }
   frame.params.shading = settings.shading;
   frame.params.reference_path = settings.reference_compositing;
-  if (settings.shading) {
-    frame.face_normals.reserve(frame.faces->size());
-    for (const auto& f : frame.faces->faces) {
-      const float len = glm::length(f.normal);
-      frame.face_normals.push_back(len > 0.f ? f.normal / len : glm::vec3(0.f));
-    }
-    frame.params.face_normal = frame.face_normals.data();
-  }
+  if (settings.shading) set_face_normals(frame);
   frame.params.lut = &frame.lut;
   frame.params.mesh_rgba = frame.mesh_rgba.data();
   frame.params.mesh_of_face = frame.faces->mesh_of_face.data();

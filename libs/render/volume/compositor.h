@@ -36,7 +36,6 @@
 #include <type_traits>
 
 #include "render/surface/hits.h"
-#include "render/surface/intersect.h"
 #include "render/volume/accumulator.h"
 #include "render/volume/classification_lut.h"
 #include "render/volume/empty_space.h"
@@ -85,11 +84,10 @@ struct CompositeParams {
   // (four lanes, registers, shading inside the run) are tested against bit for bit.
   bool reference_path = false;
   // Beam highlighting (null when no beam is highlighted): per mesh the slot of the highlighted
-  // beam whose surface it is (-1: none), per slot its tint, and the faces, whose normals say
-  // whether a hit enters or leaves the (outward-oriented) beam surface.
+  // beam whose surface it is (-1: none) and per slot its tint; face_normal is then set too (its
+  // sign says whether a hit enters or leaves the outward-oriented beam surface).
   const std::int8_t* beam_slot_of_mesh = nullptr;
   const BeamTint* beam_tint = nullptr;
-  const BadouelFace* faces = nullptr;
 };
 
 // The volume part of a ray in index space: p(t) = origin_idx + t * dir_idx for t in [t0, t1].
@@ -309,7 +307,7 @@ inline bool terminates(RayAccumulator& acc, const CompositeParams& p) {
   const std::uint32_t mesh = p.mesh_of_face[hit.face];
   if (p.beam_slot_of_mesh) {
     const int slot = p.beam_slot_of_mesh[mesh];
-    if (slot >= 0) beams.cross(slot, hit.t, glm::dot(p.faces[hit.face].normal, dir_world) < 0.f, p.beam_tint);
+    if (slot >= 0) beams.cross(slot, hit.t, glm::dot(p.face_normal[hit.face], dir_world) < 0.f, p.beam_tint);
   }
   const glm::vec4& c = p.mesh_rgba[mesh];
   if (p.shading && p.face_normal)
