@@ -1,9 +1,8 @@
 #include <iostream>
 
 #include "bench/paper_bench.h"
-#include "cli/parse.h"
+#include "bench_flags.h"
 #include "commands.h"
-#include "io/atomic_file.h"
 
 namespace rvx::cmd {
 
@@ -25,32 +24,19 @@ int bench(const Args& args) {
   if (args[0] == "stability") return bench_stability(args);
   if (args[0] == "peers") return bench_peers(args);
   if (args[0] != "paper") return fail("bench: unknown benchmark '" + args[0] + "' (see rvx bench --help)");
-  PaperBenchOptions opt;
-  std::string json_path;
+  BenchFlags flags;
   for (std::size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--quick") {
-      opt.quick = true;
-    } else if (args[i] == "--json" && i + 1 < args.size()) {
-      json_path = args[++i];
-      // Checked before the minutes of work, not after.
-      if (auto why = check_output_path(json_path, "json"); !why.empty()) return fail("--json: " + why);
-    } else if (args[i] == "--threads" && i + 1 < args.size()) {
-      const auto n = parse_int(args[++i]);
-      if (!n || *n <= 0 || *n > 1024) return fail("--threads: expected a positive thread count, got '" + args[i] + "'");
-      opt.threads = *n;
-    } else if (args[i] == "--data" && i + 1 < args.size()) {
-      opt.data_dir = args[++i];
-    } else {
-      return fail("bench paper: unknown or incomplete option '" + args[i] + "'");
-    }
+    const BenchFlag parsed = parse_bench_flag(args, i, flags, /*takes_data=*/true);
+    if (parsed == BenchFlag::invalid) return 1;
+    if (parsed == BenchFlag::other) return fail("bench paper: unknown or incomplete option '" + args[i] + "'");
   }
+  PaperBenchOptions opt;
+  opt.quick = flags.quick;
+  opt.threads = flags.threads;
+  if (!flags.data_dir.empty()) opt.data_dir = flags.data_dir;
   auto result = run_paper_bench(opt, std::cout, std::cerr);
   if (!result) return fail(result.error());
-  if (!json_path.empty()) {
-    if (auto st = write_text_atomically(json_path, *result + "\n"); !st) return fail(st.error());
-    std::cout << "wrote " << json_path << "\n";
-  }
-  return 0;
+  return write_bench_json(flags, *result);
 }
 
 }  // namespace rvx::cmd

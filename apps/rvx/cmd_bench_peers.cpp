@@ -3,15 +3,14 @@
 #include <iostream>
 
 #include "bench/peers_bench.h"
-#include "cli/parse.h"
+#include "bench_flags.h"
 #include "commands.h"
-#include "io/atomic_file.h"
 
 namespace rvx::cmd {
 
 int bench_peers(const Args& args) {
   PeersBenchOptions opt;
-  std::string json_path;
+  BenchFlags flags;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
@@ -29,16 +28,10 @@ int bench_peers(const Args& args) {
                    "  --data DIR   folder with ch2.nii.gz and ch2bet.nii.gz (default /usr/share/mricron/templates)\n";
       return 0;
     }
-    if (a == "--quick") {
-      opt.quick = true;
-    } else if (a == "--json" && i + 1 < args.size()) {
-      json_path = args[++i];
-      if (auto why = check_output_path(json_path, "json"); !why.empty()) return fail("--json: " + why);
-    } else if (a == "--threads" && i + 1 < args.size()) {
-      const auto n = parse_int(args[++i]);
-      if (!n || *n <= 0 || *n > 1024) return fail("--threads: expected a positive thread count, got '" + args[i] + "'");
-      opt.threads = *n;
-    } else if (a == "--only" && i + 1 < args.size()) {
+    const BenchFlag parsed = parse_bench_flag(args, i, flags, /*takes_data=*/true);
+    if (parsed == BenchFlag::invalid) return 1;
+    if (parsed == BenchFlag::consumed) continue;
+    if (a == "--only" && i + 1 < args.size()) {
       std::string list = args[++i];
       for (std::size_t at = 0; at <= list.size();) {
         const std::size_t end = std::min(list.find(',', at), list.size());
@@ -48,19 +41,16 @@ int bench_peers(const Args& args) {
         opt.only.push_back(name);
         at = end + 1;
       }
-    } else if (a == "--data" && i + 1 < args.size()) {
-      opt.data_dir = args[++i];
     } else {
       return fail("bench peers: unknown or incomplete option '" + a + "'");
     }
   }
+  opt.quick = flags.quick;
+  opt.threads = flags.threads;
+  if (!flags.data_dir.empty()) opt.data_dir = flags.data_dir;
   auto result = run_peers_bench(opt, std::cout, std::cerr);
   if (!result) return fail(result.error());
-  if (!json_path.empty()) {
-    if (auto st = write_text_atomically(json_path, *result + "\n"); !st) return fail(st.error());
-    std::cout << "wrote " << json_path << "\n";
-  }
-  return 0;
+  return write_bench_json(flags, *result);
 }
 
 }  // namespace rvx::cmd

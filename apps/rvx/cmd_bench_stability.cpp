@@ -3,15 +3,14 @@
 #include <iostream>
 
 #include "bench/stability.h"
-#include "cli/parse.h"
+#include "bench_flags.h"
 #include "commands.h"
-#include "io/atomic_file.h"
 
 namespace rvx::cmd {
 
 int bench_stability(const Args& args) {
   StabilityOptions opt;
-  std::string json_path;
+  BenchFlags flags;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
@@ -26,29 +25,18 @@ int bench_stability(const Args& args) {
                    "  --threads N  worker threads (compared with one thread; default all cores)\n";
       return 0;
     }
-    if (a == "--quick") {
-      opt.quick = true;
-    } else if (a == "--json" && i + 1 < args.size()) {
-      json_path = args[++i];
-      if (auto why = check_output_path(json_path, "json"); !why.empty()) return fail("--json: " + why);
-    } else if (a == "--threads" && i + 1 < args.size()) {
-      const auto n = parse_int(args[++i]);
-      if (!n || *n <= 0 || *n > 1024) return fail("--threads: expected a positive thread count, got '" + args[i] + "'");
-      opt.threads = *n;
-    } else {
-      return fail("bench stability: unknown or incomplete option '" + a + "'");
-    }
+    const BenchFlag parsed = parse_bench_flag(args, i, flags, /*takes_data=*/false);
+    if (parsed == BenchFlag::invalid) return 1;
+    if (parsed == BenchFlag::other) return fail("bench stability: unknown or incomplete option '" + a + "'");
   }
+  opt.quick = flags.quick;
+  opt.threads = flags.threads;
   opt.progress = [](const std::string& line) { std::cerr << "  " << line << "\n"; };
   auto rows = run_stability(opt);
   if (!rows) return fail(rows.error());
   std::cout << stability_table(*rows);
   for (const auto& line : stability_verdict(*rows)) std::cout << line << "\n";
-  if (!json_path.empty()) {
-    if (auto st = write_text_atomically(json_path, stability_json(*rows) + "\n"); !st) return fail(st.error());
-    std::cout << "wrote " << json_path << "\n";
-  }
-  return 0;
+  return write_bench_json(flags, stability_json(*rows));
 }
 
 }  // namespace rvx::cmd

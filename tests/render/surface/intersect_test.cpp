@@ -166,7 +166,9 @@ TEST(Intersect, PreparedFacesFollowTheMortonOrderOfTheirCentroids) {
   for (std::size_t f = 1; f < faces.size(); ++f) {
     const std::uint32_t a = code(faces.source_face[f - 1]), b = code(faces.source_face[f]);
     ASSERT_LE(a, b) << f;
-    if (a == b) ASSERT_LT(faces.source_face[f - 1], faces.source_face[f]) << f;
+    if (a == b) {
+      ASSERT_LT(faces.source_face[f - 1], faces.source_face[f]) << f;
+    }
   }
 }
 
