@@ -20,6 +20,7 @@ const Command kCommands[] = {
     {"series", "list the DICOM series in a folder and their problems", rvx::cmd::series},
     {"info", "geometry and value range of a volume (DICOM, NIfTI, MetaImage)", rvx::cmd::info},
     {"convert", "write a volume (e.g. a DICOM series) as NIfTI", rvx::cmd::convert},
+    {"plan", "list the beams of an RT Plan (IEC 61217 angles, jaws, MLC, control points)", rvx::cmd::plan},
     {"chart", "speed-accuracy chart (SVG + CSV) of the sampling settings", rvx::cmd::chart},
     {"bench", "benchmarks: 'rvx bench paper' reproduces the seed paper's tables", rvx::cmd::bench},
 };
