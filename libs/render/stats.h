@@ -24,6 +24,8 @@ struct RenderStats {
   std::uint64_t cells = 0;              // viewport cells (grid method)
   std::string method;
   std::string intersect;
+  std::string classify;  // point or preintegrated
+  bool jitter = false;
   double step_mm = 0.0;
   double preprocess_ms = 0.0;  // everything before the rays: the parts below and the view
   // One-time work, done in this frame only when nothing kept it from an earlier one (0 when
