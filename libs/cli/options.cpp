@@ -1,6 +1,8 @@
 #include "cli/options.h"
 
 #include <cctype>
+#include <initializer_list>
+#include <utility>
 #include <sstream>
 
 #include "cli/parse.h"
@@ -9,6 +11,30 @@
 namespace rvx {
 
 namespace {
+
+// A named choice: sets `field` to the value named `v`, or says which names there are.
+template <class Enum>
+std::string set_choice(Enum& field, const std::string& v, std::initializer_list<std::pair<const char*, Enum>> choices) {
+  std::string names;
+  std::size_t k = 0;
+  for (const auto& [name, value] : choices) {
+    if (v == name) {
+      field = value;
+      return {};
+    }
+    names += (k == 0 ? "" : k + 1 == choices.size() ? " or " : ", ") + std::string(name);
+    ++k;
+  }
+  return "expected " + names + ", got '" + v + "'";
+}
+
+// A whole number in [lo, hi]; `what` names it in the message ("a positive thread count").
+std::string set_count(int& field, const std::string& v, int lo, int hi, const char* what) {
+  const auto n = parse_int(v);
+  if (!n || *n < lo || *n > hi) return "expected " + std::string(what) + ", got '" + v + "'";
+  field = *n;
+  return {};
+}
 
 std::string set_number(double& field, const std::string& v, double lo, double hi, const char* what) {
   const auto x = parse_number(v);
@@ -195,10 +221,8 @@ std::vector<OptionSpec> make_specs() {
                }});
   s.push_back({"--projection", "projection", "parallel|perspective", "projection (default parallel)",
                [](RenderJob& j, const std::string& v) {
-                 if (v == "parallel") j.camera.projection = Projection::parallel;
-                 else if (v == "perspective") j.camera.projection = Projection::perspective;
-                 else return "expected parallel or perspective, got '" + v + "'";
-                 return std::string();
+                 return set_choice(j.camera.projection, v,
+                                   {{"parallel", Projection::parallel}, {"perspective", Projection::perspective}});
                }});
   s.push_back({"--fov", "fov_deg", "DEG", "perspective field of view (default 30)",
                [](RenderJob& j, const std::string& v) {
@@ -206,26 +230,19 @@ std::vector<OptionSpec> make_specs() {
                }});
   s.push_back({"--method", "method", "brute|rects|grid", "surface intersection method (default grid)",
                [](RenderJob& j, const std::string& v) {
-                 if (v == "brute") j.settings.method = SurfaceMethod::brute;
-                 else if (v == "rects") j.settings.method = SurfaceMethod::rects;
-                 else if (v == "grid") j.settings.method = SurfaceMethod::grid;
-                 else return "expected brute, rects or grid, got '" + v + "'";
-                 return std::string();
+                 return set_choice(j.settings.method, v,
+                                   {{"brute", SurfaceMethod::brute}, {"rects", SurfaceMethod::rects},
+                                    {"grid", SurfaceMethod::grid}});
                }});
   s.push_back({"--intersect", "intersect", "badouel|watertight",
                "ray-triangle test (default badouel, as the seed paper; watertight: Woop et al. 2013)",
                [](RenderJob& j, const std::string& v) {
-                 if (v == "badouel") j.settings.intersect = IntersectTest::badouel;
-                 else if (v == "watertight") j.settings.intersect = IntersectTest::watertight;
-                 else return "expected badouel or watertight, got '" + v + "'";
-                 return std::string();
+                 return set_choice(j.settings.intersect, v,
+                                   {{"badouel", IntersectTest::badouel}, {"watertight", IntersectTest::watertight}});
                }});
   s.push_back({"--cells", "cells", "N", "viewport cells for --method grid (default: a cost model over the mean rectangle size and the objects' projected area, viewport_grid.h)",
                [](RenderJob& j, const std::string& v) {
-                 const auto n = parse_int(v);
-                 if (!n || *n <= 0 || *n > 16777216) return "expected a positive cell count, got '" + v + "'";
-                 j.settings.cells = *n;
-                 return std::string();
+                 return set_count(j.settings.cells, v, 1, 16777216, "a positive cell count");
                }});
   s.push_back({"--step", "step_mm", "MM", "volume sample step (default: half the smallest voxel spacing)",
                [](RenderJob& j, const std::string& v) {
@@ -249,10 +266,9 @@ std::vector<OptionSpec> make_specs() {
                "segment classification: one sample at the midpoint, or pre-integrated between the "
                "samples at both ends (catches thin shells and narrow table bands)",
                [](RenderJob& j, const std::string& v) {
-                 if (v == "point") j.settings.classify = SegmentClassification::point;
-                 else if (v == "preintegrated") j.settings.classify = SegmentClassification::preintegrated;
-                 else return "expected point or preintegrated, got '" + v + "'";
-                 return std::string();
+                 return set_choice(j.settings.classify, v,
+                                   {{"point", SegmentClassification::point},
+                                    {"preintegrated", SegmentClassification::preintegrated}});
                }});
   s.push_back({"--jitter", "jitter", nullptr,
                "per-pixel phase of the sampling start (deterministic; default): no contour rings, fine noise instead",
@@ -273,10 +289,7 @@ std::vector<OptionSpec> make_specs() {
                }});
   s.push_back({"--threads", "threads", "N", "worker threads (default: all cores)",
                [](RenderJob& j, const std::string& v) {
-                 const auto n = parse_int(v);
-                 if (!n || *n <= 0 || *n > 1024) return "expected a positive thread count, got '" + v + "'";
-                 j.settings.threads = *n;
-                 return std::string();
+                 return set_count(j.settings.threads, v, 1, 1024, "a positive thread count");
                }});
   s.push_back({"--stats", "stats_path", "FILE.json", "write the frame's counts and times as JSON",
                [](RenderJob& j, const std::string& v) {
@@ -287,10 +300,7 @@ std::vector<OptionSpec> make_specs() {
                "render the frame N times in one process (default 1); --stats then adds first_frame_ms, "
                "warm_median_ms, warm_min_ms; the image is the first frame's",
                [](RenderJob& j, const std::string& v) {
-                 const auto n = parse_int(v);
-                 if (!n || *n <= 0 || *n > 100000) return "expected a frame count 1..100000, got '" + v + "'";
-                 j.repeat = *n;
-                 return std::string();
+                 return set_count(j.repeat, v, 1, 100000, "a frame count 1..100000");
                }});
   s.push_back({"--turn", "turn_deg", "DEG", "with --repeat: turn the view by DEG of azimuth from frame to frame (default 0)",
                [](RenderJob& j, const std::string& v) { return set_number(j.turn_deg, v, -360.0, 360.0, "degrees"); }});
