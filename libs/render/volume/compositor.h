@@ -112,14 +112,17 @@ struct Segments {
   float t0, t1;    // the span
   float s, inv_s;  // the step and its inverse
   int count;       // ceil((t1 - t0) / s); only the last one can be shorter than s
-  // The same in double, for the brick exits.
-  glm::dvec3 o_idx, d_idx, inv_d;
-  double inv_s_d;
+  double inv_s_d;   // 1 / s in double, for the brick exits
+  BrickExits exits;  // set when there is empty-space skipping
 
-  Segments(const VolumeSpan& span, float step)
+  Segments(const VolumeSpan& span, float step, const EmptySpaceView* ess)
       : o(span.origin_idx), d(span.dir_idx), t0(span.t0), t1(span.t1), s(step), inv_s(1.f / step),
-        count(int(std::ceil((span.t1 - span.t0) * inv_s))), o_idx(span.origin_idx), d_idx(span.dir_idx),
-        inv_d(1.0 / d_idx), inv_s_d(1.0 / double(step)) {}
+        count(int(std::ceil((span.t1 - span.t0) * inv_s))), inv_s_d(1.0 / double(step)) {
+    if (ess) {
+      const glm::dvec3 o_idx(span.origin_idx), d_idx(span.dir_idx);
+      exits = ess->exits(o_idx, d_idx, 1.0 / d_idx);
+    }
+  }
 
   float start(int k) const { return t0 + float(k) * s; }
 };
@@ -168,19 +171,19 @@ inline bool terminates(RayAccumulator& acc, const CompositeParams& p) {
   return false;
 }
 
-// Empty-space skip from segment k, whose sample lies in an empty brick (`cell`): the last
-// segment that is certainly empty too, as far as the bricks and the next hit allow. Segments
+// Empty-space skip from segment k, whose sample lies in an empty brick (`cell`, at distance
+// `dist`): the last segment that is certainly empty too, as far as the bricks and the next hit
+// allow. Segments
 // k+1..last lie in the empty cube around the brick (midpoint before its exit) and end before the
 // next hit, with one segment of slack either way for rounding (also of the products by 1 / s):
 //   last = min(floor(x_exit) - 1, floor(x_hit) - 2, segments - 1)
 //        = floor(min(x_exit, x_hit - 1, segments)) - 1   (floor is monotone),
 // one truncation where x >= 0 (without SSE4.1 each std::floor is a branchy sequence, and this
 // runs at every brick visit); x < 0 means no jump either way. Counts k..last as skipped.
-[[gnu::always_inline]] inline int skip_empty_bricks(const Segments& seg, const EmptySpaceView& ess,
-                                                    const SampleCell& cell, int k, double next_hit_t,
-                                                    std::uint64_t& skipped) {
+[[gnu::always_inline]] inline int skip_empty_bricks(const Segments& seg, const SampleCell& cell, std::uint8_t dist,
+                                                    int k, double next_hit_t, std::uint64_t& skipped) {
   ++skipped;
-  const double exit = ess.exit_t(cell, seg.o_idx, seg.d_idx, seg.inv_d);
+  const double exit = EmptySpaceView::exit_t(cell, dist, seg.exits);
   const double x_exit = (exit - seg.t0) * seg.inv_s_d - 0.5;
   const double x_hit = (next_hit_t - seg.t0) * seg.inv_s_d - 1.0;
   const double x = std::min({x_exit, x_hit, double(seg.count)});
@@ -243,14 +246,17 @@ template <bool Shaded, class Model>
       // unchecked anyway): the four at once, the brick tested on lane 0, then composited one by
       // one, so the result is bitwise the one-at-a-time path's.
       if (four && unchecked == 0 && k + 4 < segments && next_hit_t >= (t0 + float(k + 3) * s) + s) {
-        const FourSamples four_samples(cells, o, d, t0, s, k);
         if (ess) {
-          const SampleCell cell0 = four_samples.first_brick_cell();
-          if (ess->empty(cell0)) {
-            k = skip_empty_bricks(seg, *ess, cell0, k, double(next_hit_t), counts.skipped);
+          // Lane 0's cell located alone (the same bits as locate4's lane 0): most brick tests
+          // find an empty brick where a ray crosses air or transparent tissue, and then the
+          // four samples are never needed.
+          const SampleCell cell0 = cells.locate(o + ((t0 + float(k) * s) + 0.5f * s) * d);
+          if (const std::uint8_t dist = ess->distance_of(cell0)) {
+            k = skip_empty_bricks(seg, cell0, dist, k, double(next_hit_t), counts.skipped);
             continue;
           }
         }
+        const FourSamples four_samples(cells, o, d, t0, s, k);
         std::uint32_t index[4];
         four_samples.lookup(sampler, *model.lut, index);
         int l = 0;
@@ -279,8 +285,8 @@ template <bool Shaded, class Model>
     if (ess) {
       if (unchecked > 0) {
         --unchecked;
-      } else if (ess->empty(cell)) {
-        k = skip_empty_bricks(seg, *ess, cell, k, double(next_hit_t), counts.skipped);
+      } else if (const std::uint8_t dist = ess->distance_of(cell)) {
+        k = skip_empty_bricks(seg, cell, dist, k, double(next_hit_t), counts.skipped);
         continue;
       } else {
         unchecked = kUncheckedAfterOccupied;
@@ -320,9 +326,9 @@ template <class Model>
   const SampleCell cell = sampler.cells.locate(pos);
   const bool hit_here = hits.more() && hits.hits[hits.next].t < seg_end;
   glm::vec4 c(0.f);
-  if (p.ess && p.ess->empty(cell)) {
+  if (const std::uint8_t dist = p.ess ? p.ess->distance_of(cell) : 0) {
     // No hit, no opacity: the accumulator and the termination test are unchanged.
-    if (!hit_here) return {skip_empty_bricks(seg, *p.ess, cell, k, double(hits.next_t()), counts.skipped), false};
+    if (!hit_here) return {skip_empty_bricks(seg, cell, dist, k, double(hits.next_t()), counts.skipped), false};
     ++counts.skipped;
   } else {
     c = model.classify(cell);
@@ -368,7 +374,7 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
       ++counters.rays_terminated_early;  // the volume was left
       return acc;
     }
-    const Segments seg(span, p.step_mm);
+    const Segments seg(span, p.step_mm, p.ess);
     MarchCounts counts;
     for (int k = 0; k < seg.count; ++k) {
       if (!p.reference_path) {

@@ -80,6 +80,18 @@ class EmptySpaceCache {
   bool have_map_ = false;
 };
 
+// One ray's constants for leaving cubes of empty bricks, per axis: the face a ray leaves a cube
+// by (after its last brick when the ray goes up the axis, before its first when down) and whether
+// that face is inside the volume. Set once per ray, so that a brick exit has no branch on the
+// ray's direction.
+struct BrickExits {
+  double o[3], inv_d[3];
+  double margin[3];  // -margin going up the axis, +margin going down (see EmptySpaceView::exit_t)
+  int ahead[3];      // 1 up the axis (the face after brick b + r), 0 down (the face of brick b - r)
+  int sign[3];
+  int lo[3], hi[3];  // face e is inside the volume when lo < e < hi (never for d = 0)
+};
+
 // What the per-sample loop reads.
 struct EmptySpaceView {
   const std::uint8_t* distance = nullptr;
@@ -89,23 +101,41 @@ struct EmptySpaceView {
     return (std::size_t(c.k >> kBrickShift) * std::size_t(cy) + std::size_t(c.j >> kBrickShift)) *
                std::size_t(cx) + std::size_t(c.i >> kBrickShift);
   }
-  bool empty(const SampleCell& c) const { return distance[brick_of(c)] != 0; }
+  // 0: the cell's brick is occupied; else its distance (see EmptySpaceMap::distance).
+  std::uint8_t distance_of(const SampleCell& c) const { return distance[brick_of(c)]; }
+  bool empty(const SampleCell& c) const { return distance_of(c) != 0; }
+
+  // The exits of p(t) = o + t d (index space); inv_d: 1 / d.
+  BrickExits exits(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& inv_d) const {
+    constexpr double margin = 0.01;
+    BrickExits e;
+    const int n[3] = {cx, cy, cz};
+    for (int a = 0; a < 3; ++a) {
+      e.o[a] = o[a];
+      e.inv_d[a] = inv_d[a];
+      const bool up = d[a] > 0.0, down = d[a] < 0.0;
+      e.margin[a] = up ? -margin : margin;
+      e.ahead[a] = up ? 1 : 0;
+      e.sign[a] = up ? 1 : -1;
+      e.lo[a] = up ? std::numeric_limits<int>::min() : 0;
+      e.hi[a] = up ? n[a] : down ? std::numeric_limits<int>::max() : 0;
+    }
+    return e;
+  }
 
   // A ray parameter before which p(t) = o + t d stays in empty bricks (from where it is now, in
-  // the empty brick of cell `c`): the exit of the cube of bricks around it that its distance
-  // guarantees empty, pulled in by 0.01 voxel so that float rounding of sample positions never
-  // carries a skipped sample beyond it. Where the cube reaches a face of the volume it extends to
-  // infinity, as the clamped sampling does. inv_d: 1 / d (once per ray).
-  [[gnu::always_inline]] double exit_t(const SampleCell& c, const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& inv_d) const {
-    constexpr double margin = 0.01;
-    const int r = int(distance[brick_of(c)]) - 1;  // empty cube: bricks b - r .. b + r
+  // the empty brick of cell `c`, at distance `dist` > 0): the exit of the cube of bricks around it
+  // that its distance guarantees empty, pulled in by 0.01 voxel so that float rounding of sample
+  // positions never carries a skipped sample beyond it. Where the cube reaches a face of the
+  // volume it extends to infinity, as the clamped sampling does.
+  [[gnu::always_inline]] static double exit_t(const SampleCell& c, std::uint8_t dist, const BrickExits& e) {
+    const int r = int(dist) - 1;  // empty cube: bricks b - r .. b + r
     const int b[3] = {c.i >> kBrickShift, c.j >> kBrickShift, c.k >> kBrickShift};
-    const int n[3] = {cx, cy, cz};
     double t = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a) {
-      if (d[a] > 0.0 && b[a] + r + 1 < n[a])
-        t = std::min(t, (double(b[a] + r + 1) * kBrickCells - margin - o[a]) * inv_d[a]);
-      if (d[a] < 0.0 && b[a] - r > 0) t = std::min(t, (double(b[a] - r) * kBrickCells + margin - o[a]) * inv_d[a]);
+      const int face = b[a] + e.sign[a] * r + e.ahead[a];
+      const double ta = (double(face) * kBrickCells + e.margin[a] - e.o[a]) * e.inv_d[a];
+      t = (e.lo[a] < face && face < e.hi[a]) ? std::min(t, ta) : t;
     }
     return t;
   }

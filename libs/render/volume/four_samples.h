@@ -25,9 +25,6 @@ struct FourSamples {
                                      float s, int k)
       : cells(locate4(c, o, d, t0, s, k)) {}
 
-  // The first sample's cell, for its brick (the position inside the cell is not filled in).
-  SampleCell first_brick_cell() const { return {cells.base[0], cells.i0, cells.j0, cells.k0, 0.f, 0.f, 0.f}; }
-
   // The four samples' entries in the classification table.
   template <class Voxel>
   [[gnu::always_inline]] void lookup(const VolumeSampler<Voxel>& sampler, const ClassificationLut& lut,
@@ -43,7 +40,6 @@ struct FourSamples {
   template <class Voxel>
   static bool takes(const VolumeSampler<Voxel>&) { return false; }
   FourSamples(const CellLocator&, const glm::vec3&, const glm::vec3&, float, float, int) {}
-  SampleCell first_brick_cell() const { return {}; }
   template <class Voxel>
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4]) const {}
 };

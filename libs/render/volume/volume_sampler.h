@@ -64,7 +64,6 @@ struct CellLocator {
 // instructions there.
 struct Cells4 {
   std::size_t base[4];
-  int i0, j0, k0;  // lane 0's cell (for its brick)
   __m128 fx, fy, fz;
 };
 
@@ -92,9 +91,6 @@ struct Cells4 {
   _mm_store_si128(reinterpret_cast<__m128i*>(kv), kk);
   for (int l = 0; l < 4; ++l)
     r.base[l] = std::size_t(kv[l]) * c.stride_z + std::size_t(jv[l]) * c.stride_y + std::size_t(iv[l]);
-  r.i0 = iv[0];
-  r.j0 = jv[0];
-  r.k0 = kv[0];
   return r;
 }
 #endif
@@ -169,12 +165,12 @@ struct VolumeSampler {
   {
     const std::size_t dj = cells.dj, dk = cells.dk;
     using Pair = std::conditional_t<sizeof(Voxel) == 1, std::uint16_t, std::uint32_t>;
-    auto pair = [&](int l, std::size_t offset) {
+    auto pair = [&](int l, std::size_t offset) __attribute__((always_inline)) {
       Pair v;
       std::memcpy(&v, data + c.base[l] + offset, sizeof(Pair));
       return int(v);
     };
-    auto lerp_x = [&](std::size_t offset) {
+    auto lerp_x = [&](std::size_t offset) __attribute__((always_inline)) {
       const __m128i v = _mm_setr_epi32(pair(0, offset), pair(1, offset), pair(2, offset), pair(3, offset));
       __m128i lo_i, hi_i;
       if constexpr (std::is_same_v<Voxel, std::uint8_t>) {
