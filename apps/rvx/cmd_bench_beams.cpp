@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "bench/beams_bench.h"
+#include "bench_flags.h"
 #include "cli/parse.h"
 #include "commands.h"
 #include "io/atomic_file.h"
@@ -12,7 +13,8 @@ namespace rvx::cmd {
 
 int bench_beams(const Args& args) {
   BeamsBenchOptions opt;
-  std::string json_path, ct_path;
+  BenchFlags flags;
+  std::string ct_path;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
@@ -29,23 +31,23 @@ int bench_beams(const Args& args) {
                    "               e.g. to render it with beams (README, Radiotherapy)\n";
       return 0;
     }
-    if (a == "--quick") {
-      opt.quick = true;
-    } else if (a == "--json" && i + 1 < args.size()) {
-      json_path = args[++i];
-      if (auto why = check_output_path(json_path, "json"); !why.empty()) return fail("--json: " + why);
-    } else if (a == "--write-ct" && i + 1 < args.size()) {
+    const BenchFlag parsed = parse_bench_flag(args, i, flags, /*takes_data=*/false);
+    if (parsed == BenchFlag::invalid) return 1;
+    if (parsed == BenchFlag::consumed) continue;
+    if (a == "--write-ct" && i + 1 < args.size()) {
       ct_path = args[++i];
       static constexpr const char* kNifti[] = {"nii", "nii.gz"};
       if (auto why = check_output_path(ct_path, kNifti); !why.empty()) return fail("--write-ct: " + why);
-    } else if ((a == "--threads" || a == "--rounds") && i + 1 < args.size()) {
+    } else if (a == "--rounds" && i + 1 < args.size()) {
       const auto n = parse_int(args[++i]);
-      if (!n || *n <= 0 || *n > 1024) return fail(a + ": expected a positive count, got '" + args[i] + "'");
-      (a == "--threads" ? opt.threads : opt.rounds) = *n;
+      if (!n || *n <= 0 || *n > 1024) return fail("--rounds: expected a positive count, got '" + args[i] + "'");
+      opt.rounds = *n;
     } else {
       return fail("bench beams: unknown or incomplete option '" + a + "'");
     }
   }
+  opt.quick = flags.quick;
+  opt.threads = flags.threads;
   if (!ct_path.empty()) {
     if (auto st = write_volume_file(ct_path, beams_bench_ct(opt.quick)); !st) return fail(st.error());
     std::cout << "wrote " << ct_path << "\n";
@@ -53,11 +55,7 @@ int bench_beams(const Args& args) {
   }
   auto result = run_beams_bench(opt, std::cout, std::cerr);
   if (!result) return fail(result.error());
-  if (!json_path.empty()) {
-    if (auto st = write_text_atomically(json_path, *result + "\n"); !st) return fail(st.error());
-    std::cout << "wrote " << json_path << "\n";
-  }
-  return 0;
+  return write_bench_json(flags, *result);
 }
 
 }  // namespace rvx::cmd
