@@ -1,54 +1,97 @@
 #pragma once
-// The application window: shows the scene rendered by the shared caster. The frame renders on a
-// worker thread, tile by tile from the centre out, and a newer request cancels the one in flight.
-#include <QLabel>
+// The application window: menus, the 3D view in the middle, the panels in docks, the status
+// bar; opening files (menus, drag and drop, recent files) and saving scenes. Loads run in the
+// background; a failed one names the file and the problem in a dialog and leaves the scene as it
+// was.
 #include <QMainWindow>
+#include <QPointer>
 
-#include <atomic>
-#include <memory>
-#include <thread>
+#include <functional>
+#include <string>
 
-#include "cli/options.h"
-#include "render/caster.h"
-#include "render/frame_cache.h"
-#include "render/image.h"
-#include "render/surface/prepared_faces.h"
-#include "scene/scene.h"
+#include "gui/recent_files.h"
+#include "gui/render_controller.h"
+#include "gui/render_view.h"
+#include "gui/scene_model.h"
+#include "io/dicom_series.h"
+
+class QLabel;
+class QMessageBox;
 
 namespace rvx::gui {
+
+class ClassificationPanel;
+class DicomBrowser;
+class ObjectsPanel;
+class RenderSettingsPanel;
+class SegmentationPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
-  // With a non-empty `grab_path`, the window saves itself there after its first finished frame
-  // and closes: the same image a user sees, for reports and for tests.
-  MainWindow(Scene scene, RenderJob job, std::string grab_path = {});
+  MainWindow();
   ~MainWindow() override;
 
+  SceneModel* model() const { return model_; }
+  RenderController* controller() const { return controller_; }
+  RenderView* view() const { return view_; }
+  ClassificationPanel* classification_panel() const { return classification_; }
+  SegmentationPanel* segmentation_panel() const { return segmentation_; }
+  ObjectsPanel* objects_panel() const { return objects_; }
+  RenderSettingsPanel* render_settings_panel() const { return render_settings_; }
+  // The last error shown (tests read it; the dialog itself does not block).
+  const QString& last_error() const { return last_error_; }
+  // Whether a load is running.
+  bool loading() const { return loads_ > 0; }
+
+  // Opens whatever `path` is: a DICOM folder or file (the series browser), a volume, a scene
+  // file, a mesh (added). `as_labels`: a volume file as the label volume instead.
+  void open_path(const QString& path, bool as_labels = false);
+  void open_volume_file(const QString& path);
+  void open_dicom_folder(const QString& folder);
+  void load_dicom_stack(const DicomStack& stack, const QString& folder);
+  void open_labels(const QString& path);
+  void add_meshes(const QStringList& paths);
+  void open_scene_file(const QString& path);
+  // Loads `description` in the background and makes it the scene; `then` runs after a success.
+  // `fit_viewport`: resize the window so the view gets the description's viewport size.
+  void load_description(const SceneDescription& description, const QString& what,
+                        std::function<void()> then = {}, bool fit_viewport = false);
+  bool save_scene(const QString& path);
+
+ Q_SIGNALS:
+  void loaded();  // a load finished (successfully or not)
+
  protected:
-  void resizeEvent(QResizeEvent* event) override;
-  void keyPressEvent(QKeyEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+  void closeEvent(QCloseEvent* event) override;
 
  private:
-  void start_render();
-  void stop_render();
-  void show_image(const Image& image);
+  void build_menus();
+  void build_docks();
+  void report_error(const QString& title, const QString& message);
+  void update_title();
+  void update_overlay();
+  void show_frame_info(const FrameInfo& info);
+  void open_recent(const RecentEntry& entry);
+  void begin_load();
+  void end_load();
+  void choose_and_open();
 
-  Scene scene_;
-  RenderJob job_;
-  QLabel* view_ = nullptr;
-  std::thread worker_;
-  std::atomic<bool> cancel_{false};
-  std::string grab_path_;
-  // Empty-space bricks, surface buffers and prepared faces kept across frames: turning the view
-  // rebuilds no bricks and allocates nothing new. Only one frame renders at a time (start_render
-  // joins the previous worker first).
-  FrameCache frame_cache_;
-  PreparedFaces prepared_faces_;
+  SceneModel* model_ = nullptr;
+  RenderController* controller_ = nullptr;
+  RenderView* view_ = nullptr;
+  ClassificationPanel* classification_ = nullptr;
+  SegmentationPanel* segmentation_ = nullptr;
+  ObjectsPanel* objects_ = nullptr;
+  RenderSettingsPanel* render_settings_ = nullptr;
+  RecentFiles* recent_ = nullptr;
+  QLabel* frame_label_ = nullptr;
+  QLabel* progress_label_ = nullptr;
+  QString last_error_;
+  QPointer<QMessageBox> error_box_;
+  int loads_ = 0;
 };
-
-// Parses the same options as `rvx render`, opens the window, runs the event loop. With -o the
-// window is saved to that PNG after its first frame and the application quits.
-int run_application(int argc, char** argv);
 
 }  // namespace rvx::gui

@@ -15,6 +15,8 @@ add_library(rvx_io
   label_table_io.h label_table_io.cpp
   label_volume_io.h label_volume_io.cpp
   scene_loader.h scene_loader.cpp
+  scene_file.h scene_file.cpp
+  secondary_capture.h secondary_capture.cpp
   atomic_file.h atomic_file.cpp
   file_types.h file_types.cpp
   json_document.h

@@ -150,6 +150,25 @@ ParsedFile parse_file(const std::string& path) {
   s.modality = get_string(ds, DCM_Modality);
   s.description = get_string(ds, DCM_SeriesDescription);
   s.series_number = get_int(ds, DCM_SeriesNumber, 0);
+  PatientStudy& study = s.patient_study;
+  study.patient_name = get_string(ds, DCM_PatientName);
+  study.patient_id = get_string(ds, DCM_PatientID);
+  study.patient_birth_date = get_string(ds, DCM_PatientBirthDate);
+  study.patient_sex = get_string(ds, DCM_PatientSex);
+  study.study_instance_uid = get_string(ds, DCM_StudyInstanceUID);
+  study.study_date = get_string(ds, DCM_StudyDate);
+  study.study_time = get_string(ds, DCM_StudyTime);
+  study.study_id = get_string(ds, DCM_StudyID);
+  study.study_description = get_string(ds, DCM_StudyDescription);
+  study.accession_number = get_string(ds, DCM_AccessionNumber);
+  study.referring_physician = get_string(ds, DCM_ReferringPhysicianName);
+  study.series_instance_uid = s.series_uid;
+  study.series_description = s.description;
+  study.frame_of_reference_uid = get_string(ds, DCM_FrameOfReferenceUID);
+  study.sop_class_uid = get_string(ds, DCM_SOPClassUID);
+  study.sop_instance_uid = get_string(ds, DCM_SOPInstanceUID);
+  study.institution_name = get_string(ds, DCM_InstitutionName);
+  study.manufacturer = get_string(ds, DCM_Manufacturer);
   const std::string image_type = get_string(ds, DCM_ImageType);
   s.localizer = image_type.find("LOCALIZER") != std::string::npos;
   s.rows = get_int(ds, DCM_Rows, 0);
@@ -522,6 +541,7 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
   Volume vol;
   vol.geometry = g;
   vol.modality = s.modality;
+  vol.patient_study = s.patient_study;
   std::vector<T> voxels;
   try {
     voxels.assign(g.voxel_count(), T{});
@@ -764,6 +784,21 @@ Result<Volume> load_dicom_stack(const DicomStack& s, const LoadControl* control)
     return load_as<float>(s, false, control);
   }
   return Error{where + ": unsupported pixel format"};
+}
+
+Result<Volume> load_dicom_slice(const DicomStack& s, std::size_t index) {
+  if (index >= s.slices.size()) return Error{"series " + s.id + ": no image " + std::to_string(index + 1)};
+  // The stack cut down to one untilted image plane: the loader's own decoding and rescaling.
+  DicomStack one = s;
+  one.slices = {s.slices[index]};
+  one.problem.clear();
+  one.tilt_deg = 0.0;
+  // Placed from the image's own attributes: a stack refused as a volume has no checked geometry.
+  one.geometry.dims = {s.columns, s.rows, 1};
+  one.geometry.spacing_mm = {s.column_spacing_mm, s.row_spacing_mm, 1.0};
+  one.geometry.origin_mm = s.slices[index].position_mm;
+  one.geometry.direction = glm::dmat3(s.row_cosine, s.column_cosine, glm::cross(s.row_cosine, s.column_cosine));
+  return load_dicom_stack(one);
 }
 
 Result<Volume> read_dicom_volume(const std::string& path, const std::string& series_id, const LoadControl* control) {

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "io/load_control.h"
+#include "scene/patient_study.h"
 #include "scene/result.h"
 #include "scene/volume.h"
 
@@ -55,6 +56,7 @@ struct DicomStack {
   std::string series_uid;
   std::string modality, description;
   int series_number = 0;
+  PatientStudy patient_study;  // of the stack's first file; the loaded volume carries it
   bool localizer = false;
   std::size_t file_count = 0;
   std::vector<DicomSlice> slices;  // sorted along the normal once the stack is checked
@@ -96,6 +98,10 @@ Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control
 Result<const DicomStack*> select_dicom_stack(const DicomScan& scan, const std::string& id);
 
 Result<Volume> load_dicom_stack(const DicomStack& stack, const LoadControl* control = nullptr);
+
+// One image of the stack (index into `slices`) as a one-slice volume, decoded and rescaled like
+// the whole stack: a series browser's thumbnail without loading the series.
+Result<Volume> load_dicom_slice(const DicomStack& stack, std::size_t index);
 
 // scan + select + load.
 Result<Volume> read_dicom_volume(const std::string& path, const std::string& series_id = {},

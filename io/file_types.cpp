@@ -19,4 +19,8 @@ bool is_itk_volume_extension(const std::string& extension) {
   return extension == "nii" || extension == "nii.gz" || extension == "mha" || extension == "mhd";
 }
 
+bool is_mesh_extension(const std::string& extension) {
+  return extension == "off" || extension == "obj" || extension == "stl" || extension == "ply";
+}
+
 }  // namespace rvx

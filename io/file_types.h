@@ -11,4 +11,10 @@ std::string file_extension(const std::string& path);
 bool is_itk_volume_extension(const std::string& extension);
 inline constexpr const char* kItkVolumeExtensions = ".nii, .nii.gz, .mha or .mhd";
 
+// OFF, OBJ, STL and PLY: the mesh files read and written through OpenMesh.
+bool is_mesh_extension(const std::string& extension);
+
+// Scene files (io/scene_file.h).
+inline constexpr const char* kSceneFileExtension = "rvxscene";
+
 }  // namespace rvx

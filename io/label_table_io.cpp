@@ -160,4 +160,19 @@ Result<LabelTable> read_label_table(const std::string& path, double lo, double h
   return Error{path + ": unsupported label table format '." + ext + "' (expected .json, .txt, .lut)"};
 }
 
+std::string label_table_json(const LabelTable& table) {
+  using nlohmann::json;
+  json doc;
+  doc["opacity_unit_distance_mm"] = table.opacity_unit_distance_mm;
+  doc["labels"] = json::array();
+  for (const auto& l : table.labels) {
+    json e = {{"value", l.value}, {"name", l.name}, {"rgba", {l.rgba.r, l.rgba.g, l.rgba.b, l.rgba.a}},
+              {"visible", l.visible}};
+    if (l.use_scene_table) e["tf"] = "scene";
+    else if (l.transfer_function) e["tf"] = json::parse(transfer_function_json(*l.transfer_function));
+    doc["labels"].push_back(std::move(e));
+  }
+  return doc.dump(2);
+}
+
 }  // namespace rvx

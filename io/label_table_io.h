@@ -30,6 +30,8 @@ Result<LabelTable> parse_label_table_json(const std::string& json_text, const st
                                           double lo = 0.0, double hi = 1.0);
 Result<LabelTable> parse_mricron_text(const std::string& text, const std::string& origin,
                                       float atlas_alpha = 0.15f);
+// The table in the JSON form above (own tables inline), read back equal by parse_label_table_json.
+std::string label_table_json(const LabelTable& table);
 // Applies a 768-byte LUT's colours to `table` (adding labels 1..255 when it is empty).
 Status apply_mricron_lut(const std::string& bytes, const std::string& origin, LabelTable& table,
                          float atlas_alpha = 0.15f);

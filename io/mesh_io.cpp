@@ -20,9 +20,7 @@ namespace {
 
 using OMesh = OpenMesh::TriMesh_ArrayKernelT<>;
 
-bool supported(const std::string& ext) {
-  return ext == "off" || ext == "obj" || ext == "stl" || ext == "ply";
-}
+bool supported(const std::string& ext) { return is_mesh_extension(ext); }
 
 // OpenMesh skips faces whose indices are out of range with a message on stderr; a planning tool
 // must refuse such a file instead of showing half a prosthesis. OFF and OBJ are checked here.
@@ -180,7 +178,7 @@ std::optional<std::vector<double>> parse_numbers(const std::string& text, char s
 
 }  // namespace
 
-Result<glm::dmat4> parse_mesh_transform(const std::string& spec) {
+Result<MeshPlacement> parse_mesh_placement(const std::string& spec) {
   const std::string what = "placement '" + spec + "': ";
   if (spec.find('=') != std::string::npos) {
     glm::dvec3 t(0.0), r(0.0), k(1.0);
@@ -206,11 +204,11 @@ Result<glm::dmat4> parse_mesh_transform(const std::string& spec) {
       else k = v;
     }
     if (k.x == 0.0 || k.y == 0.0 || k.z == 0.0) return Error{what + "scale must not be zero"};
-    glm::dmat4 m = glm::translate(glm::dmat4(1.0), t);
-    m = glm::rotate(m, glm::radians(r.z), glm::dvec3(0, 0, 1));
-    m = glm::rotate(m, glm::radians(r.y), glm::dvec3(0, 1, 0));
-    m = glm::rotate(m, glm::radians(r.x), glm::dvec3(1, 0, 0));
-    return glm::scale(m, k);
+    MeshPlacement placement;
+    placement.translate_mm = t;
+    placement.rotate_deg = r;
+    placement.scale = k;
+    return placement;
   }
   std::ifstream file(spec);
   if (!file) return Error{what + "not a t=..;r=..;s=.. placement and no such matrix file"};
@@ -234,7 +232,15 @@ Result<glm::dmat4> parse_mesh_transform(const std::string& spec) {
   if (std::abs(a[12]) > 1e-9 || std::abs(a[13]) > 1e-9 || std::abs(a[14]) > 1e-9 || std::abs(a[15] - 1.0) > 1e-9)
     return Error{spec + ": matrix is not affine (last row must be 0 0 0 1)"};
   if (std::abs(glm::determinant(glm::dmat3(m))) < 1e-12) return Error{spec + ": matrix is singular"};
-  return m;
+  MeshPlacement placement;
+  placement.base = m;
+  return placement;
+}
+
+Result<glm::dmat4> parse_mesh_transform(const std::string& spec) {
+  auto placement = parse_mesh_placement(spec);
+  if (!placement) return Error{placement.error()};
+  return placement->matrix();
 }
 
 Status write_mesh_file(const std::string& path, const TriangleMesh& mesh) {

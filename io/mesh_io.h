@@ -17,5 +17,7 @@ Status write_mesh_file(const std::string& path, const TriangleMesh& mesh);
 //                             scale first, rotate about x, then y, then z, then translate;
 //   or the path of a text file with a 4x4 matrix, 16 numbers row by row (last row 0 0 0 1).
 Result<glm::dmat4> parse_mesh_transform(const std::string& spec);
+// The same, as the parts a user edits: t/r/s for the first form, `base` for a matrix file.
+Result<MeshPlacement> parse_mesh_placement(const std::string& spec);
 
 }  // namespace rvx

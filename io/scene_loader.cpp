@@ -1,8 +1,8 @@
 #include "io/scene_loader.h"
 
 #include <filesystem>
+#include <tuple>
 
-#include "io/atomic_file.h"
 #include "io/file_types.h"
 #include "io/label_table_io.h"
 #include "io/label_volume_io.h"
@@ -13,91 +13,195 @@
 
 namespace rvx {
 
-Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control) {
-  Scene scene;
-  // Whether the table in effect is the automatic one (window/level then builds a greyscale ramp).
-  bool automatic_table = false;
-  if (request.demo) scene = make_demo_scene();
-  if (request.volume_path.empty() && !request.series_uid.empty())
-    return field_error("series_uid", "'" + request.series_uid + "' needs a DICOM folder in volume_path");
-  if (!request.volume_path.empty()) {
-    auto volume = read_volume(request.volume_path, request.series_uid, control);
-    if (!volume) return Error{volume.error(), "volume_path"};
-    scene.volume = std::move(volume.value());
-    const auto [lo, hi] = scene.volume->value_range();
-    scene.transfer_function = default_transfer_function(lo, hi, scene.volume->modality);
-    automatic_table = true;
+Result<SceneDescription> describe_request(const SceneRequest& request) {
+  SceneDescription d;
+  d.demo = request.demo;
+  d.volume_path = request.volume_path;
+  d.series_uid = request.series_uid;
+  d.classification.source = request.transfer_function_path;
+  d.classification.window = request.window;
+  d.classification.level = request.level;
+  d.labels.path = request.labels_path;
+  d.labels.table_path = request.label_table_path;
+  if (request.demo)
+    for (std::size_t i = 0; i < make_demo_meshes().size(); ++i) {
+      SceneObject o;
+      o.shape = SceneObject::Shape::demo;
+      o.demo_index = int(i);
+      d.objects.push_back(o);
+    }
+  for (const auto& m : request.meshes) {
+    SceneObject o;
+    o.path = m.path;
+    o.color = m.color;
+    o.opacity = m.opacity;
+    if (!m.transform.empty()) {
+      auto placement = parse_mesh_placement(m.transform);
+      if (!placement) return Error{m.path + ": " + placement.error(), "meshes.transform"};
+      o.placement = *placement;
+    }
+    d.objects.push_back(std::move(o));
   }
-  const auto [lo, hi] = scene.volume ? scene.volume->value_range() : std::pair<double, double>{0.0, 1.0};
-  if (!request.transfer_function_path.empty()) {
-    if (auto preset = preset_transfer_function(request.transfer_function_path, lo, hi)) {
-      scene.transfer_function = *preset;
+  if (request.background) d.background = *request.background;
+  return d;
+}
+
+Result<Volume> load_volume(const SceneDescription& d, const LoadControl* control) {
+  if (d.volume_path.empty() && !d.series_uid.empty())
+    return field_error("series_uid", "'" + d.series_uid + "' needs a DICOM folder in volume_path");
+  if (!d.volume_path.empty()) {
+    auto volume = read_volume(d.volume_path, d.series_uid, control);
+    if (!volume) return Error{volume.error(), "volume_path"};
+    return volume;
+  }
+  if (d.demo) return std::move(*make_demo_scene().volume);
+  return Error{"volume_path: no volume named"};
+}
+
+ClassificationDefaults classification_defaults(const Volume* volume, bool demo, bool volume_from_file) {
+  ClassificationDefaults d;
+  if (volume) std::tie(d.lo, d.hi) = volume->value_range();
+  if (volume && volume_from_file) {
+    d.automatic = default_transfer_function(*volume);
+    d.automatic_is_default = true;
+  } else if (demo) {
+    d.automatic = make_demo_transfer_function();
+  }
+  return d;
+}
+
+Result<TransferFunction> resolve_classification(ClassificationChoice& choice, const ClassificationDefaults& defaults) {
+  const double lo = defaults.lo, hi = defaults.hi;
+  TransferFunction tf;
+  bool automatic = false;
+  if (choice.table) {
+    tf = *choice.table;
+  } else if (!choice.source.empty()) {
+    if (auto preset = preset_transfer_function(choice.source, lo, hi)) {
+      tf = *preset;
     } else {
-      auto tf = read_transfer_function(request.transfer_function_path);
-      if (!tf) {
+      auto read = read_transfer_function(choice.source);
+      if (!read) {
         // A bare word is more likely a mistyped preset than a missing file.
-        const std::string& name = request.transfer_function_path;
+        const std::string& name = choice.source;
         if (name.find('.') == std::string::npos && name.find('/') == std::string::npos) {
           std::string known;
           for (const auto& p : preset_names()) known += (known.empty() ? "" : ", ") + p;
           return field_error("transfer_function_path", "'" + name + "' is neither a preset (" + known + ") nor a file");
         }
-        return Error{tf.error(), "transfer_function_path"};
+        return Error{read.error(), "transfer_function_path"};
       }
-      scene.transfer_function = std::move(tf.value());
+      tf = std::move(read.value());
     }
-    automatic_table = false;
+  } else if (defaults.automatic) {
+    tf = *defaults.automatic;
+    automatic = defaults.automatic_is_default;
   }
-  if (request.window || request.level) {
-    if (automatic_table)
-      scene.transfer_function = greyscale_ramp(request.window.value_or(hi - lo),
-                                               request.level.value_or(0.5 * (lo + hi)));
+  if (choice.window || choice.level) {
+    if (automatic)
+      tf = greyscale_ramp(choice.window.value_or(hi - lo), choice.level.value_or(0.5 * (lo + hi)));
     else
-      scene.transfer_function = apply_window_level(scene.transfer_function, request.window, request.level);
+      tf = apply_window_level(tf, choice.window, choice.level);
   }
-  if (!request.labels_path.empty()) {
-    if (!scene.volume) return field_error("labels_path", "a label volume needs an intensity volume (volume_path)");
-    auto labels = read_label_volume(request.labels_path);
-    if (!labels) return Error{labels.error(), "labels_path"};
-    LabelVolume on_grid = resample_labels(*labels, scene.volume->geometry);
-    std::string table_path = request.label_table_path;
-    if (table_path.empty()) {
-      // mricron atlases ship "<atlas>.nii.txt" beside "<atlas>.nii.gz": use it when present.
-      std::string base = request.labels_path;
-      if (file_extension(base) == "nii.gz") base.resize(base.size() - 3);
-      std::error_code ec;
-      if (std::filesystem::exists(base + ".txt", ec)) table_path = base + ".txt";
+  choice.table = tf;
+  choice.window.reset();
+  choice.level.reset();
+  return tf;
+}
+
+Result<LabelVolume> load_labels(LabelsChoice& choice, const VolumeGeometry& grid, double lo, double hi) {
+  auto labels = read_label_volume(choice.path);
+  if (!labels) return Error{labels.error(), "labels_path"};
+  LabelVolume on_grid = resample_labels(*labels, grid);
+  if (choice.table) {
+    on_grid.table = *choice.table;
+    return on_grid;
+  }
+  std::string table_path = choice.table_path;
+  if (table_path.empty()) {
+    // mricron atlases ship "<atlas>.nii.txt" beside "<atlas>.nii.gz": use it when present.
+    std::string base = choice.path;
+    if (file_extension(base) == "nii.gz") base.resize(base.size() - 3);
+    std::error_code ec;
+    if (std::filesystem::exists(base + ".txt", ec)) table_path = base + ".txt";
+  }
+  if (!table_path.empty()) {
+    auto table = read_label_table(table_path, lo, hi);
+    if (!table) return Error{table.error(), "label_table_path"};
+    on_grid.table = std::move(table.value());
+  } else {
+    on_grid.table = default_label_table(on_grid.values_present());
+  }
+  choice.table = on_grid.table;
+  return on_grid;
+}
+
+Result<TriangleMesh> load_object(SceneObject& object) {
+  TriangleMesh mesh;
+  switch (object.shape) {
+    case SceneObject::Shape::file: {
+      auto read = read_mesh_file(object.path);
+      if (!read) return Error{read.error(), "meshes.path"};
+      mesh = std::move(read.value());
+      if (mesh.name.empty()) mesh.name = std::filesystem::path(object.path).stem().string();
+      break;
     }
-    if (!table_path.empty()) {
-      auto table = read_label_table(table_path, lo, hi);
-      if (!table) return Error{table.error(), "label_table_path"};
-      on_grid.table = std::move(table.value());
-    } else {
-      on_grid.table = default_label_table(on_grid.values_present());
+    case SceneObject::Shape::sphere:
+      mesh = make_sphere_object(object.radius_mm);
+      break;
+    case SceneObject::Shape::demo: {
+      auto meshes = make_demo_meshes();
+      if (object.demo_index < 0 || std::size_t(object.demo_index) >= meshes.size())
+        return Error{"demo mesh " + std::to_string(object.demo_index) + ": the demo has " +
+                     std::to_string(meshes.size()) + " mesh(es)"};
+      mesh = std::move(meshes[std::size_t(object.demo_index)]);
+      break;
     }
-    scene.labels = std::move(on_grid);
-  } else if (!request.label_table_path.empty()) {
+  }
+  if (object.name.empty()) object.name = mesh.name;
+  if (!object.color) object.color = glm::vec3(mesh.rgba);
+  if (!object.opacity) object.opacity = mesh.rgba.a;
+  return mesh;
+}
+
+Result<LoadedScene> load_scene(SceneDescription& description, const LoadControl* control) {
+  if (auto why = description.validate(); !why.empty()) return Error{why};
+  SceneDescription d = description;
+  LoadedScene out;
+  if (!d.volume_path.empty() || d.demo || !d.series_uid.empty()) {
+    auto volume = load_volume(d, control);
+    if (!volume) return Error{volume.error_value()};
+    out.scene.volume = std::move(volume.value());
+  }
+  const Volume* volume = out.scene.volume ? &*out.scene.volume : nullptr;
+  auto tf = resolve_classification(d.classification, classification_defaults(volume, d.demo, !d.volume_path.empty()));
+  if (!tf) return Error{tf.error_value()};
+  if (!d.labels.path.empty()) {
+    if (!volume) return field_error("labels_path", "a label volume needs an intensity volume (volume_path)");
+    const auto [lo, hi] = volume->value_range();
+    auto labels = load_labels(d.labels, volume->geometry, lo, hi);
+    if (!labels) return Error{labels.error_value()};
+    out.scene.labels = std::move(labels.value());
+  } else if (!d.labels.table_path.empty()) {
     return field_error("label_table_path", "needs a label volume (labels_path)");
   }
-  for (const auto& m : request.meshes) {
-    auto mesh = read_mesh_file(m.path);
-    if (!mesh) return Error{mesh.error(), "meshes.path"};
-    if (m.color) {
-      mesh->rgba.r = m.color->r;
-      mesh->rgba.g = m.color->g;
-      mesh->rgba.b = m.color->b;
-    }
-    if (m.opacity) mesh->rgba.a = *m.opacity;
-    if (!m.transform.empty()) {
-      auto placement = parse_mesh_transform(m.transform);
-      if (!placement) return Error{m.path + ": " + placement.error(), "meshes.transform"};
-      mesh->transform = *placement;
-    }
-    scene.meshes.push_back(std::move(mesh.value()));
+  for (auto& o : d.objects) {
+    auto mesh = load_object(o);
+    if (!mesh) return Error{mesh.error_value()};
+    out.objects.push_back(std::move(mesh.value()));
   }
-  if (request.background) scene.background = *request.background;
-  if (auto why = scene.validate(); !why.empty()) return Error{why};
-  return scene;
+  compose_scene(d, out.objects, out.scene);
+  if (auto why = out.scene.validate(); !why.empty()) return Error{why};
+  description = std::move(d);
+  return out;
+}
+
+Result<Scene> load_scene(const SceneRequest& request, const LoadControl* control) {
+  auto description = describe_request(request);
+  if (!description) return Error{description.error_value()};
+  auto loaded = load_scene(*description, control);
+  if (!loaded) return Error{loaded.error_value()};
+  return std::move(loaded->scene);
 }
 
 }  // namespace rvx

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/atomic_file.h"
 #include "io/json_document.h"
 
 namespace rvx {
@@ -74,6 +75,19 @@ Result<TransferFunction> read_transfer_function(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return parse_transfer_function(text.str(), path);
+}
+
+std::string transfer_function_json(const TransferFunction& tf) {
+  nlohmann::json doc;
+  doc["opacity_unit_distance_mm"] = tf.opacity_unit_distance_mm;
+  doc["points"] = nlohmann::json::array();
+  for (const auto& p : tf.points)
+    doc["points"].push_back({{"value", p.value}, {"rgba", {p.rgba.r, p.rgba.g, p.rgba.b, p.rgba.a}}});
+  return doc.dump(2);
+}
+
+Status write_transfer_function(const std::string& path, const TransferFunction& tf) {
+  return write_text_atomically(path, transfer_function_json(tf) + "\n");
 }
 
 }  // namespace rvx

@@ -16,5 +16,8 @@ namespace rvx {
 
 Result<TransferFunction> read_transfer_function(const std::string& path);
 Result<TransferFunction> parse_transfer_function(const std::string& json_text, const std::string& origin);
+// The table as JSON in the "points" form above (values and components exactly, read back equal).
+std::string transfer_function_json(const TransferFunction& tf);
+Status write_transfer_function(const std::string& path, const TransferFunction& tf);
 
 }  // namespace rvx

@@ -8,6 +8,10 @@ add_library(rvx_scene
   scene/label_volume.h scene/label_volume.cpp
   scene/scene.h scene/scene.cpp
   scene/scene_request.h
+  scene/scene_description.h scene/scene_description.cpp
+  scene/histogram.h scene/histogram.cpp
+  scene/orientation.h scene/orientation.cpp
+  scene/patient_study.h
   scene/demo_scene.h scene/demo_scene.cpp
 )
 target_include_directories(rvx_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -46,6 +50,7 @@ add_library(rvx_cli
   cli/options.h cli/options.cpp
   cli/parse.h cli/parse.cpp
   cli/render_job.h
+  cli/scene_job.h cli/scene_job.cpp
 )
 target_include_directories(rvx_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rvx_cli PUBLIC rvx_render rvx_scene)

@@ -9,8 +9,9 @@ packages=(
   # libraries
   libinsighttoolkit5-dev libdcmtk-dev libopenmesh-dev libglm-dev qt6-base-dev libtbb-dev
   libpng-dev zlib1g-dev nlohmann-json3-dev
-  # tests and benchmarks
-  libgtest-dev libbenchmark-dev
+  # tests and benchmarks (xvfb + xauth: the main-window screenshot test; dicom3tools: dciodvfy
+  # validates the Secondary Captures; fonts-dejavu-core: the fonts the window baseline was made with)
+  libgtest-dev libbenchmark-dev xvfb xauth dicom3tools fonts-dejavu-core
   # real data the tests and benchmarks read
   mricron-data python3-pydicom libcgal-demo
   # optional peer for the surface benchmark

@@ -28,6 +28,7 @@ target_include_directories(rvx_dicom_test_writer PUBLIC ${CMAKE_CURRENT_SOURCE_D
 # libs/scene
 rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/camera_test.cpp
          scene/classification_test.cpp scene/classification_presets_test.cpp scene/label_volume_test.cpp
+         scene/histogram_test.cpp scene/scene_description_test.cpp
          LIBS rvx_scene)
 
 # libs/render: the caster and tiles, the volume half, the surface half.
@@ -40,8 +41,12 @@ rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/su
          LIBS rvx_render rvx_bench TBB::tbb)
 
 # io/
-rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp
-         LIBS rvx_io rvx_render)
+rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp io/scene_file_test.cpp
+         io/secondary_capture_test.cpp
+         LIBS rvx_io rvx_render nlohmann_json::nlohmann_json DCMTK::dcmdata)
+
+# libs/cli
+rvx_test(cli_lib_tests SOURCES cli/scene_job_test.cpp LIBS rvx_cli)
 rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp
          LIBS rvx_io rvx_dicom_test_writer)
 rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp
@@ -62,15 +67,26 @@ rvx_test(dicom_cli_tests SOURCES apps/rvx_dicom_cli_test.cpp
          LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 rvx_test(classify_cli_tests SOURCES apps/rvx_classify_cli_test.cpp LIBS rvx_io rvx_render)
 rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_render)
+rvx_test(scene_cli_tests SOURCES apps/rvx_scene_cli_test.cpp LIBS rvx_io)
+add_dependencies(scene_cli_tests rvx)
 add_dependencies(cli_tests rvx)
 add_dependencies(dicom_cli_tests rvx)
 add_dependencies(classify_cli_tests rvx)
 add_dependencies(bench_cli_tests rvx)
 
 if(RVX_BUILD_GUI)
-  rvx_test(gui_tests SOURCES gui/rendervox_test.cpp LIBS rvx_io)
+  # The executable from outside (screenshots, scene files, Xvfb baseline) ...
+  rvx_test(gui_tests SOURCES gui/rendervox_test.cpp LIBS rvx_io rvx_render)
   target_compile_definitions(gui_tests PRIVATE RVX_RENDERVOX_EXE="$<TARGET_FILE:rendervox>")
-  add_dependencies(gui_tests rendervox)
+  add_dependencies(gui_tests rendervox rvx)
+  # ... and the window from inside, with QTest events on the offscreen platform (own main()).
+  find_package(Qt6 REQUIRED COMPONENTS Test)
+  add_executable(gui_window_tests gui/main_window_test.cpp)
+  target_link_libraries(gui_window_tests PRIVATE rvx_gui rvx_dicom_test_writer rvx_test_support Qt6::Test GTest::gtest)
+  target_compile_definitions(gui_window_tests PRIVATE RVX_RVX_EXE="$<TARGET_FILE:rvx>")
+  add_dependencies(gui_window_tests rvx)
+  gtest_discover_tests(gui_window_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 
 # The include rules of docs/architecture.md, on the source tree.

@@ -1,4 +1,4 @@
-// rendervox: the Qt application (a window over the shared scene and caster).
-#include "gui/main_window.h"
+// rendervox: the Qt application (gui/application.h).
+#include "gui/application.h"
 
 int main(int argc, char** argv) { return rvx::gui::run_application(argc, argv); }

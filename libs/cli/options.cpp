@@ -1,6 +1,7 @@
 #include "cli/options.h"
 
 #include <cctype>
+#include <cmath>
 #include <sstream>
 
 #include "cli/parse.h"
@@ -20,8 +21,22 @@ std::string set_number(double& field, const std::string& v, double lo, double hi
   return {};
 }
 
+// Gives the options added since the last section mark their section.
+void mark(std::vector<OptionSpec>& s, std::size_t& from, OptionGroup group) {
+  for (; from < s.size(); ++from) s[from].group = group;
+}
+
 std::vector<OptionSpec> make_specs() {
   std::vector<OptionSpec> s;
+  std::size_t marked = 0;
+  s.push_back({"--scene", "scene_file", "FILE.rvxscene",
+               "a scene file (see docs/scene_file.md) instead of the scene options below; camera, "
+               "rendering and output options override it",
+               [](RenderJob& j, const std::string& v) {
+                 if (v.empty()) return std::string("expected a scene file");
+                 j.scene_file = v;
+                 return std::string();
+               }});
   s.push_back({"--volume", "volume_path", "PATH", "volume: DICOM folder or file, NIfTI (.nii, .nii.gz) or MetaImage (.mha, .mhd)",
                [](RenderJob& j, const std::string& v) {
                  j.scene.volume_path = v;
@@ -104,6 +119,7 @@ std::vector<OptionSpec> make_specs() {
                  j.scene.background = *c;
                  return std::string();
                }});
+  mark(s, marked, OptionGroup::scene);
   s.push_back({"--size", "camera.size", "WxH", "image size in pixels (default 512x512)",
                [](RenderJob& j, const std::string& v) {
                  const auto size = parse_size(v, 16384);
@@ -135,6 +151,16 @@ std::vector<OptionSpec> make_specs() {
                [](RenderJob& j, const std::string& v) {
                  return set_number(j.camera.fov_deg, v, 0.5, 179.0, "degrees");
                }});
+  s.push_back({"--pan", "pan_mm", "X,Y", "shift the scene across the image by X mm right and Y mm up",
+               [](RenderJob& j, const std::string& v) {
+                 const auto comma = v.find(',');
+                 const auto x = comma == std::string::npos ? std::nullopt : parse_number(v.substr(0, comma));
+                 const auto y = comma == std::string::npos ? std::nullopt : parse_number(v.substr(comma + 1));
+                 if (!x || !y || std::abs(*x) > 1e6 || std::abs(*y) > 1e6) return "expected X,Y in mm, got '" + v + "'";
+                 j.camera.pan_mm = {*x, *y};
+                 return std::string();
+               }});
+  mark(s, marked, OptionGroup::camera);
   s.push_back({"--method", "method", "brute|rects|grid", "surface intersection method (default grid)",
                [](RenderJob& j, const std::string& v) {
                  if (v == "brute") j.settings.method = SurfaceMethod::brute;
@@ -189,16 +215,38 @@ std::vector<OptionSpec> make_specs() {
                  j.settings.threads = *n;
                  return std::string();
                }});
+  mark(s, marked, OptionGroup::rendering);
   s.push_back({"--stats", "stats_path", "FILE.json", "write the frame's counts and times as JSON",
                [](RenderJob& j, const std::string& v) {
                  j.stats_path = v;
                  return std::string();
                }});
-  s.push_back({"-o", "output_path", "OUT.png", "output image (required)",
+  s.push_back({"-o", "output_path", "OUT.png|OUT.dcm",
+               "output image: PNG, or a DICOM Secondary Capture in the source's study (.dcm)",
                [](RenderJob& j, const std::string& v) {
                  j.output_path = v;
                  return std::string();
                }});
+  s.push_back({"--save-scene", "save_scene_path", "FILE.rvxscene", "write the scene the options describe as a scene file",
+               [](RenderJob& j, const std::string& v) {
+                 if (v.empty()) return std::string("expected a file name");
+                 j.save_scene_path = v;
+                 return std::string();
+               }});
+  s.push_back({"--screenshot", "screenshot_path", "OUT.png",
+               "save the view's full-resolution frame at the scene's viewport size and quit",
+               [](RenderJob& j, const std::string& v) {
+                 if (v.empty()) return std::string("expected a file name");
+                 j.screenshot_path = v;
+                 return std::string();
+               }, OptionGroup::outputs, OptionScope::application});
+  s.push_back({"--window-shot", "window_shot_path", "OUT.png", "save the whole window, panels included, and quit",
+               [](RenderJob& j, const std::string& v) {
+                 if (v.empty()) return std::string("expected a file name");
+                 j.window_shot_path = v;
+                 return std::string();
+               }, OptionGroup::outputs, OptionScope::application});
+  mark(s, marked, OptionGroup::outputs);
   return s;
 }
 
@@ -209,13 +257,19 @@ const std::vector<OptionSpec>& render_option_specs() {
   return specs;
 }
 
-Result<RenderJob> parse_render_args(const std::vector<std::string>& args) {
+Result<RenderJob> parse_render_args(const std::vector<std::string>& args, OptionScope scope,
+                                    const RenderJob* over_scene) {
   RenderJob job;
   job.scene.demo = true;  // no scene arguments: the embedded demo
+  if (over_scene) job = *over_scene;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     const OptionSpec* spec = find_option(arg);
-    if (!spec) return Error{arg + ": unknown option (see --help)"};
+    if (!spec || (spec->scope == OptionScope::application && scope != OptionScope::application))
+      return Error{arg + ": unknown option (see --help)"};
+    if (over_scene && spec->group == OptionGroup::scene && std::string(spec->name) != "--scene")
+      return Error{arg + ": cannot be combined with --scene (the scene file says what to load; edit it, or "
+                         "render without --scene)"};
     std::string value;
     if (spec->value) {
       if (i + 1 >= args.size()) return Error{arg + ": missing value " + spec->value};
@@ -265,9 +319,10 @@ std::string flag_message(const Error& error) {
   return text;
 }
 
-std::string render_options_usage() {
+std::string render_options_usage(OptionScope scope) {
   std::ostringstream o;
   for (const auto& s : render_option_specs()) {
+    if (s.scope == OptionScope::application && scope != OptionScope::application) continue;
     std::string left = std::string(s.name) + (s.value ? std::string(" ") + s.value : "");
     o << "  " << left;
     if (left.size() >= 34) o << "\n  " << std::string(34, ' ');  // long names: help on its own line

@@ -13,8 +13,13 @@ struct RenderJob {
   SceneRequest scene;
   Camera camera;
   RenderSettings settings;
-  std::string output_path;  // the image; empty: none asked for
+  std::string output_path;  // the image (.png, or .dcm: DICOM Secondary Capture); empty: none asked for
   std::string stats_path;   // the frame's counts and times as JSON; empty: none
+  std::string scene_file;        // a scene file to load instead of the scene options
+  std::string save_scene_path;   // write the scene the job describes to this scene file
+  // The application only: save the rendered frame, or the whole window, and quit.
+  std::string screenshot_path;
+  std::string window_shot_path;
 };
 
 }  // namespace rvx

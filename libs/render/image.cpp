@@ -6,11 +6,12 @@
 
 namespace rvx {
 
+std::uint8_t to_channel8(float v) { return std::uint8_t(std::lround(std::clamp(v, 0.f, 1.f) * 255.f)); }
+
 std::vector<std::uint8_t> Image::to_rgb8() const {
   std::vector<std::uint8_t> out(pixels.size() * 3);
   for (std::size_t i = 0; i < pixels.size(); ++i)
-    for (int c = 0; c < 3; ++c)
-      out[3 * i + c] = std::uint8_t(std::lround(std::clamp(pixels[i][c], 0.f, 1.f) * 255.f));
+    for (int c = 0; c < 3; ++c) out[3 * i + c] = to_channel8(pixels[i][c]);
   return out;
 }
 

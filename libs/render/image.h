@@ -21,6 +21,10 @@ struct Image {
   std::vector<std::uint8_t> to_rgb8() const;
 };
 
+// One colour channel in 0..1 as the 8-bit value to_rgb8 stores (rounded, clamped): for a client
+// converting part of an image (a finished tile) exactly as the whole.
+std::uint8_t to_channel8(float v);
+
 // Per-channel differences of two images of the same size, in 8-bit steps.
 struct ImageDifference {
   int max_abs = 0;               // largest channel difference

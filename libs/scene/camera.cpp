@@ -17,6 +17,7 @@ std::optional<Error> Camera::validate() const {
   if (!(zoom > 0.0) || !std::isfinite(zoom)) return field_error("zoom", "must be a positive number");
   if (!std::isfinite(azimuth_deg)) return field_error("azimuth_deg", "must be finite");
   if (!std::isfinite(elevation_deg)) return field_error("elevation_deg", "must be finite");
+  if (!std::isfinite(pan_mm.x) || !std::isfinite(pan_mm.y)) return field_error("pan_mm", "must be finite");
   if (projection == Projection::perspective && !(fov_deg > 0.5 && fov_deg < 179.0))
     return field_error("fov_deg", "must lie between 0.5 and 179 degrees");
   return std::nullopt;
@@ -74,6 +75,8 @@ View make_view(const Camera& camera, const glm::dvec3& scene_center, double scen
     view.eye = scene_center - view.forward * distance;
     view.near_mm = 1e-3 * r;
   }
+  // The scene moves by +pan on screen: the camera by -pan.
+  if (camera.pan_mm != glm::dvec2(0.0)) view.eye -= view.right * camera.pan_mm.x + view.up * camera.pan_mm.y;
   return view;
 }
 

@@ -25,8 +25,12 @@ struct Camera {
   double elevation_deg = 0.0;
   double zoom = 1.0;     // 1: the scene's bounding sphere fills the shorter image side
   double fov_deg = 30.0;  // perspective only: full vertical/shorter-side field of view
+  // Moves the camera across its image plane: the scene appears shifted by (right, up) mm at its
+  // centre, (0, 0) keeping the scene centre in the image centre.
+  glm::dvec2 pan_mm{0.0, 0.0};
   // What is wrong with the camera, naming the field; nullopt when it can be used.
   std::optional<Error> validate() const;
+  bool operator==(const Camera&) const = default;
 };
 
 struct Ray {

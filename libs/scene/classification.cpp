@@ -1,5 +1,8 @@
 #include "scene/classification.h"
 
+#include "scene/histogram.h"
+#include "scene/volume.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -41,10 +44,16 @@ std::string TransferFunction::validate() const {
   return {};
 }
 
+namespace {
+bool looks_like_ct(double lo, double hi, const std::string& modality) {
+  return modality == "CT" || (lo <= -900.0 && hi >= 300.0);
+}
+}  // namespace
+
 TransferFunction default_transfer_function(double lo, double hi, const std::string& modality) {
   TransferFunction tf;
   tf.opacity_unit_distance_mm = 1.0;
-  if (modality == "CT" || (lo <= -900.0 && hi >= 300.0)) {
+  if (looks_like_ct(lo, hi, modality)) {
     tf.points = {{-1000.0, {0.f, 0.f, 0.f, 0.f}},  {-300.0, {0.f, 0.f, 0.f, 0.f}},
                  {-100.0, {0.85f, 0.6f, 0.45f, 0.02f}}, {60.0, {0.8f, 0.4f, 0.35f, 0.04f}},
                  {200.0, {0.9f, 0.85f, 0.7f, 0.1f}},  {1000.0, {1.f, 1.f, 0.95f, 0.6f}}};
@@ -55,6 +64,24 @@ TransferFunction default_transfer_function(double lo, double hi, const std::stri
                {lo + 0.2 * range, {0.f, 0.f, 0.f, 0.f}},
                {lo + 0.5 * range, {0.9f, 0.75f, 0.6f, 0.05f}},
                {lo + range, {1.f, 1.f, 1.f, 0.3f}}};  // not `hi`: a constant volume stays sorted
+  return tf;
+}
+
+TransferFunction default_transfer_function(const Volume& volume) {
+  const auto [lo, hi] = volume.value_range();
+  if (looks_like_ct(lo, hi, volume.modality) || !(hi > lo)) return default_transfer_function(lo, hi, volume.modality);
+  const Histogram h = volume_histogram(volume, 1024);
+  const std::size_t first = otsu_threshold_bin(h);
+  const double threshold = h.bin_start(first);
+  const double median = h.percentile(0.5, first);
+  const double top = h.percentile(0.995, first);
+  if (!(threshold < median && median < top)) return default_transfer_function(lo, hi, volume.modality);
+  TransferFunction tf;
+  tf.opacity_unit_distance_mm = 1.0;
+  if (lo < threshold) tf.points.push_back({lo, {0.f, 0.f, 0.f, 0.f}});
+  tf.points.push_back({threshold, {0.9f, 0.75f, 0.6f, 0.f}});
+  tf.points.push_back({median, {0.9f, 0.75f, 0.6f, 0.05f}});
+  tf.points.push_back({top, {1.f, 1.f, 1.f, 0.3f}});
   return tf;
 }
 

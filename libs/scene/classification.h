@@ -13,6 +13,7 @@ namespace rvx {
 struct ControlPoint {
   double value = 0.0;
   glm::vec4 rgba{0.f};  // colour 0..1, opacity per unit distance 0..1
+  bool operator==(const ControlPoint&) const = default;
 };
 
 struct TransferFunction {
@@ -22,6 +23,7 @@ struct TransferFunction {
   // Clamped to the end points outside their range; transparent black when empty.
   glm::vec4 evaluate(double value) const;
   std::string validate() const;
+  bool operator==(const TransferFunction&) const = default;
 };
 
 // Separate colour and opacity curves, each piecewise linear. Both are exactly one piecewise-linear
@@ -58,5 +60,14 @@ const std::vector<std::string>& preset_names();
 // A sensible table for a volume whose values span [lo, hi] when the user gives none:
 // for CT (HU) soft tissue faint, bone white; otherwise a ramp over the upper part of the range.
 TransferFunction default_transfer_function(double lo, double hi, const std::string& modality);
+
+struct Volume;
+// The table a volume gets when the user gives none, so that it shows at once. CT (by modality,
+// or values spanning air to bone in HU): the HU table above. Otherwise (MR, values without an
+// absolute unit) from the distribution of the tissue, not from the raw range, which a few bright
+// voxels stretch: the voxels above the Otsu threshold of the histogram (the background: air and
+// noise) are the tissue; transparent up to the threshold, a faint warm ramp to the tissue's
+// median, white at its 99.5th percentile.
+TransferFunction default_transfer_function(const Volume& volume);
 
 }  // namespace rvx

@@ -11,5 +11,9 @@ struct DemoSceneInfo {
 };
 
 Scene make_demo_scene(DemoSceneInfo* info = nullptr);
+// The demo's meshes alone (the instrument), as make_demo_scene places them; cheap.
+std::vector<TriangleMesh> make_demo_meshes();
+// The demo's classification table (in HU).
+TransferFunction make_demo_transfer_function();
 
 }  // namespace rvx

@@ -12,6 +12,10 @@ const LabelInfo* LabelTable::find(Label value) const {
   return nullptr;
 }
 
+LabelInfo* LabelTable::find(Label value) {
+  return const_cast<LabelInfo*>(static_cast<const LabelTable*>(this)->find(value));
+}
+
 std::string LabelTable::validate() const {
   std::ostringstream why;
   if (!(opacity_unit_distance_mm > 0.0) || !std::isfinite(opacity_unit_distance_mm))

@@ -28,6 +28,7 @@ struct LabelInfo {
   std::optional<TransferFunction> transfer_function;
   // Classify with the scene's intensity table instead (e.g. "everything else as usual").
   bool use_scene_table = false;
+  bool operator==(const LabelInfo&) const = default;
 };
 
 struct LabelTable {
@@ -35,7 +36,9 @@ struct LabelTable {
   double opacity_unit_distance_mm = 1.0;
 
   const LabelInfo* find(Label value) const;
+  LabelInfo* find(Label value);
   std::string validate() const;
+  bool operator==(const LabelTable&) const = default;
 };
 
 // Every label value in `values` (0 excluded) visible, with distinct colours (golden-angle hues)

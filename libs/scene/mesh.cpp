@@ -1,5 +1,7 @@
 #include "scene/mesh.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <cmath>
 #include <map>
 #include <utility>
@@ -29,6 +31,27 @@ std::string TriangleMesh::validate(bool geometry) const {
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r)
       if (!std::isfinite(transform[c][r])) return "placement transform is not finite";
+  return {};
+}
+
+glm::dmat4 MeshPlacement::matrix() const {
+  glm::dmat4 m = glm::translate(glm::dmat4(1.0), translate_mm);
+  m = glm::rotate(m, glm::radians(rotate_deg.z), glm::dvec3(0, 0, 1));
+  m = glm::rotate(m, glm::radians(rotate_deg.y), glm::dvec3(0, 1, 0));
+  m = glm::rotate(m, glm::radians(rotate_deg.x), glm::dvec3(1, 0, 0));
+  m = glm::scale(m, scale);
+  return base == glm::dmat4(1.0) ? m : m * base;
+}
+
+std::string MeshPlacement::validate() const {
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(translate_mm[a]) || !std::isfinite(rotate_deg[a]) || !std::isfinite(scale[a]))
+      return "placement holds a non-finite number";
+    if (scale[a] == 0.0) return "scale must not be zero";
+  }
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(base[c][r])) return "placement matrix is not finite";
   return {};
 }
 

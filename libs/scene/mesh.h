@@ -23,6 +23,21 @@ struct TriangleMesh {
   std::vector<glm::dvec3> world_vertices() const;
 };
 
+// Where a mesh sits in patient space, as a user edits it: scaled, rotated about x, then y, then
+// z (degrees), then translated (mm), all after `base` (a matrix from a file, or the placement a
+// generated mesh comes with):  M = T(translate_mm) * Rz * Ry * Rx * S(scale) * base.
+struct MeshPlacement {
+  glm::dvec3 translate_mm{0.0};
+  glm::dvec3 rotate_deg{0.0};
+  glm::dvec3 scale{1.0};
+  glm::dmat4 base{1.0};
+
+  glm::dmat4 matrix() const;
+  // Empty string if usable; otherwise the problem (a zero scale, a non-finite number).
+  std::string validate() const;
+  bool operator==(const MeshPlacement&) const = default;
+};
+
 // Edges not shared by exactly two faces (boundary or non-manifold): 0 for a closed mesh.
 std::size_t open_edge_count(const TriangleMesh& mesh);
 

@@ -7,10 +7,13 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <optional>
 #include <cstdint>
 #include <string>
 #include <variant>
 #include <vector>
+
+#include "scene/patient_study.h"
 
 namespace rvx {
 
@@ -48,6 +51,7 @@ struct Volume {
   VolumeGeometry geometry;
   VoxelStorage voxels = std::vector<float>{};
   std::string modality;  // "CT", "MR", ... when known
+  std::optional<PatientStudy> patient_study;  // from DICOM sources
 
   double value(int i, int j, int k) const;
   // Minimum and maximum voxel value; {0, 0} for an empty volume.

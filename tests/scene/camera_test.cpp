@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "scene/camera.h"
 
 namespace rvx {
@@ -35,6 +37,27 @@ TEST(Camera, AzimuthTurnsAboutSuperiorAxis) {
   const View top = make_view(cam, glm::dvec3(0.0), 50.0);
   expect_near(top.forward, {0, 0, -1}, 1e-12);
   expect_near(top.up, {0, 1, 0}, 1e-12);
+}
+
+TEST(Camera, PanShiftsTheSceneAcrossTheImage) {
+  Camera cam;
+  cam.width = cam.height = 100;  // 1 mm per pixel for a 50 mm sphere
+  cam.pan_mm = {10.0, 5.0};
+  for (Projection p : {Projection::parallel, Projection::perspective}) {
+    cam.projection = p;
+    const View v = make_view(cam, glm::dvec3(0.0), 50.0);
+    const glm::dvec3 c = v.project(glm::dvec3(0.0));
+    if (p == Projection::parallel) {
+      EXPECT_NEAR(c.x, 60.0, 1e-9);  // 10 mm right
+      EXPECT_NEAR(c.y, 45.0, 1e-9);  // 5 mm up
+    } else {
+      EXPECT_GT(c.x, 50.0);
+      EXPECT_LT(c.y, 50.0);
+    }
+    expect_near(v.forward, {0, 1, 0}, 1e-12);  // the direction of view stays
+  }
+  cam.pan_mm.x = std::nan("");
+  EXPECT_TRUE(cam.validate().has_value());
 }
 
 class ProjectionRoundTrip : public ::testing::TestWithParam<Projection> {};

@@ -21,11 +21,17 @@ add_library(rvx_bench
 )
 target_include_directories(rvx_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_bench PUBLIC rvx_render rvx_io PRIVATE TBB::tbb ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# The Embree peer is a module loaded at run time (embree_peer.h), beside the executables and not
+# installed: the installed rvx and rendervox do not depend on Embree.
 if(embree_FOUND)
-  target_link_libraries(rvx_bench PRIVATE embree)
-  target_compile_definitions(rvx_bench PRIVATE RVX_HAVE_EMBREE=1)
-  message(STATUS "rvx bench: Embree ${embree_VERSION} found, timed beside our methods")
+  add_library(rvx_embree_peer MODULE embree_peer.h embree_peer.cpp)
+  target_include_directories(rvx_embree_peer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${PROJECT_SOURCE_DIR}/libs)
+  target_link_libraries(rvx_embree_peer PRIVATE embree TBB::tbb glm::glm)
+  set_target_properties(rvx_embree_peer PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+    CXX_VISIBILITY_PRESET hidden)
+  add_dependencies(rvx_bench rvx_embree_peer)
+  message(STATUS "rvx bench: Embree ${embree_VERSION} found, timed beside our methods (module, not installed)")
 else()
   message(STATUS "rvx bench: Embree 3 not found, bench runs without it")
 endif()

@@ -1,7 +1,9 @@
 #pragma once
 // The peer a user would pick for the surface half: Embree 3 finding ALL hits of a ray (an
 // intersect filter records each hit into the same sorted hit list our methods fill, then rejects
-// it so traversal goes on). Optional: without Embree at build time, available() is false.
+// it so traversal goes on). Loaded at run time from the peer module beside the executable
+// (embree_peer.h), built only where Embree 3 is installed and never installed: without it
+// embree_available() is false.
 #include <cstdint>
 #include <vector>
 

@@ -1,0 +1,41 @@
+#pragma once
+// The render settings dock: surface method (brute, rects, grid) and its cells, the intersection
+// test, projection and field of view, sample step, early ray termination, empty-space skipping,
+// opacity correction, background.
+#include <QWidget>
+
+#include "gui/scene_model.h"
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QPushButton;
+class QSpinBox;
+
+namespace rvx::gui {
+
+class RenderSettingsPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit RenderSettingsPanel(SceneModel* model, QWidget* parent = nullptr);
+  QComboBox* method() const { return method_; }
+
+ private:
+  void refresh(unsigned parts);
+  void store();
+
+  SceneModel* model_;
+  QComboBox* method_ = nullptr;
+  QSpinBox* cells_ = nullptr;
+  QComboBox* intersect_ = nullptr;
+  QComboBox* projection_ = nullptr;
+  QDoubleSpinBox* fov_ = nullptr;
+  QDoubleSpinBox* step_ = nullptr;
+  QDoubleSpinBox* ert_ = nullptr;
+  QCheckBox* ess_ = nullptr;
+  QCheckBox* opacity_correction_ = nullptr;
+  QPushButton* background_ = nullptr;
+  bool refreshing_ = false;
+};
+
+}  // namespace rvx::gui
