@@ -1,5 +1,6 @@
-// rvx chart speed-accuracy: the speed-accuracy study (libs/render/speed_accuracy) on the paper
-// scene and the CT-like demo, written as SVG and CSV. Argument handling and file writing only.
+// rvx chart speed-accuracy: the speed-accuracy study (bench/speed_accuracy) on the paper scene,
+// the CT-like demo and the generated head CT, written as SVG and CSV. Argument handling and file
+// writing only.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -8,7 +9,9 @@
 
 #include "commands.h"
 #include "io/atomic_file.h"
+#include "bench/ct_phantom.h"
 #include "bench/paper_scene.h"
+#include "cli/options.h"
 #include "cli/parse.h"
 #include "bench/speed_accuracy.h"
 #include "scene/demo_scene.h"
@@ -22,7 +25,8 @@ const char* kUsage =
     "skipping on/off and ERT 1.0/0.99/0.9, times each (median of --repeat), compares it with a\n"
     "reference at 1/16 voxel and writes the chart (FILE.svg) and the table (FILE.csv beside it).\n\n"
     "  -o FILE.svg          output chart; FILE.csv is written next to it\n"
-    "  --scenes LIST        comma-separated: paper, demo (default paper,demo)\n"
+    "  --scenes LIST        comma-separated: paper, demo, ct (default paper,demo,ct; ct: a generated\n"
+    "                       head CT with thin shells, 0.9 mm voxels, ct-bone table)\n"
     "  --size WxH           image size (default 256x256)\n"
     "  --repeat N           renders per configuration, median reported (default 3)\n"
     "  --threads N          worker threads (default all cores)\n"
@@ -39,11 +43,13 @@ int chart(const Args& args) {
     return args.empty() ? 2 : 0;
   }
   if (args[0] != "speed-accuracy") return fail("chart: unknown chart '" + args[0] + "' (expected speed-accuracy)");
-  std::string out_svg, scenes = "paper,demo", brain = kColinBrain, head = kColinHead;
+  std::string out_svg, scenes = "paper,demo,ct", brain = kColinBrain, head = kColinHead;
   SpeedAccuracyOptions opt;
   opt.camera.width = opt.camera.height = 256;
   opt.camera.azimuth_deg = 30.0;
   opt.camera.elevation_deg = 15.0;
+  RenderJob view;  // the view options, parsed by the render option table
+  view.camera = opt.camera;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
@@ -60,23 +66,19 @@ int chart(const Args& args) {
       if (v != "wall" && v != "cpu") return fail("--time: expected wall or cpu, got '" + v + "'");
       opt.cpu_time = v == "cpu";
     }
-    else if (a == "--size") {
-      const auto size = parse_size(v, 4096);
-      if (!size) return fail("--size: expected WxH with 1..4096 pixels per side, got '" + v + "'");
-      opt.camera.width = size->x;
-      opt.camera.height = size->y;
-    } else if (a == "--repeat" || a == "--threads") {
+    else if (a == "--size" || a == "--threads" || a == "--azimuth" || a == "--elevation") {
+      // As `rvx render` takes them: the same limits and messages.
+      if (auto why = find_option(a)->apply(view, v); !why.empty()) return fail(a + ": " + why);
+    } else if (a == "--repeat") {
       const auto n = parse_int(v);
       if (!n || *n <= 0 || *n > 1000) return fail(a + ": expected a positive count, got '" + v + "'");
-      (a == "--repeat" ? opt.repeats : opt.threads) = *n;
-    } else if (a == "--azimuth" || a == "--elevation") {
-      const auto d = parse_number(v);
-      if (!d || std::abs(*d) > 360.0) return fail(a + ": expected degrees, got '" + v + "'");
-      (a == "--azimuth" ? opt.camera.azimuth_deg : opt.camera.elevation_deg) = *d;
+      opt.repeats = *n;
     } else {
       return fail(a + ": unknown option (see rvx chart --help)");
     }
   }
+  opt.camera = view.camera;
+  opt.threads = view.settings.threads;
   if (out_svg.empty()) return fail("-o: an output file is required");
   if (auto why = check_output_path(out_svg, "svg"); !why.empty()) return fail("-o: " + why);
   namespace fs = std::filesystem;
@@ -91,8 +93,10 @@ int chart(const Args& args) {
       todo.emplace_back("paper (Colin27 + head mesh)", std::move(s.value()));
     } else if (name == "demo") {
       todo.emplace_back("demo (CT phantom + instrument)", make_demo_scene());
+    } else if (name == "ct") {
+      todo.emplace_back("head CT phantom (thin shells, ct-bone)", make_head_ct_phantom());
     } else {
-      return fail("--scenes: unknown scene '" + name + "' (expected paper, demo)");
+      return fail("--scenes: unknown scene '" + name + "' (expected paper, demo, ct)");
     }
   }
   if (todo.empty()) return fail("--scenes: no scene given");

@@ -20,6 +20,10 @@ struct RenderJob {
   // The application only: save the rendered frame, or the whole window, and quit.
   std::string screenshot_path;
   std::string window_shot_path;
+  // Frames rendered in one process (the first cold, the rest warm), the view turned by
+  // turn_deg of azimuth from one to the next: what --stats' first_frame_ms and warm_* measure.
+  int repeat = 1;
+  double turn_deg = 0.0;
 };
 
 }  // namespace rvx

@@ -34,6 +34,7 @@
 #include "io/scene_loader.h"
 #include "io/volume_io.h"
 #include "scene/demo_scene.h"
+#include "test_support.h"
 
 namespace rvx::gui {
 namespace {
@@ -86,8 +87,6 @@ void drag(QWidget* w, QPointF from, QPointF to, Qt::MouseButton button = Qt::Lef
 class Window : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = (fs::path(::testing::TempDir()) / ("rvx_gui_" + std::to_string(::getpid()))).string();
-    fs::create_directories(dir_);
     w_ = std::make_unique<MainWindow>();
     w_->view()->setFixedSize(160, 120);
     w_->show();
@@ -99,11 +98,9 @@ class Window : public ::testing::Test {
     ASSERT_TRUE(w_->last_error().isEmpty()) << w_->last_error().toStdString();
     first_ = settle(*w_);
   }
-  void TearDown() override {
-    w_.reset();
-    fs::remove_all(dir_);
-  }
-  std::string dir_;
+  void TearDown() override { w_.reset(); }
+  test::ScratchDir scratch_{"rvx_gui"};
+  const std::string dir_ = scratch_.str();
   std::unique_ptr<MainWindow> w_;
   QImage first_;
 };

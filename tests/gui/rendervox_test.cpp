@@ -13,6 +13,7 @@
 
 #include "io/png.h"
 #include "render/image.h"
+#include "test_support.h"
 
 namespace {
 
@@ -25,11 +26,8 @@ int run(const std::string& cmd) {
 
 class Rendervox : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = (fs::path(::testing::TempDir()) / ("rendervox_" + std::to_string(::getpid()))).string();
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  rvx::test::ScratchDir scratch_{"rendervox"};
+  const std::string dir_ = scratch_.str();
   // Offscreen, with its own settings folder (recent files) under the test's folder.
   std::string app(const std::string& args) const {
     return "QT_QPA_PLATFORM=offscreen XDG_CONFIG_HOME=" + dir_ + " " + RVX_RENDERVOX_EXE + " " + args + " >" + dir_ +
@@ -41,7 +39,6 @@ class Rendervox : public ::testing::Test {
     s << in.rdbuf();
     return s.str();
   }
-  std::string dir_;
 };
 
 TEST_F(Rendervox, ScreenshotIsWhatRvxRenders) {

@@ -6,10 +6,10 @@
 
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "io/scene_file.h"
 #include "io/scene_loader.h"
+#include "test_support.h"
 
 namespace rvx {
 namespace {
@@ -66,11 +66,8 @@ SceneDescription full_description(const std::string& folder) {
 
 class SceneFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = (fs::path(::testing::TempDir()) / ("rvx_scene_" + std::to_string(::getpid()))).string();
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  test::ScratchDir scratch_{"rvx_scene_file"};
+  const std::string dir_ = scratch_.str();
   std::string write(const std::string& text) {
     const std::string path = dir_ + "/s.rvxscene";
     std::ofstream(path) << text;
@@ -80,7 +77,6 @@ class SceneFile : public ::testing::Test {
     auto r = read_scene_file(write(doc.dump()));
     return r ? std::string() : r.error();
   }
-  std::string dir_;
 };
 
 TEST_F(SceneFile, RoundTripIsExact) {

@@ -11,10 +11,10 @@
 #include <filesystem>
 #include <memory>
 #include <sstream>
-#include <unistd.h>
 
 #include "io/secondary_capture.h"
 #include "io/volume_io.h"
+#include "test_support.h"
 
 namespace rvx {
 namespace {
@@ -50,12 +50,8 @@ std::optional<std::vector<std::string>> dciodvfy(const std::string& file, const 
 
 class SecondaryCapture : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("rvx_sc_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  test::ScratchDir scratch_{"rvx_sc"};
+  const fs::path dir_ = scratch_.path();
 };
 
 TEST_F(SecondaryCapture, JoinsTheSourceStudyAsANewSeries) {

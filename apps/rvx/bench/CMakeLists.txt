@@ -12,12 +12,18 @@ find_package(OpenMesh REQUIRED)
 add_library(rvx_bench
   paper_bench.h paper_bench.cpp
   paper_scene.h paper_scene.cpp
+  paper_measurements.h paper_measurements.cpp
+  paper_report.h paper_report.cpp
+  method_run.h method_run.cpp
+  table_text.h table_text.cpp
   head_mesh.h head_mesh.cpp
   embree_all_hits.h embree_all_hits.cpp
   surface_pass.h surface_pass.cpp
   closed_mesh_rays.h closed_mesh_rays.cpp
   speed_accuracy.h speed_accuracy.cpp
   chart_svg.h chart_svg.cpp
+  stability.h stability.cpp
+  ct_phantom.h ct_phantom.cpp
 )
 target_include_directories(rvx_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_bench PUBLIC rvx_render rvx_io PRIVATE TBB::tbb ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools

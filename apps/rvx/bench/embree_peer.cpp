@@ -9,17 +9,18 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <chrono>
 #include <limits>
 #include <utility>
 #include <vector>
 
 #include "render/surface/hits.h"
+#include "render/timing.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using rvx::Clock;
 using rvx::HitList;
+using rvx::ms_since;
 
 // Embree hands the context back to the filter: ours carries the ray's hit list.
 struct AllHitsContext {
@@ -72,7 +73,7 @@ extern "C" __attribute__((visibility("default"))) RvxEmbreeResult rvx_embree_all
     }
     auto t0 = Clock::now();
     rtcCommitScene(scene);
-    res.build_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    res.build_ms = ms_since(t0);
 
     tbb::enumerable_thread_specific<std::pair<HitList, std::uint64_t>> states;
     t0 = Clock::now();
@@ -104,7 +105,7 @@ extern "C" __attribute__((visibility("default"))) RvxEmbreeResult rvx_embree_all
                         }
                         st.second += ctx.count;
                       });
-    res.trace_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    res.trace_ms = ms_since(t0);
     for (const auto& st : states) res.hits += st.second;
     rtcReleaseScene(scene);
     rtcReleaseDevice(device);
