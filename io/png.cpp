@@ -2,7 +2,9 @@
 
 #include <png.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "io/atomic_file.h"
@@ -16,35 +18,37 @@ struct FileCloser {
 
 }  // namespace
 
-Status write_png(const std::string& path, const Rgb8Image& image) {
+Status write_png_file(const std::string& temp, const Rgb8Image& image, const std::string& path) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != std::size_t(image.width) * image.height * 3)
     return Error{path + ": image to write is empty or inconsistent"};
-  return write_atomically(path, [&](const std::string& temp) -> Status {
-    std::unique_ptr<std::FILE, FileCloser> file(std::fopen(temp.c_str(), "wb"));
-    if (!file) return Error{path + ": cannot open for writing"};
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-    png_infop info = png ? png_create_info_struct(png) : nullptr;
-    if (!png || !info) {
-      png_destroy_write_struct(&png, &info);
-      return Error{path + ": out of memory for PNG"};
-    }
-    if (setjmp(png_jmpbuf(png))) {
-      png_destroy_write_struct(&png, &info);
-      return Error{path + ": PNG encoding failed"};
-    }
-    png_init_io(png, file.get());
-    png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_write_info(png, info);
-    for (int y = 0; y < image.height; ++y)
-      png_write_row(png, image.rgb.data() + std::size_t(y) * image.width * 3);
-    png_write_end(png, nullptr);
+  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(temp.c_str(), "wb"));
+  if (!file) return Error{path + ": cannot open for writing (" + std::string(std::strerror(errno)) + ")"};
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) {
     png_destroy_write_struct(&png, &info);
-    if (std::fflush(file.get()) != 0 || std::ferror(file.get()))
-      return Error{path + ": write failed (disk full?)"};
-    return Ok{};
-  });
+    return Error{path + ": out of memory for PNG"};
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return Error{path + ": PNG encoding failed"};
+  }
+  png_init_io(png, file.get());
+  png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < image.height; ++y)
+    png_write_row(png, image.rgb.data() + std::size_t(y) * image.width * 3);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  if (std::fflush(file.get()) != 0 || std::ferror(file.get()))
+    return Error{path + ": write failed (disk full?)"};
+  return Ok{};
+}
+
+Status write_png(const std::string& path, const Rgb8Image& image) {
+  return write_atomically(path, [&](const std::string& temp) { return write_png_file(temp, image, path); });
 }
 
 Result<Rgb8Image> read_png(const std::string& path) {

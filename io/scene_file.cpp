@@ -201,10 +201,11 @@ SceneDescription description_from(const json& doc, const std::string& origin, co
   if (doc.contains("demo")) d.demo = boolean(doc["demo"], "demo");
   if (doc.contains("volume")) {
     const json& v = doc["volume"];
-    check_keys(v, "volume", {"path", "series_uid"});
+    check_keys(v, "volume", {"path", "series_uid", "strict_spacing"});
     if (!v.contains("path")) throw Problem{"volume.path: missing"};
     d.volume_path = path_from_file(v["path"], "volume.path", folder);
     if (v.contains("series_uid")) d.series_uid = string(v["series_uid"], "volume.series_uid");
+    if (v.contains("strict_spacing")) d.strict_spacing = boolean(v["strict_spacing"], "volume.strict_spacing");
   }
   if (doc.contains("classification")) {
     const json& c = doc["classification"];
@@ -307,6 +308,7 @@ std::string scene_json(const SceneDescription& d, const std::string& folder) {
   if (!d.volume_path.empty()) {
     doc["volume"]["path"] = path_for_file(d.volume_path, folder);
     if (!d.series_uid.empty()) doc["volume"]["series_uid"] = d.series_uid;
+    if (d.strict_spacing) doc["volume"]["strict_spacing"] = true;
   }
   json c = json::object();
   const auto& cls = d.classification;

@@ -18,6 +18,7 @@ Result<SceneDescription> describe_request(const SceneRequest& request) {
   d.demo = request.demo;
   d.volume_path = request.volume_path;
   d.series_uid = request.series_uid;
+  d.strict_spacing = request.strict_spacing;
   d.classification.source = request.transfer_function_path;
   d.classification.window = request.window;
   d.classification.level = request.level;
@@ -50,7 +51,7 @@ Result<Volume> load_volume(const SceneDescription& d, const LoadControl* control
   if (d.volume_path.empty() && !d.series_uid.empty())
     return field_error("series_uid", "'" + d.series_uid + "' needs a DICOM folder in volume_path");
   if (!d.volume_path.empty()) {
-    auto volume = read_volume(d.volume_path, d.series_uid, control);
+    auto volume = read_volume(d.volume_path, d.series_uid, control, DicomOptions{d.strict_spacing});
     if (!volume) return Error{volume.error(), "volume_path"};
     return volume;
   }
@@ -102,6 +103,10 @@ Result<TransferFunction> resolve_classification(ClassificationChoice& choice, co
       tf = greyscale_ramp(choice.window.value_or(hi - lo), choice.level.value_or(0.5 * (lo + hi)));
     else
       tf = apply_window_level(tf, choice.window, choice.level);
+    // Extreme values can push the stretched table's points out of range: name the fields.
+    if (auto why = tf.validate(); !why.empty())
+      return field_error(choice.window ? "window" : "level",
+                         "the window/level give an unusable classification table (" + why + ")");
   }
   choice.table = tf;
   choice.window.reset();

@@ -50,7 +50,8 @@ SecondaryCaptureInfo secondary_capture_info(const SceneDescription& description,
   return info;
 }
 
-Status write_secondary_capture(const std::string& path, const Rgb8Image& image, const SecondaryCaptureInfo& info) {
+Status write_secondary_capture_file(const std::string& file_path, const Rgb8Image& image,
+                                    const SecondaryCaptureInfo& info, const std::string& path) {
   static std::once_flag quiet;
   std::call_once(quiet, [] { OFLog::configure(OFLogger::OFF_LOG_LEVEL); });
   if (image.width <= 0 || image.height <= 0 || image.width > 65535 || image.height > 65535 ||
@@ -144,11 +145,14 @@ Status write_secondary_capture(const std::string& path, const Rgb8Image& image, 
   ok = ok && ds->putAndInsertUint8Array(DCM_PixelData, image.rgb.data(), unsigned(image.rgb.size())).good();
   if (!ok) return Error{path + ": cannot build the DICOM data set"};
 
-  return write_atomically(path, [&](const std::string& temp) -> Status {
-    const OFCondition st = file.saveFile(temp.c_str(), EXS_LittleEndianExplicit);
-    if (st.bad()) return Error{path + ": cannot write DICOM (" + std::string(st.text()) + ")"};
-    return Ok{};
-  });
+  const OFCondition st = file.saveFile(file_path.c_str(), EXS_LittleEndianExplicit);
+  if (st.bad()) return Error{path + ": cannot write DICOM (" + std::string(st.text()) + ")"};
+  return Ok{};
+}
+
+Status write_secondary_capture(const std::string& path, const Rgb8Image& image, const SecondaryCaptureInfo& info) {
+  return write_atomically(
+      path, [&](const std::string& temp) { return write_secondary_capture_file(temp, image, info, path); });
 }
 
 }  // namespace rvx

@@ -38,5 +38,9 @@ SecondaryCaptureInfo secondary_capture_info(const SceneDescription& description,
 
 // Writes `image` to `path` (the file appears only when complete). Errors name the file.
 Status write_secondary_capture(const std::string& path, const Rgb8Image& image, const SecondaryCaptureInfo& info);
+// Writes straight into `file` (a temporary of write_atomically / write_together); messages name
+// `path`.
+Status write_secondary_capture_file(const std::string& file, const Rgb8Image& image, const SecondaryCaptureInfo& info,
+                                    const std::string& path);
 
 }  // namespace rvx

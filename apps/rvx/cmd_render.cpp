@@ -51,9 +51,9 @@ int render(const Args& args) {
   if (job->output_path.empty() && job->save_scene_path.empty())
     return fail("-o: an output file is required (or --save-scene)");
   const bool dicom = !job->output_path.empty() && file_extension(job->output_path) == "dcm";
+  static constexpr const char* kImageExtensions[] = {"png", "dcm"};
   if (!job->output_path.empty())
-    if (auto why = check_output_path(job->output_path, dicom ? "dcm" : "png"); !why.empty())
-      return fail("-o: " + why + (dicom ? "" : " (or .dcm for DICOM)"));
+    if (auto why = check_output_path(job->output_path, kImageExtensions); !why.empty()) return fail("-o: " + why);
   if (!job->stats_path.empty())
     if (auto why = check_output_path(job->stats_path, "json"); !why.empty()) return fail("--stats: " + why);
   if (!job->save_scene_path.empty())
@@ -110,16 +110,11 @@ int render(const Args& args) {
   }
   if (job->repeat > 1) image = std::move(first_image);
 
-  Rgb8Image out{image.width, image.height, image.to_rgb8()};
-  if (dicom) {
-    const auto info = secondary_capture_info(description, scene->volume ? &*scene->volume : nullptr);
-    if (auto st = write_secondary_capture(job->output_path, out, info); !st) return fail(st.error_value());
-  } else if (auto st = write_png(job->output_path, out); !st) {
-    return fail(st.error_value());
-  }
+  const Rgb8Image out{image.width, image.height, image.to_rgb8()};
+  std::string text;
   if (!job->stats_path.empty()) {
     // The first frame's counts and times (what a single render reports, same text), then the run's.
-    std::string text = first.to_json();
+    text = first.to_json();
     text.erase(text.find_last_not_of(" \n}") + 1);
     auto add = [&](const char* key, const nlohmann::json& value) { text += ",\n  \"" + std::string(key) + "\": " + value.dump(); };
     add("load_ms", load_ms);
@@ -137,8 +132,20 @@ int render(const Args& args) {
     }
     add("frame_ms", frame_ms);
     text += "\n}\n";
-    if (auto st = write_text_atomically(job->stats_path, text); !st) return fail(st.error_value());
   }
+  // The image (PNG or Secondary Capture) and the stats appear together or not at all.
+  std::vector<PendingOutput> outputs;
+  if (dicom) {
+    const auto info = secondary_capture_info(description, scene->volume ? &*scene->volume : nullptr);
+    outputs.push_back({job->output_path, [&, info](const std::string& temp) {
+                         return write_secondary_capture_file(temp, out, info, job->output_path);
+                       }});
+  } else {
+    outputs.push_back({job->output_path, [&](const std::string& temp) { return write_png_file(temp, out, job->output_path); }});
+  }
+  if (!job->stats_path.empty())
+    outputs.push_back({job->stats_path, [&](const std::string& temp) { return write_text_file(temp, text, job->stats_path); }});
+  if (auto st = write_together(outputs); !st) return fail(st.error_value());
   std::cout << "wrote " << std::filesystem::absolute(job->output_path).string() << " (" << image.width << "x"
             << image.height << ", " << first.method << ", " << first.rays << " rays, " << frame_ms.front() << " ms";
   if (frame_ms.size() > 1)

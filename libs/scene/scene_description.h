@@ -82,6 +82,7 @@ struct SceneDescription {
   bool demo = false;         // the embedded demo volume (and its objects, demo-shaped)
   std::string volume_path;   // DICOM folder or file, NIfTI, MetaImage; empty: none (or demo)
   std::string series_uid;    // the DICOM series or stack ("UID#n"); empty: the only one
+  bool strict_spacing = false;  // refuse variable DICOM slice spacing instead of resampling it
   ClassificationChoice classification;
   LabelsChoice labels;
   std::vector<SceneObject> objects;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 namespace rvx {
 
@@ -73,10 +74,26 @@ std::pair<double, double> Volume::value_range() const {
   return std::visit(
       [](const auto& v) -> std::pair<double, double> {
         if (v.empty()) return {0.0, 0.0};
-        auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-        return {double(*lo), double(*hi)};
+        if constexpr (std::is_floating_point_v<typename std::decay_t<decltype(v)>::value_type>) {
+          // Finite values only: NaN and infinite voxels (kept as the file has them, rendered
+          // transparent) would make the range, and a table built from it, meaningless.
+          float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+          for (const float x : v)
+            if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+          if (lo > hi) return {0.0, 0.0};
+          return {double(lo), double(hi)};
+        } else {
+          auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+          return {double(*lo), double(*hi)};
+        }
       },
       voxels);
+}
+
+std::size_t Volume::non_finite_count() const {
+  if (const auto* f = std::get_if<std::vector<float>>(&voxels))
+    return std::size_t(std::count_if(f->begin(), f->end(), [](float x) { return !std::isfinite(x); }));
+  return 0;
 }
 
 std::size_t Volume::voxel_bytes() const {

@@ -54,8 +54,10 @@ struct Volume {
   std::optional<PatientStudy> patient_study;  // from DICOM sources
 
   double value(int i, int j, int k) const;
-  // Minimum and maximum voxel value; {0, 0} for an empty volume.
+  // Minimum and maximum finite voxel value; {0, 0} for an empty volume or one without any.
   std::pair<double, double> value_range() const;
+  // NaN and infinite voxels (float volumes only; readers keep them as the file has them).
+  std::size_t non_finite_count() const;
   std::size_t voxel_bytes() const;
   const char* datatype_name() const;  // "uint8", "int16", "uint16", "float32"
 };

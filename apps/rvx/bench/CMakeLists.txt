@@ -1,3 +1,4 @@
+find_package(ZLIB REQUIRED)
 # Studies and benchmarks behind `rvx bench` and `rvx chart`: bench scenes (the seed paper's Colin27
 # scene and its head surface: ITK segmentation, OpenMesh decimation, a cache), the measurements
 # (paper tables, surface pass, Embree peer, speed-accuracy study), their reports (tables, JSON,
@@ -24,10 +25,16 @@ add_library(rvx_bench
   chart_svg.h chart_svg.cpp
   stability.h stability.cpp
   ct_phantom.h ct_phantom.cpp
+  vtk_peer.h vtk_peer.cpp
+  image_compare.h image_compare.cpp
+  peers_bench.h peers_bench.cpp
 )
 target_include_directories(rvx_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_bench PUBLIC rvx_render rvx_io PRIVATE TBB::tbb ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools
-  nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  nlohmann_json::nlohmann_json ZLIB::ZLIB ${CMAKE_DL_LIBS})
+# The VTK peer's script runs from the source tree in a build, from share/rendervox when installed.
+target_compile_definitions(rvx_bench PRIVATE RVX_VTK_PEER_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/vtk_peer.py")
+install(FILES vtk_peer.py DESTINATION share/rendervox)
 # The Embree peer is a module loaded at run time (embree_peer.h), beside the executables and not
 # installed: the installed rvx and rendervox do not depend on Embree.
 if(embree_FOUND)
