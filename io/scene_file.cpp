@@ -368,6 +368,8 @@ std::string scene_json(const SceneDescription& d, const std::string& folder) {
 }
 
 Status write_scene_file(const std::string& path, const SceneDescription& description) {
+  if (!description.radiotherapy.empty())
+    return Error{path + ": scene files do not store radiotherapy (plans, beams, spheres, structures) yet"};
   const std::string folder = fs::path(path).parent_path().string();
   return write_text_atomically(path, scene_json(description, folder.empty() ? "." : folder));
 }

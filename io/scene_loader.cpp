@@ -7,11 +7,31 @@
 #include "io/label_table_io.h"
 #include "io/label_volume_io.h"
 #include "io/mesh_io.h"
+#include "io/rt_scene.h"
 #include "io/transfer_function_io.h"
 #include "io/volume_io.h"
 #include "scene/demo_scene.h"
 
 namespace rvx {
+
+namespace {
+
+// What io/rt_scene reads, from the description's radiotherapy part.
+SceneRequest radiotherapy_request(const RadiotherapyChoice& rt) {
+  SceneRequest r;
+  r.rtplan_path = rt.rtplan_path;
+  r.beam_filter = rt.beam_filter;
+  r.arc = rt.arc;
+  r.beams = rt.beams;
+  r.beam_styles = rt.beam_styles;
+  r.spheres = rt.spheres;
+  r.rtstruct_path = rt.rtstruct_path;
+  r.roi_filter = rt.roi_filter;
+  r.rtstruct_surfaces = rt.rtstruct_surfaces;
+  return r;
+}
+
+}  // namespace
 
 Result<SceneDescription> describe_request(const SceneRequest& request) {
   SceneDescription d;
@@ -44,6 +64,16 @@ Result<SceneDescription> describe_request(const SceneRequest& request) {
     d.objects.push_back(std::move(o));
   }
   if (request.background) d.background = *request.background;
+  RadiotherapyChoice& rt = d.radiotherapy;
+  rt.rtplan_path = request.rtplan_path;
+  rt.beam_filter = request.beam_filter;
+  rt.arc = request.arc;
+  rt.beams = request.beams;
+  rt.beam_styles = request.beam_styles;
+  rt.spheres = request.spheres;
+  rt.rtstruct_path = request.rtstruct_path;
+  rt.roi_filter = request.roi_filter;
+  rt.rtstruct_surfaces = request.rtstruct_surfaces;
   return d;
 }
 
@@ -196,6 +226,8 @@ Result<LoadedScene> load_scene(SceneDescription& description, const LoadControl*
     out.objects.push_back(std::move(mesh.value()));
   }
   compose_scene(d, out.objects, out.scene);
+  if (!d.radiotherapy.empty())
+    if (auto st = add_radiotherapy(out.scene, radiotherapy_request(d.radiotherapy)); !st) return st.error_value();
   if (auto why = out.scene.validate(); !why.empty()) return Error{why};
   description = std::move(d);
   return out;

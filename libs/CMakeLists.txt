@@ -3,6 +3,8 @@ add_library(rvx_scene
   scene/result.h
   scene/volume.h scene/volume.cpp
   scene/mesh.h scene/mesh.cpp
+  scene/beam.h scene/beam.cpp
+  scene/structure_set.h scene/structure_set.cpp
   scene/camera.h scene/camera.cpp
   scene/classification.h scene/classification.cpp
   scene/label_volume.h scene/label_volume.cpp
@@ -54,6 +56,7 @@ target_link_libraries(rvx_render PUBLIC rvx_scene PRIVATE TBB::tbb Threads::Thre
 add_library(rvx_cli
   cli/options.h cli/options.cpp
   cli/parse.h cli/parse.cpp
+  cli/rt_spec.h cli/rt_spec.cpp
   cli/render_job.h
   cli/scene_job.h cli/scene_job.cpp
 )

@@ -31,15 +31,17 @@ target_link_libraries(rvx_run_support PUBLIC rvx_test_support GTest::gtest)
 target_include_directories(rvx_run_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps)
 target_compile_definitions(rvx_run_support PRIVATE RVX_RVX_EXE="$<TARGET_FILE:rvx>")
 
-# DICOM files written at test time (series with chosen geometry, values and defects).
-add_library(rvx_dicom_test_writer STATIC io/dicom_test_writer.h io/dicom_test_writer.cpp)
+# DICOM files written at test time (series with chosen geometry, values and defects; RT plans and
+# structure sets).
+add_library(rvx_dicom_test_writer STATIC io/dicom_test_writer.h io/dicom_test_writer.cpp
+            io/rt_test_writer.h io/rt_test_writer.cpp)
 target_link_libraries(rvx_dicom_test_writer PUBLIC glm::glm DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls)
 target_include_directories(rvx_dicom_test_writer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
 
 # libs/scene
 rvx_test(scene_tests SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/camera_test.cpp
          scene/classification_test.cpp scene/classification_presets_test.cpp scene/label_volume_test.cpp
-         scene/histogram_test.cpp scene/scene_description_test.cpp
+         scene/histogram_test.cpp scene/scene_description_test.cpp scene/beam_test.cpp scene/structure_set_test.cpp
          LIBS rvx_scene)
 
 # libs/render: the caster and tiles, the volume half, the surface half.
@@ -52,18 +54,21 @@ rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/su
          render/surface/bounding_rects_test.cpp
          LIBS rvx_render rvx_bench TBB::tbb)
 
+# libs/cli
+rvx_test(cli_unit_tests SOURCES cli/rt_spec_test.cpp cli/scene_job_test.cpp LIBS rvx_cli)
+
 # io/
 rvx_test(io_tests SOURCES io/png_test.cpp io/label_table_io_test.cpp io/atomic_file_test.cpp io/scene_file_test.cpp
          io/secondary_capture_test.cpp
          LIBS rvx_io rvx_render nlohmann_json::nlohmann_json DCMTK::dcmdata)
-
-# libs/cli
-rvx_test(cli_lib_tests SOURCES cli/scene_job_test.cpp LIBS rvx_cli)
 rvx_test(dicom_tests SOURCES io/dicom_series_test.cpp io/nifti_roundtrip_test.cpp io/dicom_reader_test.cpp
          LIBS rvx_io rvx_dicom_test_writer)
 rvx_test(io_robustness_tests SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/mesh_reader_test.cpp
          io/volume_reader_test.cpp io/volume_exact_type_test.cpp
          LIBS rvx_io ZLIB::ZLIB)
+# Radiotherapy files: RT Plan, RT Structure Set, and the scenes they make.
+rvx_test(rt_tests SOURCES io/rt_plan_test.cpp io/rt_struct_test.cpp io/rt_scene_test.cpp
+         LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 # Peak RSS of loading a 512x512x600 CT series; generates ~300 MB in the temp folder first.
 add_executable(dicom_load_memory io/dicom_load_memory.cpp)
 target_link_libraries(dicom_load_memory PRIVATE rvx_io rvx_cli rvx_dicom_test_writer)
@@ -82,10 +87,12 @@ rvx_test(classify_cli_tests SOURCES apps/rvx_classify_cli_test.cpp LIBS rvx_run_
 rvx_test(bench_cli_tests SOURCES apps/rvx_bench_cli_test.cpp LIBS rvx_run_support)
 rvx_test(scene_cli_tests SOURCES apps/rvx_scene_cli_test.cpp LIBS rvx_run_support)
 add_dependencies(scene_cli_tests rvx)
+rvx_test(rt_cli_tests SOURCES apps/rvx_rt_cli_test.cpp LIBS rvx_run_support rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests rvx)
 add_dependencies(dicom_cli_tests rvx)
 add_dependencies(classify_cli_tests rvx)
 add_dependencies(bench_cli_tests rvx)
+add_dependencies(rt_cli_tests rvx)
 
 if(RVX_BUILD_GUI)
   # The executable from outside (screenshots, scene files, Xvfb baseline) ...

@@ -11,7 +11,15 @@ std::string RenderStats::to_json() const {
   o << "{\n";
   auto u = [&](const char* k, std::uint64_t v) { o << "  \"" << k << "\": " << v << ",\n"; };
   auto d = [&](const char* k, double v) { o << "  \"" << k << "\": " << v << ",\n"; };
-  auto s = [&](const char* k, const std::string& v) { o << "  \"" << k << "\": \"" << v << "\",\n"; };
+  auto s = [&](const char* k, const std::string& v) {
+    o << "  \"" << k << "\": \"";
+    for (char c : v) {
+      if (c == '"' || c == '\\') o << '\\' << c;
+      else if (static_cast<unsigned char>(c) < 0x20) o << ' ';
+      else o << c;
+    }
+    o << "\",\n";
+  };
   u("width", width);
   u("height", height);
   s("method", method);
@@ -19,6 +27,10 @@ std::string RenderStats::to_json() const {
   u("threads", std::uint64_t(threads));
   d("step_mm", step_mm);
   u("faces", faces);
+  u("beams", beams);
+  u("beam_faces", beam_faces);
+  s("plan_label", plan_label);
+  s("treatment_machine", treatment_machine);
   u("cells", cells);
   u("rays", rays);
   u("rays_skipped", rays_skipped);

@@ -20,6 +20,7 @@
 #include "scene/label_volume.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
+#include "scene/scene_request.h"
 
 namespace rvx {
 
@@ -78,6 +79,23 @@ struct RenderChoices {
   bool operator==(const RenderChoices&) const = default;
 };
 
+// The radiotherapy part: the plan's beams and manual beams with their styles, target spheres, the
+// structure set, as the request's fields of the same names (io/rt_scene loads them).
+struct RadiotherapyChoice {
+  std::string rtplan_path;
+  std::string beam_filter;
+  bool arc = false;
+  std::vector<ManualBeam> beams;
+  std::vector<std::pair<std::string, BeamStyle>> beam_styles;
+  std::vector<TargetSphere> spheres;
+  std::string rtstruct_path;
+  std::string roi_filter;
+  bool rtstruct_surfaces = false;
+
+  bool empty() const { return *this == RadiotherapyChoice{}; }
+  bool operator==(const RadiotherapyChoice&) const = default;
+};
+
 struct SceneDescription {
   bool demo = false;         // the embedded demo volume (and its objects, demo-shaped)
   std::string volume_path;   // DICOM folder or file, NIfTI, MetaImage; empty: none (or demo)
@@ -86,6 +104,7 @@ struct SceneDescription {
   ClassificationChoice classification;
   LabelsChoice labels;
   std::vector<SceneObject> objects;
+  RadiotherapyChoice radiotherapy;
   Camera camera;             // its width and height are the viewport size
   RenderChoices render;
   glm::vec3 background{0.f};
