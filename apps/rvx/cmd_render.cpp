@@ -1,4 +1,6 @@
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -60,6 +62,10 @@ int render(const Args& args) {
     if (auto why = check_output_path(job->save_scene_path, kSceneFileExtension); !why.empty())
       return fail("--save-scene: " + why);
 
+  // The worker threads start while the files load, as an application starts its pool at
+  // launch: otherwise the first frame waits for them (a few ms, more on a busy machine).
+  tbb::parallel_for(0, 4 * std::max(1, job->settings.threads > 0 ? job->settings.threads : tbb::this_task_arena::max_concurrency()),
+                    [](int) {});
   const auto load_start = Clock::now();
   Result<LoadedScene> loaded = Error{""};
   {
