@@ -13,6 +13,7 @@ add_library(rvx_gui
   classification_panel.h classification_panel.cpp
   segmentation_panel.h segmentation_panel.cpp
   objects_panel.h objects_panel.cpp
+  beams_panel.h beams_panel.cpp
   render_settings_panel.h render_settings_panel.cpp
   dicom_browser.h dicom_browser.cpp
   background_task.h background_task.cpp

@@ -24,6 +24,7 @@
 
 #include "cli/scene_job.h"
 #include "gui/background_task.h"
+#include "gui/beams_panel.h"
 #include "gui/classification_panel.h"
 #include "gui/dicom_browser.h"
 #include "gui/export_dialog.h"
@@ -106,13 +107,20 @@ void MainWindow::build_docks() {
   segmentation_ = new SegmentationPanel(model_);
   objects_ = new ObjectsPanel(model_);
   render_settings_ = new RenderSettingsPanel(model_);
+  beams_ = new BeamsPanel(model_);
   QDockWidget* c = dock(classification_, tr("Classification"), "classificationDock");
   QDockWidget* seg = dock(segmentation_, tr("Segmentation"), "segmentationDock");
   QDockWidget* obj = dock(objects_, tr("Objects"), "objectsDock");
   QDockWidget* rs = dock(render_settings_, tr("Render settings"), "renderSettingsDock");
+  QDockWidget* beams = dock(beams_, tr("Beams"), "beamsDock");
   splitDockWidget(c, seg, Qt::Vertical);
   tabifyDockWidget(seg, obj);
-  tabifyDockWidget(obj, rs);
+  tabifyDockWidget(obj, beams);
+  tabifyDockWidget(beams, rs);
+  connect(beams_, &BeamsPanel::openPlanRequested, this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open RT Plan"), QString(), tr("DICOM RT Plan (*.dcm);;All files (*)"));
+    if (!p.isEmpty()) open_rt_plan(p);
+  });
   seg->raise();
   resizeDocks({c}, {380}, Qt::Horizontal);
   connect(segmentation_, &SegmentationPanel::openLabelsRequested, this, [this] {
@@ -139,6 +147,15 @@ void MainWindow::build_menus() {
   file->addAction(tr("Add &Meshes…"), QKeySequence(tr("Ctrl+M")), this, [this] {
     const QStringList p = QFileDialog::getOpenFileNames(this, tr("Add meshes"), QString(), mesh_filter());
     if (!p.isEmpty()) add_meshes(p);
+  });
+  file->addAction(tr("Open RT &Plan…"), this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open RT Plan"), QString(), tr("DICOM RT Plan (*.dcm);;All files (*)"));
+    if (!p.isEmpty()) open_rt_plan(p);
+  });
+  file->addAction(tr("Open RT S&tructure Set…"), this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open RT Structure Set"), QString(),
+                                                   tr("DICOM RT Structure Set (*.dcm);;All files (*)"));
+    if (!p.isEmpty()) open_rt_struct(p);
   });
   file->addAction(tr("Open Demo Scene"), this, [this] {
     SceneRequest demo;
@@ -304,7 +321,13 @@ void MainWindow::open_path(const QString& path, bool as_labels) {
   if (ext == kSceneFileExtension || ext == "json") return open_scene_file(path);
   if (is_mesh_extension(ext)) return add_meshes({path});
   if (is_itk_volume_extension(ext)) return as_labels ? open_labels(path) : open_volume_file(path);
-  if (is_dicom_file(p)) return open_dicom_folder(QFileInfo(path).absolutePath());
+  if (is_dicom_file(p)) {
+    // An RT Plan or Structure Set joins the scene; an image opens its folder's series.
+    const std::string modality = dicom_modality(p);
+    if (modality == "RTPLAN") return open_rt_plan(path);
+    if (modality == "RTSTRUCT") return open_rt_struct(path);
+    return open_dicom_folder(QFileInfo(path).absolutePath());
+  }
   report_error(tr("Open"), tr("%1: not a file RenderVox opens (DICOM, %2, a scene, or a mesh: .off, .obj, .stl, .ply)")
                                .arg(path, kItkVolumeExtensions));
 }
@@ -465,6 +488,28 @@ void MainWindow::open_scene_file(const QString& path) {
       /*fit_viewport=*/true);
 }
 
+void MainWindow::open_rt_plan(const QString& path) {
+  SceneDescription d = model_->description();
+  d.radiotherapy.rtplan_path = s(path);
+  d.radiotherapy.beam_filter.clear();
+  load_description(d, path, [this, path] {
+    recent_->add({"rtplan", path, {}});
+    findChild<QDockWidget*>("beamsDock")->raise();
+  });
+}
+
+void MainWindow::open_rt_struct(const QString& path) {
+  SceneDescription d = model_->description();
+  d.radiotherapy.rtstruct_path = s(path);
+  d.radiotherapy.roi_filter.clear();
+  // As labels where the volume has none; surfaces beside a segmentation already shown.
+  d.radiotherapy.rtstruct_surfaces = !d.labels.path.empty();
+  load_description(d, path, [this, path] {
+    recent_->add({"rtstruct", path, {}});
+    findChild<QDockWidget*>("segmentationDock")->raise();
+  });
+}
+
 void MainWindow::load_description(const SceneDescription& description, const QString& what, std::function<void()> then,
                                   bool fit_viewport) {
   struct Out {
@@ -490,7 +535,7 @@ void MainWindow::load_description(const SceneDescription& description, const QSt
           LoadedScene& l = *out->loaded;
           const Camera wanted = out->description.camera;
           model_->replace_scene(std::move(l.scene.volume), std::move(l.scene.labels), std::move(l.objects),
-                                out->description, out->info);
+                                out->description, out->info, std::move(l.beams), std::move(l.rt_meshes));
           // A scene file asks for its viewport: the window grows or shrinks the view to it where it
           // can. The viewport is then what the view has.
           const double dpr = view_->devicePixelRatioF();

@@ -20,6 +20,7 @@ class QMessageBox;
 
 namespace rvx::gui {
 
+class BeamsPanel;
 class ClassificationPanel;
 class DicomBrowser;
 class ObjectsPanel;
@@ -39,6 +40,7 @@ class MainWindow : public QMainWindow {
   SegmentationPanel* segmentation_panel() const { return segmentation_; }
   ObjectsPanel* objects_panel() const { return objects_; }
   RenderSettingsPanel* render_settings_panel() const { return render_settings_; }
+  BeamsPanel* beams_panel() const { return beams_; }
   // The last error shown (tests read it; the dialog itself does not block).
   const QString& last_error() const { return last_error_; }
   // Whether a load is running.
@@ -53,6 +55,10 @@ class MainWindow : public QMainWindow {
   void open_labels(const QString& path);
   void add_meshes(const QStringList& paths);
   void open_scene_file(const QString& path);
+  // Adds an RT Plan's beams or an RT Structure Set's ROIs to the scene (reloaded with them; the
+  // plan or structure set must belong to the volume's frame of reference).
+  void open_rt_plan(const QString& path);
+  void open_rt_struct(const QString& path);
   // Loads `description` in the background and makes it the scene; `then` runs after a success.
   // `fit_viewport`: resize the window so the view gets the description's viewport size.
   void load_description(const SceneDescription& description, const QString& what,
@@ -86,6 +92,7 @@ class MainWindow : public QMainWindow {
   SegmentationPanel* segmentation_ = nullptr;
   ObjectsPanel* objects_ = nullptr;
   RenderSettingsPanel* render_settings_ = nullptr;
+  BeamsPanel* beams_ = nullptr;
   RecentFiles* recent_ = nullptr;
   QLabel* frame_label_ = nullptr;
   QLabel* progress_label_ = nullptr;

@@ -55,6 +55,8 @@ RenderController::Job RenderController::snapshot() const {
   Job job;
   job.description = model_->description();
   job.geometry = model_->geometry();
+  job.beams = model_->beams();
+  job.rt_geometry = model_->rt_geometry();
   job.camera = job.description.camera;
   return job;
 }
@@ -152,12 +154,18 @@ void RenderController::run() {
 
 bool RenderController::apply(const Job& job, std::string& error) {
   apply_tables(job.description, scene_);
-  if (!meshes_placed_ || job.description.objects != placed_objects_ || job.geometry != placed_geometry_) {
+  if (!meshes_placed_ || job.description.objects != placed_objects_ || job.geometry != placed_geometry_ ||
+      job.beams != placed_beams_ || job.rt_geometry != placed_rt_geometry_) {
     std::vector<const TriangleMesh*> geometry;
     for (const auto& g : job.geometry) geometry.push_back(g.get());
     scene_.meshes = place_objects(job.description, geometry);
+    for (const auto& g : job.rt_geometry) scene_.meshes.push_back(*g);
+    scene_.beams = job.beams;
+    update_beam_surfaces(scene_);
     placed_objects_ = job.description.objects;
     placed_geometry_ = job.geometry;
+    placed_beams_ = job.beams;
+    placed_rt_geometry_ = job.rt_geometry;
     meshes_placed_ = true;
     if (error = scene_.validate(); !error.empty()) {
       meshes_placed_ = false;

@@ -89,6 +89,8 @@ class RenderController : public QObject {
     SteadyClock::time_point requested{};
     SceneDescription description;
     std::vector<std::shared_ptr<const TriangleMesh>> geometry;
+    std::vector<Beam> beams;
+    std::vector<std::shared_ptr<const TriangleMesh>> rt_geometry;
     Camera camera;
   };
 
@@ -116,6 +118,8 @@ class RenderController : public QObject {
   Scene scene_;
   std::vector<std::shared_ptr<const TriangleMesh>> placed_geometry_;
   std::vector<SceneObject> placed_objects_;
+  std::vector<Beam> placed_beams_;
+  std::vector<std::shared_ptr<const TriangleMesh>> placed_rt_geometry_;
   bool meshes_placed_ = false;
   PreparedFaces faces_;
   FrameCache cache_;

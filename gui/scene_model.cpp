@@ -1,5 +1,7 @@
 #include "gui/scene_model.h"
 
+#include <algorithm>
+
 namespace rvx::gui {
 
 SceneModel::SceneModel(QObject* parent) : QObject(parent) {}
@@ -74,6 +76,31 @@ void SceneModel::set_background(const glm::vec3& background) {
   touch(kBackground);
 }
 
+void SceneModel::set_beam_style(std::size_t index, const BeamStyle& style) {
+  if (index >= beams_.size()) return;
+  Beam& b = beams_[index];
+  if (style.color) b.color = *style.color;
+  if (style.surface) b.show_surface = *style.surface;
+  if (style.surface_opacity) b.surface_opacity = *style.surface_opacity;
+  if (style.highlight) b.highlight = *style.highlight;
+  if (style.tint_strength) b.tint_strength = *style.tint_strength;
+  RadiotherapyChoice& rt = description_.radiotherapy;
+  // A manual beam's own style is applied last when loading: it takes the change.
+  bool manual = false;
+  for (ManualBeam& m : rt.beams)
+    if (b.plan_label.empty() && m.beam.number == b.number && m.beam.name == b.name) {
+      m.style = style;
+      manual = true;
+    }
+  if (!manual) {
+    const std::string who = std::to_string(b.number);
+    auto it = std::find_if(rt.beam_styles.begin(), rt.beam_styles.end(), [&](const auto& s) { return s.first == who; });
+    if (it != rt.beam_styles.end()) it->second = style;
+    else rt.beam_styles.push_back({who, style});
+  }
+  touch(kBeams);
+}
+
 void SceneModel::replace_volume(Volume volume, const VolumeInfo& info, const std::string& path,
                                 const std::string& series_uid, bool demo, const ClassificationChoice& classification) {
   auto pending = std::make_shared<PendingVoxels>();
@@ -88,6 +115,10 @@ void SceneModel::replace_volume(Volume volume, const VolumeInfo& info, const std
   description_.series_uid = series_uid;
   description_.labels = {};
   description_.classification = classification;
+  // Plans and structures belong to the old image set (its frame of reference).
+  description_.radiotherapy = {};
+  beams_.clear();
+  rt_geometry_.clear();
   // Demo meshes need the demo scene.
   if (!demo)
     for (std::size_t i = description_.objects.size(); i-- > 0;)
@@ -95,7 +126,7 @@ void SceneModel::replace_volume(Volume volume, const VolumeInfo& info, const std
         description_.objects.erase(description_.objects.begin() + std::ptrdiff_t(i));
         geometry_.erase(geometry_.begin() + std::ptrdiff_t(i));
       }
-  touch(kVolume | kClassification | kLabels | kObjects);
+  touch(kVolume | kClassification | kLabels | kObjects | kBeams);
 }
 
 void SceneModel::replace_labels(LabelVolume labels, const LabelsChoice& choice) {
@@ -109,7 +140,8 @@ void SceneModel::replace_labels(LabelVolume labels, const LabelsChoice& choice) 
 
 void SceneModel::replace_scene(std::optional<Volume> volume, std::optional<LabelVolume> labels,
                                std::vector<TriangleMesh> geometry, const SceneDescription& description,
-                               const VolumeInfo& info) {
+                               const VolumeInfo& info, std::vector<Beam> beams,
+                               std::vector<TriangleMesh> rt_geometry) {
   auto pending = std::make_shared<PendingVoxels>();
   pending->replace_volume = true;
   pending->volume = std::move(volume);
@@ -119,6 +151,9 @@ void SceneModel::replace_scene(std::optional<Volume> volume, std::optional<Label
   pending_ = std::move(pending);
   geometry_.clear();
   for (auto& g : geometry) geometry_.push_back(std::make_shared<const TriangleMesh>(std::move(g)));
+  beams_ = std::move(beams);
+  rt_geometry_.clear();
+  for (auto& g : rt_geometry) rt_geometry_.push_back(std::make_shared<const TriangleMesh>(std::move(g)));
   volume_info_ = info;
   description_ = description;
   modified_ = false;

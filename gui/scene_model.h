@@ -28,6 +28,7 @@ enum Part : unsigned {
   kRender = 1u << 5,
   kBackground = 1u << 6,
   kVolume = 1u << 7,  // a new volume (or labels) to hand over
+  kBeams = 1u << 8,
   kAll = ~0u,
 };
 
@@ -49,6 +50,10 @@ class SceneModel : public QObject {
   const LabelsInfo& labels_info() const { return labels_info_; }
   // Object i's triangles in its own frame (shared with frames in flight, never changed).
   const std::vector<std::shared_ptr<const TriangleMesh>>& geometry() const { return geometry_; }
+  // The radiotherapy part as loaded from the description's plan, structures and spheres: the
+  // beams (with their current look) and the meshes that are not beam surfaces.
+  const std::vector<Beam>& beams() const { return beams_; }
+  const std::vector<std::shared_ptr<const TriangleMesh>>& rt_geometry() const { return rt_geometry_; }
   // The scene file the scene was opened from or last saved to; empty for none.
   const std::string& file_path() const { return file_path_; }
   void set_file_path(const std::string& path);
@@ -66,6 +71,9 @@ class SceneModel : public QObject {
   void remove_object(std::size_t index);
   void set_render(const RenderChoices& render);
   void set_background(const glm::vec3& background);
+  // A beam's look; kept in the description (the manual beam's own style, or a style for the
+  // plan's beam by number) so a saved scene restores it.
+  void set_beam_style(std::size_t index, const BeamStyle& style);
 
   // Loads (their results, made on a background thread). A new volume clears the labels (they
   // belong to the old grid) and takes `classification` (resolved) for its table.
@@ -74,7 +82,8 @@ class SceneModel : public QObject {
   void replace_labels(LabelVolume labels, const LabelsChoice& choice);
   // A whole scene (a scene file, the command line's scene): everything replaced.
   void replace_scene(std::optional<Volume> volume, std::optional<LabelVolume> labels,
-                     std::vector<TriangleMesh> geometry, const SceneDescription& description, const VolumeInfo& info);
+                     std::vector<TriangleMesh> geometry, const SceneDescription& description, const VolumeInfo& info,
+                     std::vector<Beam> beams = {}, std::vector<TriangleMesh> rt_geometry = {});
 
   // The voxels a load left for the renderer, once; null when none are waiting.
   std::shared_ptr<PendingVoxels> take_pending_voxels();
@@ -87,6 +96,8 @@ class SceneModel : public QObject {
 
   SceneDescription description_;
   std::vector<std::shared_ptr<const TriangleMesh>> geometry_;
+  std::vector<Beam> beams_;
+  std::vector<std::shared_ptr<const TriangleMesh>> rt_geometry_;
   VolumeInfo volume_info_;
   LabelsInfo labels_info_;
   std::shared_ptr<PendingVoxels> pending_;

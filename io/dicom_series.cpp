@@ -852,6 +852,13 @@ bool is_dicom_file(const std::string& path) {
   return ff.loadFileUntilTag(path.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect, DCM_PixelData).good();
 }
 
+std::string dicom_modality(const std::string& path) {
+  if (!is_dicom_file(path)) return {};
+  DcmFileFormat ff;
+  if (ff.loadFileUntilTag(path.c_str(), EXS_Unknown, EGL_noChange, 4096, ERM_autoDetect, DCM_PixelData).bad()) return {};
+  return get_string(ff.getDataset(), DCM_Modality);
+}
+
 Result<DicomScan> scan_dicom(const std::string& path, const LoadControl* control, const DicomOptions& options) {
   init_dcmtk();
   std::error_code ec;

@@ -143,5 +143,7 @@ Result<Volume> read_dicom_volume(const std::string& path, const std::string& ser
 
 // True if the file starts with the DICOM preamble ("DICM" at byte 128) or DCMTK can parse it.
 bool is_dicom_file(const std::string& path);
+// The file's Modality ("CT", "RTPLAN", "RTSTRUCT", ...); empty when it is not DICOM or has none.
+std::string dicom_modality(const std::string& path);
 
 }  // namespace rvx

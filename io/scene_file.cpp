@@ -185,6 +185,96 @@ SceneObject object_from(const json& j, const std::string& at, const std::string&
   return o;
 }
 
+float unit_number(const json& j, const std::string& at) {
+  const double v = number(j, at);
+  if (v < 0.0 || v > 1.0) throw Problem{at + ": must lie in 0..1"};
+  return float(v);
+}
+
+BeamStyle style_from(const json& j, const std::string& at, std::initializer_list<const char*> extra = {}) {
+  std::vector<const char*> keys{"color", "surface", "surface_opacity", "highlight", "tint_strength"};
+  keys.insert(keys.end(), extra.begin(), extra.end());
+  expect_object(j, at);
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return it.key() == k; }))
+      throw Problem{join(at, it.key()) + ": unknown key"};
+  BeamStyle s;
+  if (j.contains("color")) s.color = unit_colour(j["color"], join(at, "color"));
+  if (j.contains("surface")) s.surface = boolean(j["surface"], join(at, "surface"));
+  if (j.contains("surface_opacity")) s.surface_opacity = unit_number(j["surface_opacity"], join(at, "surface_opacity"));
+  if (j.contains("highlight")) s.highlight = boolean(j["highlight"], join(at, "highlight"));
+  if (j.contains("tint_strength")) s.tint_strength = unit_number(j["tint_strength"], join(at, "tint_strength"));
+  return s;
+}
+
+ManualBeam manual_beam_from(const json& j, const std::string& at) {
+  check_keys(j, at, {"name", "number", "sad_mm", "gantry_deg", "collimator_deg", "couch_deg", "isocenter_mm",
+                     "jaws_mm", "patient_position", "style"});
+  for (const char* required : {"gantry_deg", "isocenter_mm", "jaws_mm"})
+    if (!j.contains(required)) throw Problem{join(at, required) + ": missing"};
+  ManualBeam m;
+  Beam& b = m.beam;
+  BeamControlPoint cp;
+  if (j.contains("number")) b.number = integer(j["number"], join(at, "number"));
+  b.name = j.contains("name") ? string(j["name"], join(at, "name")) : "beam " + std::to_string(b.number);
+  if (j.contains("sad_mm")) b.sad_mm = number(j["sad_mm"], join(at, "sad_mm"));
+  cp.gantry_deg = number(j["gantry_deg"], join(at, "gantry_deg"));
+  if (j.contains("collimator_deg")) cp.collimator_deg = number(j["collimator_deg"], join(at, "collimator_deg"));
+  if (j.contains("couch_deg")) cp.couch_deg = number(j["couch_deg"], join(at, "couch_deg"));
+  cp.isocenter_mm = vector<3>(j["isocenter_mm"], join(at, "isocenter_mm"));
+  const glm::dvec4 jaws = vector<4>(j["jaws_mm"], join(at, "jaws_mm"));
+  cp.x1_mm = jaws[0];
+  cp.x2_mm = jaws[1];
+  cp.y1_mm = jaws[2];
+  cp.y2_mm = jaws[3];
+  if (j.contains("patient_position")) {
+    const std::string code = string(j["patient_position"], join(at, "patient_position"));
+    const auto p = parse_patient_position(code);
+    if (!p) throw Problem{join(at, "patient_position") + ": expected HFS, HFP, FFS, FFP, HFDR, HFDL, FFDR or FFDL, got \"" + code + "\""};
+    b.patient_position = *p;
+  }
+  b.control_points = {cp};
+  if (j.contains("style")) m.style = style_from(j["style"], join(at, "style"));
+  if (auto why = b.validate(); !why.empty()) throw Problem{at + ": " + why};
+  return m;
+}
+
+RadiotherapyChoice radiotherapy_from(const json& r, const std::string& folder) {
+  const std::string at = "radiotherapy";
+  check_keys(r, at, {"rtplan", "beam_filter", "arc", "beams", "beam_styles", "spheres", "rtstruct", "roi_filter",
+                     "rtstruct_surfaces"});
+  RadiotherapyChoice rt;
+  if (r.contains("rtplan")) rt.rtplan_path = path_from_file(r["rtplan"], join(at, "rtplan"), folder);
+  if (r.contains("beam_filter")) rt.beam_filter = string(r["beam_filter"], join(at, "beam_filter"));
+  if (r.contains("arc")) rt.arc = boolean(r["arc"], join(at, "arc"));
+  auto each = [&](const char* key, const auto& read) {
+    if (!r.contains(key)) return;
+    if (!r[key].is_array()) throw Problem{join(at, key) + ": expected an array"};
+    for (std::size_t i = 0; i < r[key].size(); ++i) read(r[key][i], join(at, key) + "[" + std::to_string(i) + "]");
+  };
+  each("beams", [&](const json& j, const std::string& ai) { rt.beams.push_back(manual_beam_from(j, ai)); });
+  each("beam_styles", [&](const json& j, const std::string& ai) {
+    const BeamStyle style = style_from(j, ai, {"beam"});
+    rt.beam_styles.push_back({j.contains("beam") ? string(j["beam"], join(ai, "beam")) : std::string(), style});
+  });
+  each("spheres", [&](const json& j, const std::string& ai) {
+    check_keys(j, ai, {"center_mm", "radius_mm", "color", "opacity"});
+    for (const char* required : {"center_mm", "radius_mm"})
+      if (!j.contains(required)) throw Problem{join(ai, required) + ": missing"};
+    TargetSphere t;
+    t.center_mm = vector<3>(j["center_mm"], join(ai, "center_mm"));
+    t.radius_mm = number(j["radius_mm"], join(ai, "radius_mm"));
+    if (!(t.radius_mm > 0.0)) throw Problem{join(ai, "radius_mm") + ": must be positive"};
+    if (j.contains("color")) t.color = unit_colour(j["color"], join(ai, "color"));
+    if (j.contains("opacity")) t.opacity = unit_number(j["opacity"], join(ai, "opacity"));
+    rt.spheres.push_back(t);
+  });
+  if (r.contains("rtstruct")) rt.rtstruct_path = path_from_file(r["rtstruct"], join(at, "rtstruct"), folder);
+  if (r.contains("roi_filter")) rt.roi_filter = string(r["roi_filter"], join(at, "roi_filter"));
+  if (r.contains("rtstruct_surfaces")) rt.rtstruct_surfaces = boolean(r["rtstruct_surfaces"], join(at, "rtstruct_surfaces"));
+  return rt;
+}
+
 SceneDescription description_from(const json& doc, const std::string& origin, const std::string& folder) {
   expect_object(doc, "scene");
   if (!doc.contains("format") || !doc["format"].is_string() || doc["format"].get<std::string>() != kFormat)
@@ -196,7 +286,7 @@ SceneDescription description_from(const json& doc, const std::string& origin, co
                   std::to_string(kSceneFileVersion) + "); open it with a newer RenderVox"};
   if (version < 1) throw Problem{"version: must be 1 or more"};
   check_keys(doc, "", {"format", "version", "demo", "volume", "classification", "labels", "objects", "camera",
-                       "viewport", "render", "background"});
+                       "viewport", "render", "background", "radiotherapy"});
   SceneDescription d;
   if (doc.contains("demo")) d.demo = boolean(doc["demo"], "demo");
   if (doc.contains("volume")) {
@@ -270,11 +360,68 @@ SceneDescription description_from(const json& doc, const std::string& origin, co
     if (r.contains("shading")) d.render.shading = boolean(r["shading"], "render.shading");
   }
   if (doc.contains("background")) d.background = unit_colour(doc["background"], "background");
+  if (doc.contains("radiotherapy")) d.radiotherapy = radiotherapy_from(doc["radiotherapy"], folder);
   if (auto why = d.validate(); !why.empty()) throw Problem{why};
   return d;
 }
 
 json vec_json(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+json style_json(const BeamStyle& s) {
+  json j = json::object();
+  if (s.color) j["color"] = {s.color->r, s.color->g, s.color->b};
+  if (s.surface) j["surface"] = *s.surface;
+  if (s.surface_opacity) j["surface_opacity"] = *s.surface_opacity;
+  if (s.highlight) j["highlight"] = *s.highlight;
+  if (s.tint_strength) j["tint_strength"] = *s.tint_strength;
+  return j;
+}
+
+json radiotherapy_json(const RadiotherapyChoice& rt, const std::string& folder) {
+  json r = json::object();
+  if (!rt.rtplan_path.empty()) r["rtplan"] = path_for_file(rt.rtplan_path, folder);
+  if (!rt.beam_filter.empty()) r["beam_filter"] = rt.beam_filter;
+  if (rt.arc) r["arc"] = true;
+  if (!rt.beams.empty()) {
+    r["beams"] = json::array();
+    for (const ManualBeam& m : rt.beams) {
+      const Beam& b = m.beam;
+      const BeamControlPoint& cp = b.control_points.front();
+      json j = {{"name", b.name},
+                {"number", b.number},
+                {"sad_mm", b.sad_mm},
+                {"gantry_deg", cp.gantry_deg},
+                {"collimator_deg", cp.collimator_deg},
+                {"couch_deg", cp.couch_deg},
+                {"isocenter_mm", vec_json(cp.isocenter_mm)},
+                {"jaws_mm", {cp.x1_mm, cp.x2_mm, cp.y1_mm, cp.y2_mm}},
+                {"patient_position", to_string(b.patient_position)}};
+      if (const json style = style_json(m.style); !style.empty()) j["style"] = style;
+      r["beams"].push_back(j);
+    }
+  }
+  if (!rt.beam_styles.empty()) {
+    r["beam_styles"] = json::array();
+    for (const auto& [who, style] : rt.beam_styles) {
+      json j = style_json(style);
+      if (!who.empty()) j["beam"] = who;
+      r["beam_styles"].push_back(j);
+    }
+  }
+  if (!rt.spheres.empty()) {
+    r["spheres"] = json::array();
+    for (const TargetSphere& t : rt.spheres) {
+      json j = {{"center_mm", vec_json(t.center_mm)}, {"radius_mm", t.radius_mm}};
+      if (t.color) j["color"] = {t.color->r, t.color->g, t.color->b};
+      if (t.opacity) j["opacity"] = *t.opacity;
+      r["spheres"].push_back(j);
+    }
+  }
+  if (!rt.rtstruct_path.empty()) r["rtstruct"] = path_for_file(rt.rtstruct_path, folder);
+  if (!rt.roi_filter.empty()) r["roi_filter"] = rt.roi_filter;
+  if (rt.rtstruct_surfaces) r["rtstruct_surfaces"] = true;
+  return r;
+}
 
 }  // namespace
 
@@ -364,12 +511,11 @@ std::string scene_json(const SceneDescription& d, const std::string& folder) {
                    {"empty_space_skipping", r.empty_space_skipping},
                    {"shading", r.shading}};
   doc["background"] = {d.background.r, d.background.g, d.background.b};
+  if (!d.radiotherapy.empty()) doc["radiotherapy"] = radiotherapy_json(d.radiotherapy, folder);
   return doc.dump(2) + "\n";
 }
 
 Status write_scene_file(const std::string& path, const SceneDescription& description) {
-  if (!description.radiotherapy.empty())
-    return Error{path + ": scene files do not store radiotherapy (plans, beams, spheres, structures) yet"};
   const std::string folder = fs::path(path).parent_path().string();
   return write_text_atomically(path, scene_json(description, folder.empty() ? "." : folder));
 }

@@ -226,8 +226,13 @@ Result<LoadedScene> load_scene(SceneDescription& description, const LoadControl*
     out.objects.push_back(std::move(mesh.value()));
   }
   compose_scene(d, out.objects, out.scene);
-  if (!d.radiotherapy.empty())
+  if (!d.radiotherapy.empty()) {
+    const std::size_t placed = out.scene.meshes.size();
     if (auto st = add_radiotherapy(out.scene, radiotherapy_request(d.radiotherapy)); !st) return st.error_value();
+    for (std::size_t i = placed; i < out.scene.meshes.size(); ++i)
+      if (out.scene.meshes[i].beam < 0) out.rt_meshes.push_back(out.scene.meshes[i]);
+    out.beams = out.scene.beams;
+  }
   if (auto why = out.scene.validate(); !why.empty()) return Error{why};
   description = std::move(d);
   return out;

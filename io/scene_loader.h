@@ -18,6 +18,11 @@ namespace rvx {
 struct LoadedScene {
   Scene scene;
   std::vector<TriangleMesh> objects;
+  // The radiotherapy part (io/rt_scene): the beams as loaded (styles applied) and its meshes that
+  // are not beam surfaces (target spheres, structure surfaces); the beams' surfaces are among
+  // scene.meshes, made from `beams` by update_beam_surfaces.
+  std::vector<Beam> beams;
+  std::vector<TriangleMesh> rt_meshes;
 };
 
 // The description the command line's request gives: the demo's meshes and the --mesh files as

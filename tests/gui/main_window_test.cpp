@@ -21,6 +21,7 @@
 #include <fstream>
 #include <functional>
 
+#include "gui/beams_panel.h"
 #include "gui/classification_panel.h"
 #include "gui/dicom_browser.h"
 #include "gui/image_export.h"
@@ -30,6 +31,7 @@
 #include "gui/segmentation_panel.h"
 #include "gui/transfer_function_editor.h"
 #include "dicom_test_writer.h"
+#include "rt_test_writer.h"
 #include "io/png.h"
 #include "io/scene_loader.h"
 #include "io/volume_io.h"
@@ -367,6 +369,92 @@ TEST_F(Window, DicomFolderOpensTheSeriesBrowser) {
   EXPECT_EQ(w_->model()->description().series_uid, browser.chosen()->id);
   EXPECT_TRUE(w_->model()->description().objects.empty());  // the demo's instrument went with the demo
   settle(*w_);
+}
+
+
+TEST_F(Window, RtPlanAddsBeamsThatThePanelStylesAndTheSceneKeeps) {
+  // A CT of 32 x 32 x 16 voxels of 6 mm about the origin (a water cylinder in air) and a plan of
+  // two jaw beams on its frame of reference, isocentre at the origin.
+  const std::string ct = dir_ + "/ct";
+  fs::create_directories(ct);
+  for (int k = 0; k < 16; ++k) {
+    test::SliceSpec s;
+    s.rows = s.columns = 32;
+    s.row_spacing = s.column_spacing = 6.0;
+    s.position = {-93.0, -93.0, -45.0 + 6.0 * k};
+    s.instance_number = k + 1;
+    s.patient_position = "HFS";
+    s.pixels.assign(32 * 32, -1000);
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i)
+        if ((i - 15.5) * (i - 15.5) + (j - 15.5) * (j - 15.5) < 144) s.pixels[std::size_t(j * 32 + i)] = 0;
+    test::write_dicom(ct + "/ct" + std::to_string(k) + ".dcm", s);
+  }
+  test::PlanSpec plan;
+  plan.beams = {test::jaw_plan_beam(1, "AP", 0, 0, 0, "0\\0\\0", "-30\\30\\-20\\20"),
+                test::jaw_plan_beam(2, "LAT", 90, 0, 0, "0\\0\\0", "-25\\25\\-25\\25")};
+  const std::string plan_path = dir_ + "/plan.dcm";
+  test::write_rt_plan(plan_path, plan);
+
+  SceneDescription d;
+  d.volume_path = ct;
+  d.camera = w_->model()->description().camera;
+  w_->load_description(d, "ct");
+  ASSERT_TRUE(wait_for([&] { return !w_->loading(); }));
+  ASSERT_TRUE(w_->last_error().isEmpty()) << w_->last_error().toStdString();
+  const QImage ct_only = settle(*w_);
+
+  w_->open_path(QString::fromStdString(plan_path));  // recognised as a plan by its modality
+  ASSERT_TRUE(wait_for([&] { return !w_->loading(); }));
+  ASSERT_TRUE(w_->last_error().isEmpty()) << w_->last_error().toStdString();
+  ASSERT_EQ(w_->model()->beams().size(), 2u);
+  EXPECT_EQ(w_->model()->description().radiotherapy.rtplan_path, plan_path);
+  QTableWidget* table = w_->beams_panel()->table();
+  ASSERT_EQ(table->rowCount(), 2);
+  EXPECT_TRUE(table->item(1, BeamsPanel::kName)->text().contains("LAT"));
+  EXPECT_EQ(table->item(1, BeamsPanel::kGantry)->text(), QString("90.0°"));
+  const QImage with_beams = settle(*w_);
+  EXPECT_GT(differing_pixels(with_beams, ct_only), 100u);  // the beams' surfaces
+
+  // The AP beam's surface off: the image changes, the choice is in the scene.
+  table->item(0, BeamsPanel::kSurface)->setCheckState(Qt::Unchecked);
+  EXPECT_FALSE(w_->model()->beams()[0].show_surface);
+  EXPECT_TRUE(w_->model()->beams()[1].show_surface);
+  const QImage styled = settle(*w_);
+  EXPECT_GT(differing_pixels(styled, with_beams), 10u);
+
+  // Saved and opened again (the plan read anew, the style applied): the same frame; rvx renders
+  // the scene file to the same pixels.
+  const std::string scene = dir_ + "/rt.rvxscene";
+  ASSERT_TRUE(w_->save_scene(QString::fromStdString(scene)));
+  const std::string png = dir_ + "/rvx.png";
+  ASSERT_EQ(std::system((std::string(RVX_RVX_EXE) + " render --scene " + scene + " -o " + png + " >/dev/null").c_str()), 0);
+  auto rvx_image = read_png(png);
+  ASSERT_TRUE(rvx_image.ok()) << rvx_image.error();
+  const QImage from_rvx(rvx_image->rgb.data(), rvx_image->width, rvx_image->height, rvx_image->width * 3,
+                        QImage::Format_RGB888);
+  EXPECT_EQ(differing_pixels(from_rvx, styled), 0u);
+  w_->load_description(d, "ct");
+  ASSERT_TRUE(wait_for([&] { return !w_->loading(); }));
+  EXPECT_TRUE(w_->model()->beams().empty());
+  w_->open_scene_file(QString::fromStdString(scene));
+  ASSERT_TRUE(wait_for([&] { return !w_->loading(); }));
+  ASSERT_TRUE(w_->last_error().isEmpty()) << w_->last_error().toStdString();
+  ASSERT_EQ(w_->model()->beams().size(), 2u);
+  EXPECT_FALSE(w_->model()->beams()[0].show_surface);
+  EXPECT_EQ(differing_pixels(settle(*w_), styled), 0u);
+
+  // A plan of another image set is refused by name; the scene stays.
+  test::PlanSpec other = plan;
+  other.frame_of_reference_uid = "1.2.3";
+  const std::string other_path = dir_ + "/other.dcm";
+  test::write_rt_plan(other_path, other);
+  const SceneDescription before = w_->model()->description();
+  w_->open_rt_plan(QString::fromStdString(other_path));
+  ASSERT_TRUE(wait_for([&] { return !w_->loading(); }));
+  EXPECT_TRUE(w_->last_error().contains("other.dcm")) << w_->last_error().toStdString();
+  EXPECT_TRUE(w_->model()->description() == before);
+  EXPECT_EQ(w_->model()->beams().size(), 2u);
 }
 
 }  // namespace

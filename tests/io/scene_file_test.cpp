@@ -165,5 +165,57 @@ TEST_F(SceneFile, LoadingResolvesTheDescriptionInPlace) {
   EXPECT_TRUE(bad == before);
 }
 
+TEST_F(SceneFile, RadiotherapyRoundTrips) {
+  SceneDescription d;
+  d.volume_path = "/data/ct";
+  RadiotherapyChoice& rt = d.radiotherapy;
+  rt.rtplan_path = "/data/plan.dcm";
+  rt.beam_filter = "AP,2";
+  rt.arc = true;
+  ManualBeam m;
+  m.beam.name = "boost";
+  m.beam.number = 7;
+  m.beam.sad_mm = 1000.0;
+  BeamControlPoint cp;
+  cp.gantry_deg = 45.0;
+  cp.collimator_deg = 10.0;
+  cp.couch_deg = 270.0;
+  cp.isocenter_mm = {1.5, -2.0, 30.0};
+  cp.x1_mm = -20.0;
+  cp.x2_mm = 25.0;
+  cp.y1_mm = -15.0;
+  cp.y2_mm = 10.0;
+  m.beam.control_points = {cp};
+  m.beam.patient_position = PatientPosition::ffs;
+  m.style.color = glm::vec3(0.25f, 0.5f, 1.0f);
+  m.style.highlight = false;
+  rt.beams = {m};
+  BeamStyle all;
+  all.surface_opacity = 0.5f;
+  BeamStyle ap;
+  ap.surface = false;
+  ap.tint_strength = 0.75f;
+  rt.beam_styles = {{"", all}, {"1", ap}};
+  TargetSphere t;
+  t.center_mm = {0.0, 10.0, -5.0};
+  t.radius_mm = 12.5;
+  t.opacity = 0.5f;
+  rt.spheres = {t};
+  rt.rtstruct_path = "/data/rs.dcm";
+  rt.roi_filter = "PTV";
+  rt.rtstruct_surfaces = true;
+  auto back = parse_scene_json(scene_json(d, "/data"), "s.rvxscene", "/data");
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_TRUE(back->radiotherapy == d.radiotherapy);
+  EXPECT_EQ(back->radiotherapy.beams[0].beam.control_points[0].couch_deg, 270.0);
+
+  // Unknown keys inside are refused by name, as everywhere.
+  auto bad = parse_scene_json(R"({"format": "rendervox-scene", "version": 1, "radiotherapy": {"beams": [
+      {"gantry_deg": 0, "isocenter_mm": [0, 0, 0], "jaws_mm": [-1, 1, -1, 1], "wedge": 1}]}})",
+                              "s.rvxscene", "/data");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error(), "s.rvxscene: radiotherapy.beams[0].wedge: unknown key");
+}
+
 }  // namespace
 }  // namespace rvx
