@@ -56,11 +56,49 @@ struct Frame {
   std::unique_ptr<FrameCache> own_cache;
   EmptySpaceView ess_view;
   std::vector<glm::vec3> face_normals;  // unit, world; only when shading
+  // Beam highlighting (empty when no beam is highlighted): CompositeParams' tables.
+  std::vector<std::int8_t> beam_slot_of_mesh;
+  std::vector<BeamTint> beam_tints;
   // Pre-integrated classification: the scene's table and the labels' (from the cache).
   const PreIntegrationTable* pre = nullptr;
   const LabelPreIntegration* label_pre = nullptr;
   bool jitter = false;
 };
+
+// Unit world normals of the faces (zero for a degenerate face), for shading and beam crossings.
+void set_face_normals(Frame& frame) {
+  frame.face_normals.reserve(frame.faces->size());
+  for (const auto& f : frame.faces->faces) {
+    const float len = glm::length(f.normal);
+    frame.face_normals.push_back(len > 0.f ? f.normal / len : glm::vec3(0.f));
+  }
+  frame.params.face_normal = frame.face_normals.data();
+}
+
+// The highlighted beams' slots and tints: each beam with highlighting on and a surface among the
+// meshes gets a slot, up to kMaxHighlightedBeams.
+void set_beam_highlighting(const Scene& scene, Frame& frame) {
+  std::vector<int> slot_of_beam(scene.beams.size(), -1);
+  std::vector<std::int8_t> slot_of_mesh(scene.meshes.size(), -1);
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+    const int b = scene.meshes[m].beam;
+    if (b < 0 || std::size_t(b) >= scene.beams.size()) continue;
+    const Beam& beam = scene.beams[std::size_t(b)];
+    if (!beam.highlight || !(beam.tint_strength > 0.f)) continue;
+    if (slot_of_beam[std::size_t(b)] < 0) {
+      if (frame.beam_tints.size() == std::size_t(kMaxHighlightedBeams)) continue;
+      slot_of_beam[std::size_t(b)] = int(frame.beam_tints.size());
+      frame.beam_tints.push_back({beam.color, std::min(beam.tint_strength, 1.f)});
+    }
+    slot_of_mesh[m] = std::int8_t(slot_of_beam[std::size_t(b)]);
+  }
+  if (frame.beam_tints.empty()) return;
+  frame.beam_slot_of_mesh = std::move(slot_of_mesh);
+  frame.params.beam_slot_of_mesh = frame.beam_slot_of_mesh.data();
+  frame.params.beam_tint = frame.beam_tints.data();
+  // The faces' normals decide entering or leaving; built here when not shading.
+  if (frame.face_normals.empty()) set_face_normals(frame);
+}
 
 // Entry and exit of the ray in the volume's index-space box, slab method.
 VolumeSpan volume_span(const Frame& f, const Ray& ray) {
@@ -258,14 +296,7 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   }
   frame.params.shading = settings.shading;
   frame.params.reference_path = settings.reference_compositing;
-  if (settings.shading) {
-    frame.face_normals.reserve(frame.faces->size());
-    for (const auto& f : frame.faces->faces) {
-      const float len = glm::length(f.normal);
-      frame.face_normals.push_back(len > 0.f ? f.normal / len : glm::vec3(0.f));
-    }
-    frame.params.face_normal = frame.face_normals.data();
-  }
+  if (settings.shading) set_face_normals(frame);
   frame.params.lut = &frame.lut;
   frame.params.mesh_rgba = frame.mesh_rgba.data();
   frame.params.mesh_of_face = frame.faces->mesh_of_face.data();
@@ -273,6 +304,8 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   frame.params.ert_threshold = float(settings.ert_threshold);
   frame.params.opacity_correction = settings.opacity_correction;
   frame.params.ert_mean_fill = settings.ert_mean_fill;
+  set_beam_highlighting(scene, frame);
+  stats.beams_highlighted = frame.beam_tints.size();
   frame.jitter = settings.jitter;
 
   const PixelRect scene_rect = projected_scene_bounds(scene, frame.view, frame.faces);
