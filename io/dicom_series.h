@@ -54,6 +54,7 @@
 #include <vector>
 
 #include "io/load_control.h"
+#include "scene/patient_study.h"
 #include "scene/result.h"
 #include "scene/volume.h"
 
@@ -75,6 +76,7 @@ struct DicomStack {
   std::string modality, description;
   std::string frame_of_reference_uid, patient_position;
   int series_number = 0;
+  PatientStudy patient_study;  // of the stack's first file; the loaded volume carries it
   bool localizer = false;
   std::size_t file_count = 0;
   std::vector<DicomSlice> slices;  // sorted along the normal once the stack is checked
@@ -131,11 +133,17 @@ Result<const DicomStack*> select_dicom_stack(const DicomScan& scan, const std::s
 
 Result<Volume> load_dicom_stack(const DicomStack& stack, const LoadControl* control = nullptr);
 
+// One image of the stack (index into `slices`) as a one-slice volume, decoded and rescaled like
+// the whole stack: a series browser's thumbnail without loading the series.
+Result<Volume> load_dicom_slice(const DicomStack& stack, std::size_t index);
+
 // scan + select + load.
 Result<Volume> read_dicom_volume(const std::string& path, const std::string& series_id = {},
                                  const LoadControl* control = nullptr, const DicomOptions& options = {});
 
 // True if the file starts with the DICOM preamble ("DICM" at byte 128) or DCMTK can parse it.
 bool is_dicom_file(const std::string& path);
+// The file's Modality ("CT", "RTPLAN", "RTSTRUCT", ...); empty when it is not DICOM or has none.
+std::string dicom_modality(const std::string& path);
 
 }  // namespace rvx

@@ -29,4 +29,8 @@ std::string extension_list(std::span<const char* const> extensions) {
   return text;
 }
 
+bool is_mesh_extension(const std::string& extension) {
+  return extension == "off" || extension == "obj" || extension == "stl" || extension == "ply";
+}
+
 }  // namespace rvx

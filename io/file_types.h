@@ -15,6 +15,11 @@ bool is_itk_volume_extension(const std::string& extension);
 // kItkVolumeExtensionList for messages (extension_list of it).
 inline constexpr const char* kItkVolumeExtensions = ".nii, .nii.gz, .mha or .mhd";
 
+// OFF, OBJ, STL and PLY: the mesh files read and written through OpenMesh.
+bool is_mesh_extension(const std::string& extension);
+
+// Scene files (io/scene_file.h).
+inline constexpr const char* kSceneFileExtension = "rvxscene";
 // For messages: {"nii", "mha", "mhd"} -> ".nii, .mha or .mhd".
 std::string extension_list(std::span<const char* const> extensions);
 

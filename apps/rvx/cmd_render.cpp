@@ -8,10 +8,14 @@
 #include <vector>
 
 #include "cli/options.h"
+#include "cli/scene_job.h"
 #include "commands.h"
 #include "io/atomic_file.h"
+#include "io/file_types.h"
 #include "io/png.h"
+#include "io/scene_file.h"
 #include "io/scene_loader.h"
+#include "io/secondary_capture.h"
 #include "progress.h"
 #include "render/caster.h"
 #include "render/frame_cache.h"
@@ -32,30 +36,53 @@ double median(std::vector<double> v) {
 int render(const Args& args) {
   for (const auto& a : args)
     if (a == "--help" || a == "-h") {
-      std::cout << "usage: rvx render [options] -o OUT.png\n"
-                   "Without --volume or --mesh, renders the embedded demo scene.\n\n"
+      std::cout << "usage: rvx render [options] -o OUT.png|OUT.dcm\n"
+                   "       rvx render --scene FILE.rvxscene [camera, rendering options] -o OUT.png\n"
+                   "       rvx render [options] --save-scene FILE.rvxscene\n"
+                   "Without --volume, --mesh or --scene, renders the embedded demo scene.\n\n"
                 << render_options_usage();
       return 0;
     }
-  auto job = parse_render_args(args);
-  if (!job) return fail(job.error());
-  if (job->output_path.empty()) return fail("-o: an output file is required");
-  if (auto why = check_output_path(job->output_path, "png"); !why.empty()) return fail("-o: " + why);
+  // The scene: a scene file, or the one the options describe; either way one description, which
+  // --save-scene stores and which is rendered.
+  auto scene_job = scene_job_from_args(args, OptionScope::render, read_scene_file, describe_request);
+  if (!scene_job) return fail(scene_job.error());
+  const RenderJob* job = &scene_job->job;
+  SceneDescription& description = scene_job->description;
+
+  if (job->output_path.empty() && job->save_scene_path.empty())
+    return fail("-o: an output file is required (or --save-scene)");
+  const bool dicom = !job->output_path.empty() && file_extension(job->output_path) == "dcm";
+  static constexpr const char* kImageExtensions[] = {"png", "dcm"};
+  if (!job->output_path.empty())
+    if (auto why = check_output_path(job->output_path, kImageExtensions); !why.empty()) return fail("-o: " + why);
   if (!job->stats_path.empty())
     if (auto why = check_output_path(job->stats_path, "json"); !why.empty()) return fail("--stats: " + why);
+  if (!job->save_scene_path.empty())
+    if (auto why = check_output_path(job->save_scene_path, kSceneFileExtension); !why.empty())
+      return fail("--save-scene: " + why);
 
   // The worker threads start while the files load, as an application starts its pool at
   // launch: otherwise the first frame waits for them (a few ms, more on a busy machine).
   tbb::parallel_for(0, 4 * std::max(1, job->settings.threads > 0 ? job->settings.threads : tbb::this_task_arena::max_concurrency()),
                     [](int) {});
   const auto load_start = Clock::now();
-  Result<Scene> scene = Error{""};
+  Result<LoadedScene> loaded = Error{""};
   {
     ProgressBar bar;  // a DICOM series can take a while
-    scene = load_scene(job->scene, bar.control());
+    loaded = load_scene(description, bar.control());
   }
-  if (!scene) return fail(scene.error_value());
+  if (!loaded) {
+    if (!job->scene_file.empty()) return fail(job->scene_file + ": " + loaded.error());
+    return fail(loaded.error_value());
+  }
   const double load_ms = ms_since(load_start);
+  if (!job->save_scene_path.empty()) {
+    if (auto st = write_scene_file(job->save_scene_path, description); !st) return fail(st.error());
+    std::cout << "wrote " << std::filesystem::absolute(job->save_scene_path).string() << "\n";
+  }
+  if (job->output_path.empty()) return 0;
+  const Scene* scene = &loaded->scene;
 
   // The frames of one view, as the application renders them: faces prepared once (they do not
   // depend on the view), one FrameCache. The first frame's time includes the faces' preparation
@@ -112,9 +139,16 @@ int render(const Args& args) {
     add("frame_ms", frame_ms);
     text += "\n}\n";
   }
-  // The PNG and the stats appear together or not at all.
-  std::vector<PendingOutput> outputs{
-      {job->output_path, [&](const std::string& temp) { return write_png_file(temp, out, job->output_path); }}};
+  // The image (PNG or Secondary Capture) and the stats appear together or not at all.
+  std::vector<PendingOutput> outputs;
+  if (dicom) {
+    const auto info = secondary_capture_info(description, scene->volume ? &*scene->volume : nullptr);
+    outputs.push_back({job->output_path, [&, info](const std::string& temp) {
+                         return write_secondary_capture_file(temp, out, info, job->output_path);
+                       }});
+  } else {
+    outputs.push_back({job->output_path, [&](const std::string& temp) { return write_png_file(temp, out, job->output_path); }});
+  }
   if (!job->stats_path.empty())
     outputs.push_back({job->stats_path, [&](const std::string& temp) { return write_text_file(temp, text, job->stats_path); }});
   if (auto st = write_together(outputs); !st) return fail(st.error_value());

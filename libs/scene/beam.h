@@ -45,6 +45,7 @@ struct MlcGeometry {
   Axis axis = Axis::x;
   std::vector<double> boundaries_mm;
   std::size_t pairs() const { return boundaries_mm.empty() ? 0 : boundaries_mm.size() - 1; }
+  bool operator==(const MlcGeometry&) const = default;
 };
 
 // One control point: where the machine is and what the collimator opens.
@@ -61,6 +62,7 @@ struct BeamControlPoint {
   // bank 2; empty when the beam has no MLC.
   std::vector<double> leaves_mm;
   double cumulative_meterset_weight = 0.0;
+  bool operator==(const BeamControlPoint&) const = default;
 };
 
 // Plausible limits: no treatment machine has a jaw or leaf 500 mm off axis at the isocentre.
@@ -92,6 +94,7 @@ struct Beam {
   std::string validate(bool require_open = true) const;
   // The control points drawn: the first, or all of them for an arc.
   std::size_t shown_control_points() const { return arc ? control_points.size() : 1; }
+  bool operator==(const Beam&) const = default;
 };
 
 // A beam's frame for one control point: rotation b -> LPS and the positions it places.

@@ -28,12 +28,14 @@ struct BeamStyle {
   std::optional<float> surface_opacity;
   std::optional<bool> highlight;
   std::optional<float> tint_strength;
+  bool operator==(const BeamStyle&) const = default;
 };
 
 // A beam given by its numbers rather than a plan, and its own style over the scene's.
 struct ManualBeam {
   Beam beam;
   BeamStyle style;
+  bool operator==(const ManualBeam&) const = default;
 };
 
 // A spherical target (the seed paper's tumour), drawn as a mesh.
@@ -42,6 +44,7 @@ struct TargetSphere {
   double radius_mm = 10.0;
   std::optional<glm::vec3> color;  // default red
   std::optional<float> opacity;    // default 0.6
+  bool operator==(const TargetSphere&) const = default;
 };
 
 struct SceneRequest {

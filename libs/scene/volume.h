@@ -7,10 +7,13 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <optional>
 #include <cstdint>
 #include <string>
 #include <variant>
 #include <vector>
+
+#include "scene/patient_study.h"
 
 namespace rvx {
 
@@ -48,6 +51,7 @@ struct Volume {
   VolumeGeometry geometry;
   VoxelStorage voxels = std::vector<float>{};
   std::string modality;  // "CT", "MR", ... when known
+  std::optional<PatientStudy> patient_study;  // from DICOM sources
   // DICOM only: FrameOfReferenceUID (plans and structure sets must share it) and the
   // PatientPosition code (HFS, ...) the images were taken in; empty when unknown.
   std::string frame_of_reference_uid;
