@@ -39,7 +39,10 @@ double Histogram::percentile(double fraction, std::size_t first_bin) const {
 
 Histogram volume_histogram(const Volume& volume, int bins) {
   Histogram h;
-  const auto [lo, hi] = volume.value_range();
+  // Plain locals, not a structured binding: clang before 16 cannot capture bindings in lambdas
+  // (the sanitizer stage builds with Debian 12's clang 14).
+  const auto range = volume.value_range();
+  const double lo = range.first, hi = range.second;
   h.lo = lo;
   h.hi = hi;
   bins = std::max(bins, 1);
