@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "scene/volume.h"
@@ -85,6 +88,36 @@ TEST(Volume, ValueRangeAndTypes) {
   EXPECT_STREQ(v.datatype_name(), "int16");
   EXPECT_EQ(v.voxel_bytes(), 4u);
   EXPECT_DOUBLE_EQ(v.value(1, 0, 0), 1200.0);
+}
+
+// The range of every integer type against a plain fold, at sizes around the block length of the
+// vectorised scan and with the extremes placed in the whole blocks and in the tail.
+template <class T>
+void expect_range_is_the_fold(std::size_t n, std::uint32_t seed) {
+  std::vector<T> values(n);
+  std::uint32_t x = seed;
+  for (auto& e : values) {
+    x = x * 1664525u + 1013904223u;
+    e = T(x >> 9);
+  }
+  if (n > 3) {
+    values[n / 3] = std::numeric_limits<T>::lowest();  // in a whole block
+    values[n - 1] = std::numeric_limits<T>::max();     // in the tail for most sizes
+  }
+  Volume v;
+  v.geometry.dims = {int(n), 1, 1};
+  v.voxels = values;
+  double lo = double(values[0]), hi = lo;
+  for (const T e : values) lo = std::min(lo, double(e)), hi = std::max(hi, double(e));
+  EXPECT_EQ(v.value_range(), (std::pair<double, double>(lo, hi))) << n;
+}
+
+TEST(Volume, ValueRangeIsThePlainFoldForEveryIntegerType) {
+  for (std::size_t n : {1u, 2u, 63u, 64u, 65u, 127u, 128u, 1000u, 4099u}) {
+    expect_range_is_the_fold<std::uint8_t>(n, 1);
+    expect_range_is_the_fold<std::int16_t>(n, 2);
+    expect_range_is_the_fold<std::uint16_t>(n, 3);
+  }
 }
 
 // The boundaries of each integer type, values kept exactly; anything not whole, out of range or

@@ -333,22 +333,28 @@ inline bool terminates(RayAccumulator& acc, const CompositeParams& p) {
 
 // Empty-space skip from segment k, whose sample lies in an empty brick (`cell`, at distance
 // `dist`): the last segment that is certainly empty too, as far as the bricks and the next hit
-// allow. Segments k+1..last lie in the empty cube around the brick (midpoint before its exit)
-// and end before the next hit, with one segment of slack either way for rounding (also of the
-// products by 1 / s):
-//   last = min(floor(x_exit) - 1, floor(x_hit) - 2, segments - 1)
-//        = floor(min(x_exit, x_hit - 1, segments)) - 1   (floor is monotone),
+// allow. Segment m is skipped when its midpoint t0 + (m + 0.5) s lies before the exit of the
+// empty cube around the brick (itself pulled in by 0.01 voxel, which covers the float rounding
+// of sample positions) less kExitSlack segments (covering the rounding of the segment index
+// here), and when it ends one segment before the next hit (the slack there keeps a hit out of
+// a skipped segment whatever the float rounding of the segment ends: a hit's segment must be
+// composited as without skipping):
+//   last = min(floor(x_exit - slack), floor(x_hit) - 1, segments - 1),
 // one truncation where x >= 0 (without SSE4.1 each std::floor is a branchy sequence, and this
 // runs at every brick visit); x < 0 means no jump either way. Counts k..last as skipped.
+// The first sample after the jump then (nearly always) lies beyond the cube's exit, in a brick
+// not yet seen (a whole segment of slack on the exit side left it inside the cube, and the ray
+// looked up the brick by the exit once more for nothing; docs/measurements.md).
+inline constexpr double kExitSlack = 1.0 / 16.0;
 [[gnu::always_inline]] inline int skip_empty_bricks(const Segments& seg, const SampleCell& cell, std::uint8_t dist,
                                                     int k, double next_hit_t, std::uint64_t& skipped) {
   ++skipped;
   const double exit = EmptySpaceView::exit_t(cell, dist, seg.exits);
-  const double x_exit = (exit - seg.t0) * seg.inv_s_d - 0.5;
-  const double x_hit = (next_hit_t - seg.t0) * seg.inv_s_d - 1.0;
-  const double x = std::min({x_exit, x_hit, double(seg.count)});
+  const double x_exit = (exit - seg.t0) * seg.inv_s_d - (0.5 + kExitSlack);
+  const double x_hit = (next_hit_t - seg.t0) * seg.inv_s_d - 2.0;
+  const double x = std::min({x_exit, x_hit, double(seg.count - 1)});
   if (!(x >= 0.0)) return k;
-  const int last = int(x) - 1;
+  const int last = int(x);
   if (last <= k) return k;
   skipped += std::uint64_t(last - k);
   return last;

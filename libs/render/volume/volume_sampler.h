@@ -67,13 +67,10 @@ struct Cells4 {
   __m128 fx, fy, fz;
 };
 
-[[gnu::always_inline]] inline Cells4 locate4(const CellLocator& c, const glm::vec3& o, const glm::vec3& d,
-                                             float t0, float s, int k) {
-  const __m128 kf = _mm_cvtepi32_ps(_mm_setr_epi32(k, k + 1, k + 2, k + 3));
-  const __m128 mid = _mm_add_ps(_mm_add_ps(_mm_set1_ps(t0), _mm_mul_ps(kf, _mm_set1_ps(s))), _mm_set1_ps(0.5f * s));
+// Four positions, one per lane, located each exactly as CellLocator::locate does (same bits).
+[[gnu::always_inline]] inline Cells4 locate4_at(const CellLocator& c, __m128 px, __m128 py, __m128 pz) {
   const __m128 zero = _mm_setzero_ps();
-  auto axis = [&](float oa, float da, float max_index, int max_cell, __m128& frac) {
-    const __m128 p = _mm_add_ps(_mm_set1_ps(oa), _mm_mul_ps(mid, _mm_set1_ps(da)));
+  auto axis = [&](__m128 p, float max_index, int max_cell, __m128& frac) {
     const __m128 x = _mm_min_ps(_mm_max_ps(p, zero), _mm_set1_ps(max_index));
     // min(int(x), max_cell) = int(min(x, max_cell)) for x >= 0: one conversion, no integer min
     // (SSE2 has none for 32-bit lanes).
@@ -82,9 +79,9 @@ struct Cells4 {
     return i;
   };
   Cells4 r;
-  const __m128i i = axis(o.x, d.x, c.x_max, c.i_max, r.fx);
-  const __m128i j = axis(o.y, d.y, c.y_max, c.j_max, r.fy);
-  const __m128i kk = axis(o.z, d.z, c.z_max, c.k_max, r.fz);
+  const __m128i i = axis(px, c.x_max, c.i_max, r.fx);
+  const __m128i j = axis(py, c.y_max, c.j_max, r.fy);
+  const __m128i kk = axis(pz, c.z_max, c.k_max, r.fz);
   alignas(16) int iv[4], jv[4], kv[4];
   _mm_store_si128(reinterpret_cast<__m128i*>(iv), i);
   _mm_store_si128(reinterpret_cast<__m128i*>(jv), j);
@@ -92,6 +89,14 @@ struct Cells4 {
   for (int l = 0; l < 4; ++l)
     r.base[l] = std::size_t(kv[l]) * c.stride_z + std::size_t(jv[l]) * c.stride_y + std::size_t(iv[l]);
   return r;
+}
+
+[[gnu::always_inline]] inline Cells4 locate4(const CellLocator& c, const glm::vec3& o, const glm::vec3& d,
+                                             float t0, float s, int k) {
+  const __m128 kf = _mm_cvtepi32_ps(_mm_setr_epi32(k, k + 1, k + 2, k + 3));
+  const __m128 mid = _mm_add_ps(_mm_add_ps(_mm_set1_ps(t0), _mm_mul_ps(kf, _mm_set1_ps(s))), _mm_set1_ps(0.5f * s));
+  auto at = [&](float oa, float da) { return _mm_add_ps(_mm_set1_ps(oa), _mm_mul_ps(mid, _mm_set1_ps(da))); };
+  return locate4_at(c, at(o.x, d.x), at(o.y, d.y), at(o.z, d.z));
 }
 #endif
 
@@ -193,11 +198,41 @@ struct VolumeSampler {
   }
 #endif
 
+#if defined(__SSE2__)
+  // gradient() with its six samples in two four-lane runs (8- and 16-bit voxels, di == 1): each
+  // lane's position is the scalar one's (p + 1, p - 1, and p + 0, p - 0 on the other axes, which
+  // adding +-0 reproduces bit for bit, signed zeros included), located and interpolated with the
+  // same arithmetic, so the gradient has the same bits. Shading takes one per lit sample, and the
+  // scalar samples were about a third of a shaded frame.
+  [[gnu::always_inline]] glm::vec3 gradient4(const glm::vec3& p) const
+    requires kFourLaneVoxel<Voxel>
+  {
+    const __m128 px = _mm_set1_ps(p.x), py = _mm_set1_ps(p.y), pz = _mm_set1_ps(p.z);
+    const __m128 step = _mm_setr_ps(1.f, -1.f, 0.f, -0.f), none = _mm_setr_ps(0.f, -0.f, 0.f, -0.f);
+    const __m128 cross = _mm_setr_ps(0.f, -0.f, 1.f, -1.f);
+    // Lanes: p + x, p - x, p + y, p - y; then p + z, p - z (twice).
+    const __m128 a = interpolate4(locate4_at(cells, _mm_add_ps(px, step), _mm_add_ps(py, cross), _mm_add_ps(pz, none)));
+    const __m128 b = interpolate4(locate4_at(cells, _mm_add_ps(px, none), _mm_add_ps(py, none), _mm_add_ps(pz, step)));
+    alignas(16) float va[4], vb[4];
+    _mm_store_ps(va, a);
+    _mm_store_ps(vb, b);
+    return 0.5f * glm::vec3(va[0] - va[1], va[2] - va[3], vb[0] - vb[1]);
+  }
+#endif
+
   // Value at continuous index p; clamped to the edge voxels outside [0, n-1].
   float sample(const glm::vec3& p) const { return interpolate(cells.locate(p)); }
 
   // Central differences of the interpolated field, one voxel either side, per index unit.
   glm::vec3 gradient(const glm::vec3& p) const {
+#if defined(__SSE2__)
+    if constexpr (kFourLaneVoxel<Voxel>)
+      if (cells.di == 1) return gradient4(p);
+#endif
+    return gradient_scalar(p);
+  }
+  // The six samples one at a time: the reference gradient4 is tested against.
+  glm::vec3 gradient_scalar(const glm::vec3& p) const {
     return 0.5f * glm::vec3(sample(p + glm::vec3(1, 0, 0)) - sample(p - glm::vec3(1, 0, 0)),
                             sample(p + glm::vec3(0, 1, 0)) - sample(p - glm::vec3(0, 1, 0)),
                             sample(p + glm::vec3(0, 0, 1)) - sample(p - glm::vec3(0, 0, 1)));

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include <cstring>
 #include <limits>
@@ -66,6 +67,46 @@ TEST(EmptySpace, DemoSceneBitwiseIdenticalAcrossViewsStepsAndModes) {
             ++checked;
           }
   EXPECT_EQ(checked, 72);
+}
+
+// A CT-like int16 volume on an anisotropic grid: thin shells of "bone" in air and in a
+// transparent interior, so rays take long jumps through empty cubes and land right behind their
+// exits. Every jump must pass over opacity-0 samples only, whatever the view, step and phase.
+TEST(EmptySpace, ShellsInt16BitwiseIdenticalAcrossViewsAndSteps) {
+  Scene scene;
+  Volume v;
+  v.geometry.dims = {70, 64, 45};
+  v.geometry.spacing_mm = {0.45, 0.45, 0.7};
+  std::vector<std::int16_t> voxels(v.geometry.voxel_count());
+  for (int k = 0; k < v.geometry.dims.z; ++k)
+    for (int j = 0; j < v.geometry.dims.y; ++j)
+      for (int i = 0; i < v.geometry.dims.x; ++i) {
+        const double x = (i - 35) * 0.45, y = (j - 30) * 0.45, z = (k - 22) * 0.7;
+        const double r = std::sqrt(x * x + y * y + z * z);
+        const bool shell = std::abs(r - 12.0) < 0.8 || std::abs(r - 6.0) < 0.5;
+        voxels[v.geometry.linear_index(i, j, k)] = std::int16_t(shell ? 1500 : r < 12.0 ? 40 : -1000);
+      }
+  v.voxels = voxels;
+  scene.volume = v;
+  scene.transfer_function.points = {{200.0, {1.f, 1.f, 1.f, 0.f}}, {1000.0, {1.f, 0.9f, 0.8f, 0.3f}}};
+  int checked = 0;
+  for (double az : {0.0, 30.0, 123.0})
+    for (double el : {10.0, -47.0})
+      for (double step : {0.13, 0.5, 1.7}) {
+        Camera cam;
+        cam.width = cam.height = 48;
+        cam.azimuth_deg = az;
+        cam.elevation_deg = el;
+        RenderSettings rs;
+        rs.step_mm = step;
+        const Pair p = render_both(scene, cam, rs);
+        SCOPED_TRACE("az " + std::to_string(az) + " el " + std::to_string(el) + " step " + std::to_string(step));
+        EXPECT_TRUE(bitwise_equal(p.on, p.off));
+        EXPECT_EQ(p.on_stats.samples + p.on_stats.samples_skipped, p.off_stats.samples);
+        EXPECT_GT(p.on_stats.samples_skipped, p.on_stats.samples);
+        ++checked;
+      }
+  EXPECT_EQ(checked, 18);
 }
 
 TEST(EmptySpace, SegmentedSceneBitwiseIdentical) {

@@ -134,6 +134,44 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
     if (type == 2) check(VolumeSampler<std::uint16_t>(volume));
     }
 }
+
+// The four-lane gradient (shading) against the six scalar samples, bit for bit, for every
+// four-lane voxel type, at positions inside, on the faces (signed zeros) and outside (clamped).
+TEST(VolumeSampler, FourLaneGradientAgreesBitwiseWithScalar) {
+  std::mt19937 rng(11);
+  auto bits = [](const glm::vec3& g) {
+    std::uint32_t b[3];
+    std::memcpy(b, &g, sizeof b);
+    return std::vector<std::uint32_t>(b, b + 3);
+  };
+  for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(9, 1, 4), glm::ivec3(5, 6, 1)})
+    for (int type = 0; type < 3; ++type) {
+      Volume volume = u8_volume(dims, rng);
+      const auto& bytes = std::get<std::vector<std::uint8_t>>(volume.voxels);
+      if (type == 1) {
+        std::vector<std::int16_t> v(bytes.size());
+        for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::int16_t((int(bytes[i]) - 128) * 250);
+        volume.voxels = std::move(v);
+      } else if (type == 2) {
+        std::vector<std::uint16_t> v(bytes.size());
+        for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::uint16_t(int(bytes[i]) * 257);
+        volume.voxels = std::move(v);
+      }
+      auto check = [&](const auto& sampler) {
+        std::uniform_real_distribution<float> u(-0.3f, 1.3f);
+        const float corner[] = {-0.f, 0.f, 1.f};
+        for (int i = 0; i < 3000; ++i) {
+          glm::vec3 p(u(rng) * float(dims.x), u(rng) * float(dims.y), u(rng) * float(dims.z));
+          if (i < 27) p = glm::vec3(corner[i % 3], corner[(i / 3) % 3], corner[i / 9]);
+          ASSERT_EQ(bits(sampler.gradient4(p)), bits(sampler.gradient_scalar(p)))
+              << "type " << type << " at " << p.x << "," << p.y << "," << p.z;
+        }
+      };
+      if (type == 0) check(VolumeSampler<std::uint8_t>(volume));
+      if (type == 1) check(VolumeSampler<std::int16_t>(volume));
+      if (type == 2) check(VolumeSampler<std::uint16_t>(volume));
+    }
+}
 #endif
 
 TEST(ClassificationLut, IndexRoundsAndClampsToTheTable) {
