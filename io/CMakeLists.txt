@@ -31,6 +31,7 @@ add_library(rvx_io
   siemens_csa.h siemens_csa.cpp
   jpeg2000_frames.h jpeg2000_frames.cpp
   dicom_attributes.h dicom_attributes.cpp
+  name_selection.h name_selection.cpp
   rt_plan.h rt_plan.cpp
   rt_struct.h rt_struct.cpp
   rt_scene.h rt_scene.cpp

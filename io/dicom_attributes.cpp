@@ -1,6 +1,8 @@
 #include "io/dicom_attributes.h"
 
+#include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcrledrg.h>
+#include <dcmtk/dcmdata/dcuid.h>
 #include <dcmtk/dcmdata/dcvr.h>
 #include <dcmtk/dcmjpeg/djdecode.h>
 #include <dcmtk/dcmjpls/djdecode.h>
@@ -9,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <mutex>
 
 namespace rvx::dicom {
@@ -115,6 +118,44 @@ std::optional<std::vector<double>> parse_decimals(const std::string& text) {
     start = end + 1;
   }
   return values;
+}
+
+std::string trimmed(const OFString& value) {
+  std::string r = to_utf8(value.c_str());
+  while (!r.empty() && (r.back() == ' ' || r.back() == '\0')) r.pop_back();
+  while (!r.empty() && r.front() == ' ') r.erase(r.begin());
+  return r;
+}
+
+namespace {
+
+// What a DICOM object is, for the message that refuses it.
+std::string what_it_is(const std::string& modality, const std::string& sop_class) {
+  if (sop_class == UID_RTIonPlanStorage) return "an RT Ion Plan (proton/ion plans are not supported)";
+  if (modality == "RTPLAN" || sop_class == UID_RTPlanStorage) return "an RT Plan (RTPLAN)";
+  if (modality == "RTSTRUCT" || sop_class == UID_RTStructureSetStorage) return "an RT Structure Set (RTSTRUCT)";
+  if (modality == "RTDOSE" || sop_class == UID_RTDoseStorage) return "an RT Dose (RTDOSE)";
+  if (modality == "RTIMAGE") return "an RT Image (RTIMAGE)";
+  if (!modality.empty()) return "a " + modality + " object";
+  return "a DICOM object without SOP Class UID or Modality";
+}
+
+}  // namespace
+
+Result<std::unique_ptr<DcmFileFormat>> load_object(const std::string& path, const ObjectKind& kind) {
+  init_dcmtk();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return Error{path + ": not found (or not a file)"};
+  auto file = std::make_unique<DcmFileFormat>();
+  const OFCondition st = file->loadFile(path.c_str());
+  if (st.bad())
+    return Error{path + ": not a readable DICOM file (" + std::string(st.text()) + "; truncated or damaged?)"};
+  DcmDataset* ds = file->getDataset();
+  const std::string modality = get_string(ds, DCM_Modality);
+  const std::string sop_class = get_string(ds, DCM_SOPClassUID);
+  if (sop_class != kind.sop_class_uid && !(sop_class.empty() && modality == kind.modality))
+    return Error{path + ": is " + what_it_is(modality, sop_class) + ", not " + kind.name};
+  return file;
 }
 
 }  // namespace rvx::dicom

@@ -1,6 +1,7 @@
 #include "io/rt_plan.h"
 
 #include "io/dicom_attributes.h"
+#include "io/name_selection.h"
 
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcfilefo.h>
@@ -10,9 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <map>
 #include <set>
@@ -23,13 +22,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// As UTF-8 (see dicom::to_utf8), without the padding blanks.
-std::string trimmed(const OFString& s) {
-  std::string r = dicom::to_utf8(s.c_str());
-  while (!r.empty() && (r.back() == ' ' || r.back() == '\0')) r.pop_back();
-  while (!r.empty() && r.front() == ' ') r.erase(r.begin());
-  return r;
-}
+using dicom::trimmed;
 
 // A decimal-string attribute through its dcmrt getter (pos -1: all values): absent, or the
 // values, or an error naming the attribute when a value is not a number.
@@ -49,15 +42,6 @@ Decimals decimals(Getter get, const char* attribute) {
   if (!parsed) d.problem = std::string(attribute) + " '" + trimmed(text) + "' is not a number";
   else d.values = std::move(*parsed);
   return d;
-}
-
-std::string what_it_is(const std::string& modality, const std::string& sop_class) {
-  if (sop_class == UID_RTIonPlanStorage) return "an RT Ion Plan (proton/ion plans are not supported)";
-  if (modality == "RTSTRUCT" || sop_class == UID_RTStructureSetStorage) return "an RT Structure Set (RTSTRUCT)";
-  if (modality == "RTDOSE" || sop_class == UID_RTDoseStorage) return "an RT Dose (RTDOSE)";
-  if (modality == "RTIMAGE") return "an RT Image (RTIMAGE)";
-  if (!modality.empty()) return "a " + modality + " object";
-  return "a DICOM object without SOP Class UID or Modality";
 }
 
 struct DeviceInfo {
@@ -226,11 +210,6 @@ Result<Beam> read_beam(DRTBeamSequence::Item& item, std::size_t index, const std
   return beam;
 }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower((unsigned char)c));
-  return s;
-}
-
 }  // namespace
 
 std::string RtPlan::machines() const {
@@ -243,18 +222,9 @@ std::string RtPlan::machines() const {
 }
 
 Result<RtPlan> read_rt_plan(const std::string& path, const std::string& ct_patient_position) {
-  dicom::init_dcmtk();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return Error{path + ": not found (or not a file)"};
-  DcmFileFormat ff;
-  const OFCondition st = ff.loadFile(path.c_str());
-  if (st.bad())
-    return Error{path + ": not a readable DICOM file (" + std::string(st.text()) + "; truncated or damaged?)"};
-  DcmDataset* ds = ff.getDataset();
-  const std::string modality = dicom::get_string(ds, DCM_Modality);
-  const std::string sop_class = dicom::get_string(ds, DCM_SOPClassUID);
-  if (sop_class != UID_RTPlanStorage && !(sop_class.empty() && modality == "RTPLAN"))
-    return Error{path + ": is " + what_it_is(modality, sop_class) + ", not an RT Plan"};
+  auto file = dicom::load_object(path, {UID_RTPlanStorage, "RTPLAN", "an RT Plan"});
+  if (!file) return file.error_value();
+  DcmDataset* ds = file.value()->getDataset();
   DRTPlanIOD iod;
   if (const OFCondition r = iod.read(*ds); r.bad())
     return Error{path + ": cannot read the RT Plan (" + std::string(r.text()) + ")"};
@@ -304,16 +274,11 @@ Result<RtPlan> read_rt_plan(const std::string& path, const std::string& ct_patie
 
 Status filter_beams(RtPlan& plan, const std::string& filter) {
   std::vector<Beam> kept;
-  std::stringstream list(filter);
-  std::string entry;
   std::set<std::size_t> chosen;
-  while (std::getline(list, entry, ',')) {
-    while (!entry.empty() && entry.front() == ' ') entry.erase(entry.begin());
-    while (!entry.empty() && entry.back() == ' ') entry.pop_back();
-    if (entry.empty()) continue;
+  for (const std::string& entry : selection_entries(filter)) {
     bool found = false;
     for (std::size_t b = 0; b < plan.beams.size(); ++b)
-      if (lower(plan.beams[b].name) == lower(entry) || std::to_string(plan.beams[b].number) == entry) {
+      if (selects(entry, plan.beams[b].name, plan.beams[b].number)) {
         chosen.insert(b);
         found = true;
       }

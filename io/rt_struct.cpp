@@ -1,6 +1,7 @@
 #include "io/rt_struct.h"
 
 #include "io/dicom_attributes.h"
+#include "io/name_selection.h"
 
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcfilefo.h>
@@ -8,28 +9,14 @@
 #include <dcmtk/dcmrt/drtstrct.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <filesystem>
 #include <map>
 #include <set>
-#include <sstream>
 
 namespace rvx {
 namespace {
 
-// As UTF-8 (see dicom::to_utf8), without the padding blanks.
-std::string trimmed(const OFString& s) {
-  std::string r = dicom::to_utf8(s.c_str());
-  while (!r.empty() && (r.back() == ' ' || r.back() == '\0')) r.pop_back();
-  while (!r.empty() && r.front() == ' ') r.erase(r.begin());
-  return r;
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower((unsigned char)c));
-  return s;
-}
+using dicom::trimmed;
 
 // Distinct colours for ROIs without ROIDisplayColor (golden-angle hues).
 glm::vec3 palette(std::size_t n) {
@@ -43,23 +30,9 @@ glm::vec3 palette(std::size_t n) {
 }  // namespace
 
 Result<StructureSet> read_rt_struct(const std::string& path) {
-  dicom::init_dcmtk();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return Error{path + ": not found (or not a file)"};
-  DcmFileFormat ff;
-  const OFCondition st = ff.loadFile(path.c_str());
-  if (st.bad())
-    return Error{path + ": not a readable DICOM file (" + std::string(st.text()) + "; truncated or damaged?)"};
-  DcmDataset* ds = ff.getDataset();
-  const std::string modality = dicom::get_string(ds, DCM_Modality);
-  const std::string sop_class = dicom::get_string(ds, DCM_SOPClassUID);
-  if (sop_class != UID_RTStructureSetStorage && !(sop_class.empty() && modality == "RTSTRUCT")) {
-    const std::string what = modality == "RTPLAN" ? "an RT Plan (RTPLAN)"
-                             : modality == "RTDOSE" ? "an RT Dose (RTDOSE)"
-                             : modality.empty()     ? "a DICOM object without SOP Class UID or Modality"
-                                                    : "a " + modality + " object";
-    return Error{path + ": is " + what + ", not an RT Structure Set"};
-  }
+  auto file = dicom::load_object(path, {UID_RTStructureSetStorage, "RTSTRUCT", "an RT Structure Set"});
+  if (!file) return file.error_value();
+  DcmDataset* ds = file.value()->getDataset();
   DRTStructureSetIOD iod;
   if (const OFCondition r = iod.read(*ds); r.bad())
     return Error{path + ": cannot read the RT Structure Set (" + std::string(r.text()) + ")"};
@@ -171,16 +144,11 @@ Result<std::vector<Roi>> select_rois(const StructureSet& set, const std::string&
     if (out.empty()) return Error{path + ": no ROI with closed contours to draw besides the body outline (ROIs: " + listing() + ")"};
     return out;
   }
-  std::stringstream list(filter);
-  std::string entry;
   std::set<std::size_t> chosen;
-  while (std::getline(list, entry, ',')) {
-    while (!entry.empty() && entry.front() == ' ') entry.erase(entry.begin());
-    while (!entry.empty() && entry.back() == ' ') entry.pop_back();
-    if (entry.empty()) continue;
+  for (const std::string& entry : selection_entries(filter)) {
     bool found = false;
     for (std::size_t r = 0; r < set.rois.size(); ++r)
-      if (lower(set.rois[r].name) == lower(entry) || std::to_string(set.rois[r].number) == entry) {
+      if (selects(entry, set.rois[r].name, set.rois[r].number)) {
         if (set.rois[r].contours.empty())
           return Error{path + ": ROI '" + set.rois[r].name + "' has no closed contours" +
                        (set.rois[r].point_contours ? " (only points or open contours)" : "")};
