@@ -72,11 +72,11 @@ Result<TriangleMesh> roi_surface(const Roi& roi, const VolumeGeometry& grid) {
 
 }  // namespace
 
-Status add_radiotherapy(Scene& scene, const SceneRequest& request) {
+Status add_radiotherapy(Scene& scene, const RadiotherapyChoice& rt) {
   const std::string volume_for = scene.volume ? scene.volume->frame_of_reference_uid : std::string();
 
-  for (std::size_t s = 0; s < request.spheres.size(); ++s) {
-    const TargetSphere& t = request.spheres[s];
+  for (std::size_t s = 0; s < rt.spheres.size(); ++s) {
+    const TargetSphere& t = rt.spheres[s];
     const std::string who = "sphere " + std::to_string(s + 1);
     for (int a = 0; a < 3; ++a)
       if (!std::isfinite(t.center_mm[a])) return Error{who + ": centre is not finite", "spheres"};
@@ -89,19 +89,19 @@ Status add_radiotherapy(Scene& scene, const SceneRequest& request) {
     scene.meshes.push_back(std::move(m));
   }
 
-  if (!request.rtstruct_path.empty()) {
-    const std::string& path = request.rtstruct_path;
+  if (!rt.rtstruct_path.empty()) {
+    const std::string& path = rt.rtstruct_path;
     if (!scene.volume) return Error{path + ": structures are drawn on a volume's grid; there is none (volume_path)", "rtstruct_path"};
     auto set = read_rt_struct(path);
     if (!set) return Error{set.error(), "rtstruct_path"};
     if (!set->frame_of_reference_uid.empty() && !volume_for.empty() && set->frame_of_reference_uid != volume_for)
       return Error{mismatch(path, "the structure set", set->frame_of_reference_uid, volume_for), "rtstruct_path"};
-    auto rois = select_rois(*set, request.roi_filter, path);
-    if (!rois) return Error{rois.error(), request.roi_filter.empty() ? "rtstruct_path" : "roi_filter"};
+    auto rois = select_rois(*set, rt.roi_filter, path);
+    if (!rois) return Error{rois.error(), rt.roi_filter.empty() ? "rtstruct_path" : "roi_filter"};
     for (const Roi& roi : *rois)
       if (!roi.frame_of_reference_uid.empty() && !volume_for.empty() && roi.frame_of_reference_uid != volume_for)
         return Error{mismatch(path, "ROI '" + roi.name + "'", roi.frame_of_reference_uid, volume_for), "rtstruct_path"};
-    if (request.rtstruct_surfaces) {
+    if (rt.rtstruct_surfaces) {
       for (const Roi& roi : *rois) {
         auto mesh = roi_surface(roi, scene.volume->geometry);
         if (!mesh) return Error{path + ": " + mesh.error(), "rtstruct_path"};
@@ -117,30 +117,30 @@ Status add_radiotherapy(Scene& scene, const SceneRequest& request) {
   }
 
   const std::size_t first_new = scene.beams.size();
-  if (!request.rtplan_path.empty()) {
-    auto plan = read_rt_plan(request.rtplan_path, scene.volume ? scene.volume->patient_position : std::string());
+  if (!rt.rtplan_path.empty()) {
+    auto plan = read_rt_plan(rt.rtplan_path, scene.volume ? scene.volume->patient_position : std::string());
     if (!plan) return Error{plan.error(), "rtplan_path"};
     if (!plan->frame_of_reference_uid.empty() && !volume_for.empty() && plan->frame_of_reference_uid != volume_for)
       return Error{mismatch(plan->path, "the plan", plan->frame_of_reference_uid, volume_for), "rtplan_path"};
-    if (!request.beam_filter.empty())
-      if (auto st = filter_beams(*plan, request.beam_filter); !st) return Error{st.error(), "beam_filter"};
+    if (!rt.beam_filter.empty())
+      if (auto st = filter_beams(*plan, rt.beam_filter); !st) return Error{st.error(), "beam_filter"};
     for (Beam& b : plan->beams) {
-      b.arc = request.arc && b.type == "DYNAMIC";
-      for (const auto& [who, style] : request.beam_styles)
+      b.arc = rt.arc && b.type == "DYNAMIC";
+      for (const auto& [who, style] : rt.beam_styles)
         if (names(who, b)) apply(style, b);
       if (auto why = b.validate(); !why.empty()) return Error{plan->path + ": " + beam_name(b) + ": " + why, "rtplan_path"};
       scene.beams.push_back(std::move(b));
     }
   }
-  for (const ManualBeam& m : request.beams) {
+  for (const ManualBeam& m : rt.beams) {
     Beam b = m.beam;
-    for (const auto& [who, style] : request.beam_styles)
+    for (const auto& [who, style] : rt.beam_styles)
       if (names(who, b)) apply(style, b);
     apply(m.style, b);
     if (auto why = b.validate(); !why.empty()) return Error{beam_name(b) + ": " + why, "beams"};
     scene.beams.push_back(std::move(b));
   }
-  for (const auto& [who, style] : request.beam_styles) {
+  for (const auto& [who, style] : rt.beam_styles) {
     bool used = who.empty();
     for (std::size_t b = first_new; b < scene.beams.size(); ++b) used |= names(who, scene.beams[b]);
     if (!used) return Error{"beam_styles: no beam '" + who + "' to style", "beam_styles"};
@@ -157,7 +157,7 @@ Status add_radiotherapy(Scene& scene, const SceneRequest& request) {
         if (d > kMaxIsocentreOutsideMm) {
           std::ostringstream why;
           const glm::dvec3 p = beam.control_points[c].isocenter_mm;
-          why << (beam.plan_label.empty() ? "" : request.rtplan_path + ": ") << beam_name(beam) << ": isocentre ("
+          why << (beam.plan_label.empty() ? "" : rt.rtplan_path + ": ") << beam_name(beam) << ": isocentre ("
               << p.x << ", " << p.y << ", " << p.z << ") mm lies " << d << " mm outside the volume and meshes";
           return Error{why.str(), beam.plan_label.empty() ? "beams" : "rtplan_path"};
         }
@@ -171,7 +171,7 @@ Status add_radiotherapy(Scene& scene, const SceneRequest& request) {
     bool drawn = false;
     for (const auto& m : scene.meshes) drawn |= m.beam == int(b);
     if (!drawn)
-      return Error{(beam.plan_label.empty() ? "" : request.rtplan_path + ": ") + beam_name(beam) +
+      return Error{(beam.plan_label.empty() ? "" : rt.rtplan_path + ": ") + beam_name(beam) +
                    ": the beam does not reach the volume", beam.plan_label.empty() ? "beams" : "rtplan_path"};
   }
   return Ok{};

@@ -16,6 +16,6 @@ namespace rvx {
 
 inline constexpr double kMaxIsocentreOutsideMm = 1000.0;
 
-Status add_radiotherapy(Scene& scene, const SceneRequest& request);
+Status add_radiotherapy(Scene& scene, const RadiotherapyChoice& rt);
 
 }  // namespace rvx

@@ -14,25 +14,6 @@
 
 namespace rvx {
 
-namespace {
-
-// What io/rt_scene reads, from the description's radiotherapy part.
-SceneRequest radiotherapy_request(const RadiotherapyChoice& rt) {
-  SceneRequest r;
-  r.rtplan_path = rt.rtplan_path;
-  r.beam_filter = rt.beam_filter;
-  r.arc = rt.arc;
-  r.beams = rt.beams;
-  r.beam_styles = rt.beam_styles;
-  r.spheres = rt.spheres;
-  r.rtstruct_path = rt.rtstruct_path;
-  r.roi_filter = rt.roi_filter;
-  r.rtstruct_surfaces = rt.rtstruct_surfaces;
-  return r;
-}
-
-}  // namespace
-
 Result<SceneDescription> describe_request(const SceneRequest& request) {
   SceneDescription d;
   d.demo = request.demo;
@@ -64,16 +45,7 @@ Result<SceneDescription> describe_request(const SceneRequest& request) {
     d.objects.push_back(std::move(o));
   }
   if (request.background) d.background = *request.background;
-  RadiotherapyChoice& rt = d.radiotherapy;
-  rt.rtplan_path = request.rtplan_path;
-  rt.beam_filter = request.beam_filter;
-  rt.arc = request.arc;
-  rt.beams = request.beams;
-  rt.beam_styles = request.beam_styles;
-  rt.spheres = request.spheres;
-  rt.rtstruct_path = request.rtstruct_path;
-  rt.roi_filter = request.roi_filter;
-  rt.rtstruct_surfaces = request.rtstruct_surfaces;
+  d.radiotherapy = request.radiotherapy;
   return d;
 }
 
@@ -228,7 +200,7 @@ Result<LoadedScene> load_scene(SceneDescription& description, const LoadControl*
   compose_scene(d, out.objects, out.scene);
   if (!d.radiotherapy.empty()) {
     const std::size_t placed = out.scene.meshes.size();
-    if (auto st = add_radiotherapy(out.scene, radiotherapy_request(d.radiotherapy)); !st) return st.error_value();
+    if (auto st = add_radiotherapy(out.scene, d.radiotherapy); !st) return st.error_value();
     for (std::size_t i = placed; i < out.scene.meshes.size(); ++i)
       if (out.scene.meshes[i].beam < 0) out.rt_meshes.push_back(out.scene.meshes[i]);
     out.beams = out.scene.beams;

@@ -147,28 +147,28 @@ std::vector<OptionSpec> make_specs() {
                }});
   s.push_back({"--rtplan", "rtplan_path", "FILE", "RT Plan (DICOM RTPLAN): show its beams; see docs/radiotherapy.md",
                [](RenderJob& j, const std::string& v) {
-                 j.scene.rtplan_path = v;
+                 j.scene.radiotherapy.rtplan_path = v;
                  return std::string();
                }});
   s.push_back({"--beam-filter", "beam_filter", "NAMES", "beams of the --rtplan to show: names or numbers, comma separated",
                [](RenderJob& j, const std::string& v) {
                  if (v.empty()) return std::string("expected beam names or numbers");
-                 j.scene.beam_filter = v;
+                 j.scene.radiotherapy.beam_filter = v;
                  return std::string();
                }});
   s.push_back({"--arc", "arc", nullptr, "dynamic beams (arcs, sliding MLC) swept through all their control points "
                "(default: the first)",
                [](RenderJob& j, const std::string&) {
-                 j.scene.arc = true;
+                 j.scene.radiotherapy.arc = true;
                  return std::string();
                }});
   s.push_back({"--beam", "beams", "gantry=G,collimator=C,couch=T,iso=x,y,z,jaws=x1,x2,y1,y2[,sad=S][,color=#RRGGBB][,name=N]",
                "add a beam by its IEC 61217 numbers (deg, mm; also position=HFS.., surface=on|off, "
                "highlight=on|off, opacity=A, tint=S); repeatable",
                [](RenderJob& j, const std::string& v) {
-                 auto beam = parse_beam_spec(v, int(j.scene.beams.size()) + 1);
+                 auto beam = parse_beam_spec(v, int(j.scene.radiotherapy.beams.size()) + 1);
                  if (!beam) return beam.error();
-                 j.scene.beams.push_back(std::move(beam.value()));
+                 j.scene.radiotherapy.beams.push_back(std::move(beam.value()));
                  return std::string();
                }});
   s.push_back({"--beam-style", "beam_styles", "[BEAM:]color=#RRGGBB,surface=on|off,opacity=A,highlight=on|off,tint=S",
@@ -177,7 +177,7 @@ std::vector<OptionSpec> make_specs() {
                [](RenderJob& j, const std::string& v) {
                  auto style = parse_beam_style(v);
                  if (!style) return style.error();
-                 j.scene.beam_styles.push_back(std::move(style.value()));
+                 j.scene.radiotherapy.beam_styles.push_back(std::move(style.value()));
                  return std::string();
                }});
   s.push_back({"--sphere", "spheres", "center=x,y,z,radius=r[,color=#RRGGBB][,opacity=a]",
@@ -185,26 +185,26 @@ std::vector<OptionSpec> make_specs() {
                [](RenderJob& j, const std::string& v) {
                  auto sphere = parse_sphere_spec(v);
                  if (!sphere) return sphere.error();
-                 j.scene.spheres.push_back(sphere.value());
+                 j.scene.radiotherapy.spheres.push_back(sphere.value());
                  return std::string();
                }});
   s.push_back({"--rtstruct", "rtstruct_path", "FILE", "RT Structure Set (DICOM RTSTRUCT): its ROIs as labels on the "
                "--volume's grid",
                [](RenderJob& j, const std::string& v) {
-                 j.scene.rtstruct_path = v;
+                 j.scene.radiotherapy.rtstruct_path = v;
                  return std::string();
                }});
   s.push_back({"--rtstruct-surfaces", "rtstruct_surfaces", nullptr, "draw the --rtstruct ROIs as smooth translucent "
                "surfaces instead of labels",
                [](RenderJob& j, const std::string&) {
-                 j.scene.rtstruct_surfaces = true;
+                 j.scene.radiotherapy.rtstruct_surfaces = true;
                  return std::string();
                }});
   s.push_back({"--roi", "roi_filter", "NAMES", "ROIs of the --rtstruct to draw: names or numbers, comma separated "
                "(default: all with contours but EXTERNAL)",
                [](RenderJob& j, const std::string& v) {
                  if (v.empty()) return std::string("expected ROI names or numbers");
-                 j.scene.roi_filter = v;
+                 j.scene.radiotherapy.roi_filter = v;
                  return std::string();
                }});
   s.push_back({"--background", "background", "#RRGGBB", "background colour (default #000000)",

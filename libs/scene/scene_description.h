@@ -79,23 +79,6 @@ struct RenderChoices {
   bool operator==(const RenderChoices&) const = default;
 };
 
-// The radiotherapy part: the plan's beams and manual beams with their styles, target spheres, the
-// structure set, as the request's fields of the same names (io/rt_scene loads them).
-struct RadiotherapyChoice {
-  std::string rtplan_path;
-  std::string beam_filter;
-  bool arc = false;
-  std::vector<ManualBeam> beams;
-  std::vector<std::pair<std::string, BeamStyle>> beam_styles;
-  std::vector<TargetSphere> spheres;
-  std::string rtstruct_path;
-  std::string roi_filter;
-  bool rtstruct_surfaces = false;
-
-  bool empty() const { return *this == RadiotherapyChoice{}; }
-  bool operator==(const RadiotherapyChoice&) const = default;
-};
-
 struct SceneDescription {
   bool demo = false;         // the embedded demo volume (and its objects, demo-shaped)
   std::string volume_path;   // DICOM folder or file, NIfTI, MetaImage; empty: none (or demo)

@@ -47,17 +47,9 @@ struct TargetSphere {
   bool operator==(const TargetSphere&) const = default;
 };
 
-struct SceneRequest {
-  std::string volume_path;        // empty: no volume (unless demo); file or DICOM folder
-  std::string series_uid;         // DICOM series (or "UID#n" stack) to load; empty: the only one
-  bool strict_spacing = false;    // refuse variable DICOM slice spacing instead of resampling it
-  std::vector<MeshRequest> meshes;
-  std::string transfer_function_path;  // a preset name (ct-bone, ...) or a JSON file; empty: default
-  std::optional<double> window, level;  // remap the table, or a greyscale ramp (see classification.h)
-  std::string labels_path;              // label volume (NIfTI), resampled onto the volume's grid
-  std::string label_table_path;         // JSON, or mricron .txt (+ .lut) / .lut; empty: see loader
-  std::optional<glm::vec3> background;  // 0..1; default black
-  // Radiotherapy (see scene/beam.h, io/rt_plan.h, io/rt_struct.h).
+// The radiotherapy part of a scene (see scene/beam.h, io/rt_plan.h, io/rt_struct.h; io/rt_scene
+// loads it): the same in a request and in a scene description.
+struct RadiotherapyChoice {
   std::string rtplan_path;        // RT Plan whose beams are shown
   std::string beam_filter;        // beams of the plan to show (names or numbers); empty: all
   bool arc = false;               // dynamic beams swept through all control points
@@ -69,6 +61,22 @@ struct SceneRequest {
   std::string rtstruct_path;      // RT Structure Set drawn on the volume's grid
   std::string roi_filter;         // ROIs to draw (names or numbers); empty: all but EXTERNAL
   bool rtstruct_surfaces = false; // ROIs as smooth surfaces instead of labels
+
+  bool empty() const { return *this == RadiotherapyChoice{}; }
+  bool operator==(const RadiotherapyChoice&) const = default;
+};
+
+struct SceneRequest {
+  std::string volume_path;        // empty: no volume (unless demo); file or DICOM folder
+  std::string series_uid;         // DICOM series (or "UID#n" stack) to load; empty: the only one
+  bool strict_spacing = false;    // refuse variable DICOM slice spacing instead of resampling it
+  std::vector<MeshRequest> meshes;
+  std::string transfer_function_path;  // a preset name (ct-bone, ...) or a JSON file; empty: default
+  std::optional<double> window, level;  // remap the table, or a greyscale ramp (see classification.h)
+  std::string labels_path;              // label volume (NIfTI), resampled onto the volume's grid
+  std::string label_table_path;         // JSON, or mricron .txt (+ .lut) / .lut; empty: see loader
+  std::optional<glm::vec3> background;  // 0..1; default black
+  RadiotherapyChoice radiotherapy;
   bool demo = false;              // the embedded demo scene; files given are added to it
 };
 

@@ -55,10 +55,10 @@ test::PlanSpec two_beam_plan(const std::string& iso = "0\\0\\0") {
 TEST(RtScene, PlanStructuresAndSphereOnTheCt) {
   SceneRequest r;
   r.volume_path = ct_series("ct");
-  r.rtplan_path = plan_file("two_beams", two_beam_plan());
+  r.radiotherapy.rtplan_path = plan_file("two_beams", two_beam_plan());
   BeamStyle tint;
   tint.tint_strength = 0.5f;
-  r.beam_styles.push_back({"", tint});
+  r.radiotherapy.beam_styles.push_back({"", tint});
   test::StructSpec structures;
   test::StructRoi ptv;
   ptv.name = "PTV";
@@ -67,8 +67,8 @@ TEST(RtScene, PlanStructuresAndSphereOnTheCt) {
   structures.rois = {ptv};
   const fs::path rs = fs::temp_directory_path() / "rvx_rt_scene_test" / "rs.dcm";
   test::write_rt_struct(rs.string(), structures);
-  r.rtstruct_path = rs.string();
-  r.spheres.push_back({{0, 0, 0}, 15.0, std::nullopt, std::nullopt});
+  r.radiotherapy.rtstruct_path = rs.string();
+  r.radiotherapy.spheres.push_back({{0, 0, 0}, 15.0, std::nullopt, std::nullopt});
   auto scene = load_scene(r);
   ASSERT_TRUE(scene) << scene.error();
   ASSERT_EQ(scene->beams.size(), 2u);
@@ -111,11 +111,11 @@ TEST(RtScene, ManualBeamsTakeTheirOwnStyleOverTheScenes) {
   cp.collimator_deg = 10;
   m.beam.control_points = {cp};
   m.style.color = glm::vec3(1, 0, 1);
-  r.beams = {m};
+  r.radiotherapy.beams = {m};
   BeamStyle all;
   all.color = glm::vec3(0, 0, 1);
   all.surface = false;
-  r.beam_styles.push_back({"", all});
+  r.radiotherapy.beam_styles.push_back({"", all});
   auto scene = load_scene(r);
   ASSERT_TRUE(scene) << scene.error();
   ASSERT_EQ(scene->beams.size(), 1u);
@@ -137,12 +137,12 @@ TEST(RtScene, RefusalsNameTheFileAndTheProblem) {
   auto other_frame = two_beam_plan();
   other_frame.frame_of_reference_uid = "1.2.3.4.5";
   const std::string plan_other = plan_file("other_frame", other_frame);
-  std::string e = error_of([&](SceneRequest& r) { r.rtplan_path = plan_other; });
+  std::string e = error_of([&](SceneRequest& r) { r.radiotherapy.rtplan_path = plan_other; });
   EXPECT_NE(e.find(plan_other), std::string::npos) << e;
   EXPECT_NE(e.find("frame of reference 1.2.3.4.5"), std::string::npos) << e;
 
   const std::string far = plan_file("far", two_beam_plan("5000000\\0\\0"));
-  e = error_of([&](SceneRequest& r) { r.rtplan_path = far; });
+  e = error_of([&](SceneRequest& r) { r.radiotherapy.rtplan_path = far; });
   EXPECT_NE(e.find(far), std::string::npos) << e;
   EXPECT_NE(e.find("outside the volume"), std::string::npos) << e;
 
@@ -155,18 +155,18 @@ TEST(RtScene, RefusalsNameTheFileAndTheProblem) {
   rs.rois = {roi};
   const fs::path rs_path = fs::temp_directory_path() / "rvx_rt_scene_test" / "rs_other.dcm";
   test::write_rt_struct(rs_path.string(), rs);
-  e = error_of([&](SceneRequest& r) { r.rtstruct_path = rs_path.string(); });
+  e = error_of([&](SceneRequest& r) { r.radiotherapy.rtstruct_path = rs_path.string(); });
   EXPECT_NE(e.find(rs_path.string()), std::string::npos) << e;
   EXPECT_NE(e.find("the structure set is in frame of reference 9.9.9"), std::string::npos) << e;
   rs.frame_of_reference_uid = kFrame;
   rs.rois[0].frame_of_reference_uid = "9.9.8";
   const fs::path roi_path = fs::temp_directory_path() / "rvx_rt_scene_test" / "roi_other.dcm";
   test::write_rt_struct(roi_path.string(), rs);
-  e = error_of([&](SceneRequest& r) { r.rtstruct_path = roi_path.string(); });
+  e = error_of([&](SceneRequest& r) { r.radiotherapy.rtstruct_path = roi_path.string(); });
   EXPECT_NE(e.find("ROI 'GTV' is in frame of reference 9.9.8"), std::string::npos) << e;
 
   SceneRequest no_volume;
-  no_volume.rtstruct_path = rs_path.string();
+  no_volume.radiotherapy.rtstruct_path = rs_path.string();
   auto s = load_scene(no_volume);
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().find("there is none (volume_path)"), std::string::npos) << s.error();
@@ -179,16 +179,16 @@ TEST(RtScene, RefusalsNameTheFileAndTheProblem) {
     cp.x1_mm = 40;
     cp.x2_mm = -40;
     m.beam.control_points = {cp};
-    r.beams = {m};
+    r.radiotherapy.beams = {m};
   });
   EXPECT_NE(e.find("beam 0 'bad': jaw X1 (40 mm) lies past X2"), std::string::npos) << e;
-  e = error_of([&](SceneRequest& r) { r.spheres.push_back({{0, 0, 0}, -3.0, std::nullopt, std::nullopt}); });
+  e = error_of([&](SceneRequest& r) { r.radiotherapy.spheres.push_back({{0, 0, 0}, -3.0, std::nullopt, std::nullopt}); });
   EXPECT_NE(e.find("sphere 1: radius"), std::string::npos) << e;
 }
 
 TEST(RtScene, BeamsWithoutAVolumeSpanTheirIsocentre) {
   SceneRequest r;
-  r.rtplan_path = RVX_TESTDATA_DIR "/rt/24mm_x_20mm_rectangle.dcm";
+  r.radiotherapy.rtplan_path = RVX_TESTDATA_DIR "/rt/24mm_x_20mm_rectangle.dcm";
   auto scene = load_scene(r);
   ASSERT_TRUE(scene) << scene.error();
   ASSERT_EQ(scene->meshes.size(), 1u);
