@@ -124,6 +124,7 @@ void RenderController::run() {
       }
       voxels.swap(voxels_);
     }
+    job.taken = SteadyClock::now();
     for (auto& v : voxels) {
       if (v->replace_volume) scene_.volume = std::move(v->volume);
       if (v->replace_labels) scene_.labels = std::move(v->labels);
@@ -189,6 +190,7 @@ void RenderController::render_view(const Job& job, const RenderSettings& base) {
   FrameInfo info;
   info.request = job.id;
   info.requested = job.requested;
+  info.started = job.taken;
   info.camera = full;
   info.pixel_size_mm = pixel_size_mm(full);
 
@@ -216,6 +218,7 @@ void RenderController::render_view(const Job& job, const RenderSettings& base) {
     p.kind = FrameInfo::Kind::preview;
     p.preview_factor = f;
     p.fraction_done = 0.0;
+    p.posted = SteadyClock::now();
     QMetaObject::invokeMethod(this, [this, img = display_, p] { Q_EMIT frameReady(img, p); }, Qt::QueuedConnection);
     if (job.mode == Mode::preview_only) return;
     std::lock_guard<std::mutex> lock(mutex_);
@@ -256,6 +259,7 @@ void RenderController::render_view(const Job& job, const RenderSettings& base) {
       p.width = full.width;
       p.height = full.height;
       p.fraction_done = total_tiles ? double(tiles_done) / double(total_tiles) : 1.0;
+      p.posted = now;
       QMetaObject::invokeMethod(this, [this, img = display_.copy(), p] { Q_EMIT frameReady(img, p); },
                                 Qt::QueuedConnection);
     }
@@ -271,6 +275,7 @@ void RenderController::render_view(const Job& job, const RenderSettings& base) {
   fill_info(info, *stats);
   info.kind = FrameInfo::Kind::full;
   info.fraction_done = 1.0;
+  info.posted = SteadyClock::now();
   QMetaObject::invokeMethod(this, [this, img = display_, info] { Q_EMIT frameReady(img, info); },
                             Qt::QueuedConnection);
 }

@@ -39,6 +39,9 @@ struct FrameInfo {
   Kind kind = Kind::full;
   std::uint64_t request = 0;
   SteadyClock::time_point requested{};  // when the interaction that asked for it happened
+  // When the worker took the request, and when it handed this frame to the UI thread (for the
+  // interaction bench's breakdown of the latency).
+  SteadyClock::time_point started{}, posted{};
   int width = 0, height = 0;            // of the frame rendered (a preview's is reduced)
   int preview_factor = 1;
   double fraction_done = 1.0;           // partial frames: the share of tiles finished
@@ -86,7 +89,7 @@ class RenderController : public QObject {
     std::uint64_t id = 0;
     bool offscreen = false;
     Mode mode = Mode::preview_then_full;
-    SteadyClock::time_point requested{};
+    SteadyClock::time_point requested{}, taken{};  // taken: by the worker
     SceneDescription description;
     std::vector<std::shared_ptr<const TriangleMesh>> geometry;
     std::vector<Beam> beams;

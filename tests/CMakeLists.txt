@@ -117,6 +117,10 @@ if(RVX_BUILD_GUI)
   add_dependencies(gui_window_tests rvx)
   gtest_discover_tests(gui_window_tests DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  # The interaction bench runs end to end on the paper scene (a short drag); it reports timings
+  # and asserts none (docs/interaction.md). Slow: it loads Colin27 and makes the head mesh.
+  add_test(NAME InteractionBench.Runs COMMAND rendervox_interaction_bench --drags 1 --moves 10)
+  set_tests_properties(InteractionBench.Runs PROPERTIES LABELS slow TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 
 # Robustness corpus (issue 14): truncated, bit-flipped and hand-made files through rvx.
