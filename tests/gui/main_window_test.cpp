@@ -312,9 +312,13 @@ TEST_F(Window, ExportsAnnotatedPngAndSecondaryCapture) {
   const std::string report = dir_ + "/dciodvfy.txt";
   std::system(("dciodvfy -new " + dicom.path + " >" + report + " 2>&1").c_str());
   std::ifstream rep(report);
-  std::string line, errors;
-  while (std::getline(rep, line))
+  std::string line, errors, all;
+  while (std::getline(rep, line)) {
+    all += line + "\n";
     if (line.rfind("Error", 0) == 0) errors += line + "\n";
+  }
+  // dciodvfy names the IOD it checked against: it read the file as a Secondary Capture image.
+  EXPECT_NE(all.find("SCImage"), std::string::npos) << all;
   EXPECT_TRUE(errors.empty()) << errors;
 }
 
@@ -420,8 +424,20 @@ TEST_F(Window, RtPlanAddsBeamsThatThePanelStylesAndTheSceneKeeps) {
   table->item(0, BeamsPanel::kSurface)->setCheckState(Qt::Unchecked);
   EXPECT_FALSE(w_->model()->beams()[0].show_surface);
   EXPECT_TRUE(w_->model()->beams()[1].show_surface);
+  const QImage surface_off = settle(*w_);
+  EXPECT_GT(differing_pixels(surface_off, with_beams), 10u);
+
+  // The LAT beam's highlight toggled: the anatomy it crosses is tinted (or no longer), the image
+  // changes, the choice is in the scene.
+  const bool highlighted = w_->model()->beams()[1].highlight;
+  QTableWidgetItem* highlight = table->item(1, BeamsPanel::kHighlight);
+  ASSERT_NE(highlight, nullptr);
+  EXPECT_EQ(highlight->checkState() == Qt::Checked, highlighted);
+  highlight->setCheckState(highlighted ? Qt::Unchecked : Qt::Checked);
+  EXPECT_EQ(w_->model()->beams()[1].highlight, !highlighted);
+  EXPECT_EQ(w_->model()->beams()[0].highlight, highlighted);
   const QImage styled = settle(*w_);
-  EXPECT_GT(differing_pixels(styled, with_beams), 10u);
+  EXPECT_GT(differing_pixels(styled, surface_off), 10u);
 
   // Saved and opened again (the plan read anew, the style applied): the same frame; rvx renders
   // the scene file to the same pixels.
@@ -442,6 +458,7 @@ TEST_F(Window, RtPlanAddsBeamsThatThePanelStylesAndTheSceneKeeps) {
   ASSERT_TRUE(w_->last_error().isEmpty()) << w_->last_error().toStdString();
   ASSERT_EQ(w_->model()->beams().size(), 2u);
   EXPECT_FALSE(w_->model()->beams()[0].show_surface);
+  EXPECT_EQ(w_->model()->beams()[1].highlight, !highlighted);
   EXPECT_EQ(differing_pixels(settle(*w_), styled), 0u);
 
   // A plan of another image set is refused by name; the scene stays.
