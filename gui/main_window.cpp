@@ -543,6 +543,14 @@ void MainWindow::load_description(const SceneDescription& description, const QSt
           if (fit_viewport && isVisible() && view_->size() != want && !isMaximized() && !isFullScreen())
             resize(size() + (want - view_->size()));
           model_->set_viewport(int(view_->width() * dpr), int(view_->height() * dpr));
+          // The tabbed panel in front is the one for what the scene brings: its beams, else its
+          // labels, else its objects.
+          const SceneDescription& now = model_->description();
+          const char* dock = !model_->beams().empty() ? "beamsDock"
+                             : !now.labels.path.empty() || !now.radiotherapy.rtstruct_path.empty() ? "segmentationDock"
+                             : !now.objects.empty() ? "objectsDock"
+                                                    : "segmentationDock";
+          if (auto* d = findChild<QDockWidget*>(dock)) d->raise();
           if (then) then();
           statusBar()->showMessage(tr("Opened %1").arg(what), 5000);
         }

@@ -79,6 +79,20 @@ TEST(RvxBench, MissingDataNamesTheFileAndWritesNoJson) {
   EXPECT_FALSE(std::filesystem::exists(json));
 }
 
+// --head-mesh checks its output before any work, and names the missing data.
+TEST(RvxBench, HeadMeshOutputAndMissingData) {
+  const RvxRun ext = run_rvx("bench paper --head-mesh head.txt");
+  EXPECT_EQ(ext.exit_code, 1);
+  EXPECT_NE(ext.err.find("--head-mesh must end in"), std::string::npos) << ext.err;
+  EXPECT_NE(run_rvx("bench paper --head-mesh /nonexistent/dir/head.off").err.find("does not exist"), std::string::npos);
+  const auto out = std::filesystem::temp_directory_path() / "rvx_bench_cli_head.off";
+  std::filesystem::remove(out);
+  const RvxRun missing = run_rvx("bench paper --data /nonexistent/templates --head-mesh " + out.string());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("/nonexistent/templates/ch2.nii.gz"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 // Counts are whole decimal numbers: trailing junk, signs, hexadecimal and fractions are refused
 // before any work.
 TEST(RvxBench, StrictThreadCount) {
