@@ -1,6 +1,7 @@
 #include "gui/application.h"
 
 #include <QApplication>
+#include <QIcon>
 #include <QMessageBox>
 #include <QTimer>
 
@@ -46,6 +47,10 @@ int run_application(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setApplicationName("RenderVox");
   QApplication::setOrganizationName("RenderVox");
+  // The installed rendervox.desktop and its hicolor icon: the shell names and shows the windows by
+  // them (the SVG icon needs Qt's SVG plugin, which the package recommends; without it, no icon).
+  QGuiApplication::setDesktopFileName("rendervox");
+  QApplication::setWindowIcon(QIcon::fromTheme("rendervox"));
   std::vector<std::string> args(argv + 1, argv + argc);
   for (const auto& a : args)
     if (a == "--help" || a == "-h") {

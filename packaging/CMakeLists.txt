@@ -12,7 +12,9 @@ set(CPACK_GENERATOR "TGZ;DEB")
 # never installed, so Embree is not a dependency.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins")
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "mricron-data, dicom3tools")
+# mricron-data: the Colin27 templates of the paper scene and the examples; dicom3tools: dciodvfy for
+# checking exported Secondary Captures; libqt6svg6: Qt's SVG icon engine, for the window icon.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "mricron-data, dicom3tools, libqt6svg6")
 set(CPACK_DEBIAN_PACKAGE_SECTION "science")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 install(FILES rendervox.desktop DESTINATION share/applications)

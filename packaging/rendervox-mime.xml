@@ -12,8 +12,8 @@
     <glob pattern="*.nii"/>
     <glob pattern="*.nii.gz" weight="60"/>
     <magic priority="50">
-      <match type="string" offset="344" value="n+1&#0;"/>
-      <match type="string" offset="344" value="ni1&#0;"/>
+      <match type="string" offset="344" value="n+1\0"/>
+      <match type="string" offset="344" value="ni1\0"/>
     </magic>
   </mime-type>
   <mime-type type="image/x-metaimage">

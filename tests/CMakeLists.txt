@@ -136,6 +136,16 @@ rvx_test(robustness_cli_tests SOURCES apps/rvx_robustness_cli_test.cpp
          LIBS rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 add_dependencies(robustness_cli_tests rvx)
 
+# The package's desktop integration (MIME types, desktop file, icon) and the installed
+# executables' libraries (no Embree).
+set(rvx_installed_executables $<TARGET_FILE:rvx>)
+if(RVX_BUILD_GUI)
+  list(APPEND rvx_installed_executables $<TARGET_FILE:rendervox>)
+endif()
+add_test(NAME Packaging.DesktopIntegration
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/packaging/check_desktop_integration.py
+                 ${PROJECT_SOURCE_DIR} ${rvx_installed_executables})
+
 # The sanitizer stage's executables, the fuzz corpora's replays (fuzz/) included.
 get_property(rvx_sanitize_tests GLOBAL PROPERTY RVX_SANITIZE_TESTS)
 add_custom_target(sanitize_tests DEPENDS ${rvx_sanitize_tests} ${RVX_FUZZ_REPLAYS})
