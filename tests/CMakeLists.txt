@@ -117,6 +117,10 @@ if(RVX_BUILD_GUI)
   add_dependencies(gui_window_tests rvx)
   gtest_discover_tests(gui_window_tests DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  # The interaction bench runs end to end on the paper scene (a short drag); it reports timings
+  # and asserts none (docs/interaction.md). Slow: it loads Colin27 and makes the head mesh.
+  add_test(NAME InteractionBench.Runs COMMAND rendervox_interaction_bench --drags 1 --moves 10)
+  set_tests_properties(InteractionBench.Runs PROPERTIES LABELS slow TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 
 # Robustness corpus (issue 14): truncated, bit-flipped and hand-made files through rvx.
@@ -131,6 +135,16 @@ add_test(NAME Architecture.IncludeRules
 rvx_test(robustness_cli_tests SOURCES apps/rvx_robustness_cli_test.cpp
          LIBS rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 add_dependencies(robustness_cli_tests rvx)
+
+# The package's desktop integration (MIME types, desktop file, icon) and the installed
+# executables' libraries (no Embree).
+set(rvx_installed_executables $<TARGET_FILE:rvx>)
+if(RVX_BUILD_GUI)
+  list(APPEND rvx_installed_executables $<TARGET_FILE:rendervox>)
+endif()
+add_test(NAME Packaging.DesktopIntegration
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/packaging/check_desktop_integration.py
+                 ${PROJECT_SOURCE_DIR} ${rvx_installed_executables})
 
 # The sanitizer stage's executables, the fuzz corpora's replays (fuzz/) included.
 get_property(rvx_sanitize_tests GLOBAL PROPERTY RVX_SANITIZE_TESTS)
