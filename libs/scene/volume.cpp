@@ -5,9 +5,6 @@
 #include <limits>
 #include <sstream>
 #include <type_traits>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace rvx {
 
@@ -73,48 +70,6 @@ double Volume::value(int i, int j, int k) const {
   return std::visit([idx](const auto& v) { return double(v[idx]); }, voxels);
 }
 
-namespace {
-
-// Minimum and maximum of n > 0 integers, 16 bytes at a time with SSE2 (GCC does not vectorise
-// this reduction for 8- and 16-bit types): it runs once per loaded volume, over up to 10^8
-// voxels, and one voxel at a time it was ~2 ns a voxel.
-template <class T>
-std::pair<double, double> integer_range(const T* x, std::size_t n) {
-  T lo = x[0], hi = x[0];
-  std::size_t i = 0;
-#if defined(__SSE2__)
-  constexpr std::size_t lanes = 16 / sizeof(T);
-  if (n >= lanes) {
-    auto load = [&](std::size_t at) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(x + at)); };
-    // uint16 is ordered as int16 after flipping the sign bit (SSE2 has no unsigned 16-bit min).
-    const __m128i flip = _mm_set1_epi16(std::is_same_v<T, std::uint16_t> ? std::int16_t(0x8000) : 0);
-    __m128i vlo = _mm_xor_si128(load(0), flip), vhi = vlo;
-    for (; i + lanes <= n; i += lanes) {
-      const __m128i a = _mm_xor_si128(load(i), flip);
-      if constexpr (std::is_same_v<T, std::uint8_t>) {
-        vlo = _mm_min_epu8(vlo, a);
-        vhi = _mm_max_epu8(vhi, a);
-      } else {
-        vlo = _mm_min_epi16(vlo, a);
-        vhi = _mm_max_epi16(vhi, a);
-      }
-    }
-    alignas(16) T l[lanes], h[lanes];
-    _mm_store_si128(reinterpret_cast<__m128i*>(l), _mm_xor_si128(vlo, flip));
-    _mm_store_si128(reinterpret_cast<__m128i*>(h), _mm_xor_si128(vhi, flip));
-    lo = *std::min_element(l, l + lanes);
-    hi = *std::max_element(h, h + lanes);
-  }
-#endif
-  for (; i < n; ++i) {
-    lo = std::min(lo, x[i]);
-    hi = std::max(hi, x[i]);
-  }
-  return {double(lo), double(hi)};
-}
-
-}  // namespace
-
 std::pair<double, double> Volume::value_range() const {
   return std::visit(
       [](const auto& v) -> std::pair<double, double> {
@@ -128,7 +83,8 @@ std::pair<double, double> Volume::value_range() const {
           if (lo > hi) return {0.0, 0.0};
           return {double(lo), double(hi)};
         } else {
-          return integer_range(v.data(), v.size());
+          auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+          return {double(*lo), double(*hi)};
         }
       },
       voxels);
