@@ -42,6 +42,9 @@ BeamsPanel::BeamsPanel(SceneModel* model, QWidget* parent) : QWidget(parent), mo
   table_->setHorizontalHeaderLabels({QString(), tr("Beam"), tr("Gantry"), tr("Couch"), tr("Surface"), tr("Highlight"),
                                      tr("Opacity")});
   table_->verticalHeader()->hide();
+  // Every column as wide as its content (the colour swatch, angles and check boxes are narrow), so
+  // the whole row fits the dock; the name takes what is left.
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setSectionResizeMode(kName, QHeaderView::Stretch);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   layout->addWidget(table_, 1);
