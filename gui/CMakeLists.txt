@@ -9,6 +9,7 @@ add_library(rvx_gui
   render_controller.h render_controller.cpp
   render_view.h render_view.cpp
   overlay.h overlay.cpp
+  colours.h colours.cpp
   transfer_function_editor.h transfer_function_editor.cpp
   classification_panel.h classification_panel.cpp
   segmentation_panel.h segmentation_panel.cpp

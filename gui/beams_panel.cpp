@@ -1,6 +1,7 @@
 #include "gui/beams_panel.h"
 
-#include <QColorDialog>
+#include "gui/colours.h"
+
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -12,12 +13,6 @@
 
 namespace rvx::gui {
 namespace {
-
-QIcon swatch(const glm::vec3& rgb) {
-  QPixmap pm(14, 14);
-  pm.fill(QColor::fromRgbF(rgb.r, rgb.g, rgb.b));
-  return QIcon(pm);
-}
 
 // The style that gives `beam` its current look, every field set.
 BeamStyle style_of(const Beam& beam) {
@@ -57,9 +52,8 @@ BeamsPanel::BeamsPanel(SceneModel* model, QWidget* parent) : QWidget(parent), mo
     const auto& beams = model_->beams();
     if (row < 0 || std::size_t(row) >= beams.size()) return;
     const glm::vec3 c = beams[std::size_t(row)].color;
-    const QColor chosen = QColorDialog::getColor(QColor::fromRgbF(c.r, c.g, c.b), this, tr("Beam colour"));
-    if (chosen.isValid())
-      edit_beam(row, [&](BeamStyle& s) { s.color = glm::vec3(chosen.redF(), chosen.greenF(), chosen.blueF()); });
+    if (const auto chosen = pick_colour(c, this, tr("Beam colour")))
+      edit_beam(row, [&](BeamStyle& s) { s.color = *chosen; });
   });
   connect(model_, &SceneModel::changed, this, &BeamsPanel::refresh);
   refresh(kAll);

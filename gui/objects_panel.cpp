@@ -1,6 +1,7 @@
 #include "gui/objects_panel.h"
 
-#include <QColorDialog>
+#include "gui/colours.h"
+
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -14,12 +15,6 @@
 
 namespace rvx::gui {
 namespace {
-
-QIcon swatch(const glm::vec3& rgb) {
-  QPixmap pm(14, 14);
-  pm.fill(QColor::fromRgbF(rgb.r, rgb.g, rgb.b));
-  return QIcon(pm);
-}
 
 QDoubleSpinBox* spin(double lo, double hi, int decimals, const QString& suffix, double step) {
   auto* s = new QDoubleSpinBox;
@@ -104,9 +99,8 @@ ObjectsPanel::ObjectsPanel(SceneModel* model, QWidget* parent) : QWidget(parent)
     const int row = list_->currentRow();
     if (row < 0) return;
     const glm::vec3 c = model_->description().objects[std::size_t(row)].color.value_or(glm::vec3(0.9f));
-    const QColor chosen = QColorDialog::getColor(QColor::fromRgbF(c.r, c.g, c.b), this, tr("Object colour"));
-    if (chosen.isValid())
-      edit_selected([&](SceneObject& o) { o.color = glm::vec3(chosen.redF(), chosen.greenF(), chosen.blueF()); });
+    if (const auto chosen = pick_colour(c, this, tr("Object colour")))
+      edit_selected([&](SceneObject& o) { o.color = *chosen; });
   });
   connect(opacity_, &QDoubleSpinBox::valueChanged, this,
           [this](double a) { edit_selected([&](SceneObject& o) { o.opacity = float(a); }); });
@@ -162,7 +156,7 @@ void ObjectsPanel::show_selected() {
     blocks.emplace_back(w);
   const glm::vec3 c = o.color.value_or(glm::vec3(0.9f));
   colour_->setIcon(swatch(c));
-  colour_->setText(QColor::fromRgbF(c.r, c.g, c.b).name());
+  colour_->setText(to_qcolor(c).name());
   opacity_->setValue(o.opacity.value_or(1.f));
   const bool sphere = o.shape == SceneObject::Shape::sphere;
   radius_->setEnabled(sphere);

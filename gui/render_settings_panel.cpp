@@ -1,7 +1,8 @@
 #include "gui/render_settings_panel.h"
 
+#include "gui/colours.h"
+
 #include <QCheckBox>
-#include <QColorDialog>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -68,9 +69,8 @@ RenderSettingsPanel::RenderSettingsPanel(SceneModel* model, QWidget* parent) : Q
   for (QDoubleSpinBox* s : {fov_, step_, ert_}) connect(s, &QDoubleSpinBox::valueChanged, this, &RenderSettingsPanel::store);
   for (QCheckBox* c : {ess_, opacity_correction_}) connect(c, &QCheckBox::toggled, this, &RenderSettingsPanel::store);
   connect(background_, &QPushButton::clicked, this, [this] {
-    const glm::vec3 b = model_->description().background;
-    const QColor chosen = QColorDialog::getColor(QColor::fromRgbF(b.r, b.g, b.b), this, tr("Background"));
-    if (chosen.isValid()) model_->set_background(glm::vec3(chosen.redF(), chosen.greenF(), chosen.blueF()));
+    if (const auto chosen = pick_colour(model_->description().background, this, tr("Background")))
+      model_->set_background(*chosen);
   });
   connect(model_, &SceneModel::changed, this, &RenderSettingsPanel::refresh);
   refresh(kAll);
@@ -95,7 +95,7 @@ void RenderSettingsPanel::refresh(unsigned parts) {
     ess_->setChecked(d.render.empty_space_skipping);
     opacity_correction_->setChecked(d.render.opacity_correction);
   }
-  const QColor bg = QColor::fromRgbF(d.background.r, d.background.g, d.background.b);
+  const QColor bg = to_qcolor(d.background);
   background_->setText(bg.name());
   QPixmap pm(14, 14);
   pm.fill(bg);

@@ -1,6 +1,7 @@
 #include "gui/segmentation_panel.h"
 
-#include <QColorDialog>
+#include "gui/colours.h"
+
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -16,7 +17,7 @@
 namespace rvx::gui {
 namespace {
 
-QColor colour_of(const glm::vec4& rgba) { return QColor::fromRgbF(rgba.r, rgba.g, rgba.b); }
+QColor colour_of(const glm::vec4& rgba) { return to_qcolor(glm::vec3(rgba)); }
 
 }  // namespace
 
@@ -52,13 +53,9 @@ SegmentationPanel::SegmentationPanel(SceneModel* model, QWidget* parent) : QWidg
   connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int column) {
     if (column != kColour) return;
     const LabelTable& t = *model_->description().labels.table;
-    const QColor chosen = QColorDialog::getColor(colour_of(t.labels[std::size_t(row)].rgba), this, tr("Label colour"));
-    if (!chosen.isValid()) return;
-    edit_label(row, [&](LabelInfo& l) {
-      l.rgba.r = float(chosen.redF());
-      l.rgba.g = float(chosen.greenF());
-      l.rgba.b = float(chosen.blueF());
-    });
+    const auto chosen = pick_colour(glm::vec3(t.labels[std::size_t(row)].rgba), this, tr("Label colour"));
+    if (!chosen) return;
+    edit_label(row, [&](LabelInfo& l) { l.rgba = glm::vec4(*chosen, l.rgba.a); });
   });
   connect(model_, &SceneModel::changed, this, &SegmentationPanel::refresh);
   refresh(kAll);

@@ -1,6 +1,7 @@
 #include "gui/transfer_function_editor.h"
 
-#include <QColorDialog>
+#include "gui/colours.h"
+
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
@@ -14,9 +15,7 @@ namespace {
 constexpr double kPickRadiusPx = 7.0;
 constexpr double kRampHeightPx = 12.0;
 
-QColor colour_of(const glm::vec4& rgba) {
-  return QColor::fromRgbF(std::clamp(rgba.r, 0.f, 1.f), std::clamp(rgba.g, 0.f, 1.f), std::clamp(rgba.b, 0.f, 1.f));
-}
+QColor colour_of(const glm::vec4& rgba) { return to_qcolor(glm::vec3(rgba)); }
 
 }  // namespace
 
@@ -206,11 +205,9 @@ void TransferFunctionEditor::mouseDoubleClickEvent(QMouseEvent* event) {
   if (!hit) return;
   dragging_.reset();
   ControlPoint& cp = table_.points[*hit];
-  const QColor chosen = QColorDialog::getColor(colour_of(cp.rgba), this, tr("Colour of the point"));
-  if (!chosen.isValid()) return;
-  cp.rgba.r = float(chosen.redF());
-  cp.rgba.g = float(chosen.greenF());
-  cp.rgba.b = float(chosen.blueF());
+  const auto chosen = pick_colour(glm::vec3(cp.rgba), this, tr("Colour of the point"));
+  if (!chosen) return;
+  cp.rgba = glm::vec4(*chosen, cp.rgba.a);
   edited();
 }
 
