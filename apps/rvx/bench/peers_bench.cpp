@@ -2,11 +2,14 @@
 
 #include <unistd.h>
 
+#include <tbb/task_arena.h>
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -67,6 +70,14 @@ std::string load_average() {
   std::string a, b, c;
   f >> a >> b >> c;
   return a + " " + b + " " + c;
+}
+
+// CPU time of the calling thread: on the shared machine a wall time is mostly the wait for a
+// core (at load 15 on 2 cores, a thread runs a seventh of the time); CPU time is not.
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
 // --- Our frames -------------------------------------------------------------------------------
@@ -162,9 +173,10 @@ struct Bench {
   void one_time_work(const std::vector<std::pair<std::string, const Volume*>>& volumes) {
     out << "\nOne-time work (medians of " << reps << "; load " << load_average() << ")\n";
     out << cell("volume", 26) << cell("voxels", 12) << cell("type", 8) << cell("bricks", 11) << cell("voxels/ns", 11)
-        << cell("occupancy", 11) << cell("table", 9) << "\n";
+        << cell("1-thread CPU", 14) << cell("voxels/CPU-ns", 15) << cell("occupancy", 11) << cell("table", 9) << "\n";
+    tbb::task_arena one_thread(1);
     for (const auto& [name, v] : volumes) {
-      std::vector<double> bricks, occupancy, lut_ms;
+      std::vector<double> bricks, bricks_cpu, occupancy, lut_ms;
       const TransferFunction table = v->modality == "CT" ? preset("ct-bone", *v) : [&] {
         const auto [lo, hi] = v->value_range();
         return default_transfer_function(lo, hi, v->modality);
@@ -173,6 +185,12 @@ struct Bench {
         auto t = Clock::now();
         const MinMaxBricks b = build_minmax_bricks(*v, nullptr);
         bricks.push_back(ms_since(t));
+        // The same build on one thread, in CPU time: what it costs whatever the machine's load.
+        one_thread.execute([&] {
+          const double c0 = thread_cpu_ms();
+          (void)build_minmax_bricks(*v, nullptr);
+          bricks_cpu.push_back(thread_cpu_ms() - c0);
+        });
         t = Clock::now();
         const ClassificationLut lut(table, 0.5);
         lut_ms.push_back(ms_since(t));
@@ -181,13 +199,15 @@ struct Bench {
         occupancy.push_back(ms_since(t));
       }
       const double voxels = double(v->geometry.voxel_count());
-      const double rate = voxels / (median(bricks) * 1e6);
+      const double rate = voxels / (median(bricks) * 1e6), cpu_rate = voxels / (median(bricks_cpu) * 1e6);
       out << cell(name, 26) << cell(dims_text(v->geometry.dims), 12) << cell(v->datatype_name(), 8)
-          << cell(fmt(median(bricks), 2) + " ms", 11) << cell(fmt(rate, 2), 11) << cell(fmt(median(occupancy), 2) + " ms", 11)
+          << cell(fmt(median(bricks), 2) + " ms", 11) << cell(fmt(rate, 2), 11)
+          << cell(fmt(median(bricks_cpu), 2) + " ms", 14) << cell(fmt(cpu_rate, 2), 15)
+          << cell(fmt(median(occupancy), 2) + " ms", 11)
           << cell(fmt(median(lut_ms), 2) + " ms", 9) << "\n";
       J["one_time"].push_back({{"volume", name}, {"dims", {v->geometry.dims.x, v->geometry.dims.y, v->geometry.dims.z}},
                                {"type", v->datatype_name()}, {"bricks_ms", median(bricks)},
-                               {"voxels_per_ns", rate}, {"occupancy_ms", median(occupancy)}, {"lut_ms", median(lut_ms)}});
+                               {"voxels_per_ns", rate}, {"bricks_cpu_1thread_ms", median(bricks_cpu)}, {"voxels_per_cpu_ns_1thread", cpu_rate}, {"occupancy_ms", median(occupancy)}, {"lut_ms", median(lut_ms)}});
       target("brick build, " + name + " (" + v->datatype_name() + ")", rate, 1.0, false, " voxels/ns");
     }
   }
