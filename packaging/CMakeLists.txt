@@ -17,6 +17,8 @@ set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "mricron-data, dicom3tools, libqt6svg6")
 set(CPACK_DEBIAN_PACKAGE_SECTION "science")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+# Installed executables without symbols (a RelWithDebInfo rvx is ~10x its stripped size).
+set(CPACK_STRIP_FILES ON)
 install(FILES rendervox.desktop DESTINATION share/applications)
 install(FILES rendervox-mime.xml DESTINATION share/mime/packages RENAME rendervox.xml)
 install(FILES rendervox.svg DESTINATION share/icons/hicolor/scalable/apps)
