@@ -81,6 +81,22 @@ TEST(VolumeSampler, EightBitAgreesBitwiseWithFloatAndWithTheDefinition) {
 }
 
 #if defined(__SSE2__)
+// The 8-bit volume (type 0) or the same grid as 16-bit voxels, signed (type 1: values
+// -32000 .. 32000) or unsigned (type 2): the voxel types of the four-lane path.
+Volume four_lane_type(Volume volume, int type) {
+  const auto& bytes = std::get<std::vector<std::uint8_t>>(volume.voxels);
+  if (type == 1) {
+    std::vector<std::int16_t> v(bytes.size());
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::int16_t((int(bytes[i]) - 128) * 250);
+    volume.voxels = std::move(v);
+  } else if (type == 2) {
+    std::vector<std::uint16_t> v(bytes.size());
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::uint16_t(int(bytes[i]) * 257);
+    volume.voxels = std::move(v);
+  }
+  return volume;
+}
+
 // The four-lane path of the compositor (locate4, interpolate4, index4) against the scalar
 // sample position, locate(), interpolate() and index(), lane by lane, bit for bit.
 TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
@@ -90,18 +106,7 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
   const ClassificationLut lut(tf, 0.5);
   for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(9, 1, 4), glm::ivec3(30, 20, 25)})
     for (int type = 0; type < 3; ++type) {
-    Volume volume = u8_volume(dims, rng);
-    const auto& bytes = std::get<std::vector<std::uint8_t>>(volume.voxels);
-    // The same grid as 16-bit voxels, signed (values -32000 .. 32000) and unsigned.
-    if (type == 1) {
-      std::vector<std::int16_t> v(bytes.size());
-      for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::int16_t((int(bytes[i]) - 128) * 250);
-      volume.voxels = std::move(v);
-    } else if (type == 2) {
-      std::vector<std::uint16_t> v(bytes.size());
-      for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::uint16_t(int(bytes[i]) * 257);
-      volume.voxels = std::move(v);
-    }
+    const Volume volume = four_lane_type(u8_volume(dims, rng), type);
     auto check = [&](const auto& sampler) {
     std::uniform_real_distribution<float> u(-1.f, 1.f);
     for (int i = 0; i < 2000; ++i) {
@@ -146,17 +151,7 @@ TEST(VolumeSampler, FourLaneGradientAgreesBitwiseWithScalar) {
   };
   for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(9, 1, 4), glm::ivec3(5, 6, 1)})
     for (int type = 0; type < 3; ++type) {
-      Volume volume = u8_volume(dims, rng);
-      const auto& bytes = std::get<std::vector<std::uint8_t>>(volume.voxels);
-      if (type == 1) {
-        std::vector<std::int16_t> v(bytes.size());
-        for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::int16_t((int(bytes[i]) - 128) * 250);
-        volume.voxels = std::move(v);
-      } else if (type == 2) {
-        std::vector<std::uint16_t> v(bytes.size());
-        for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::uint16_t(int(bytes[i]) * 257);
-        volume.voxels = std::move(v);
-      }
+      const Volume volume = four_lane_type(u8_volume(dims, rng), type);
       auto check = [&](const auto& sampler) {
         std::uniform_real_distribution<float> u(-0.3f, 1.3f);
         const float corner[] = {-0.f, 0.f, 1.f};
