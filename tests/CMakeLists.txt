@@ -1,7 +1,4 @@
 add_subdirectory(fuzz)
-if(RVX_FUZZ)
-  return()  # a fuzzing tree builds the harnesses only
-endif()
 
 find_package(GTest REQUIRED)
 find_package(DCMTK REQUIRED CONFIG)
@@ -10,10 +7,11 @@ find_package(nlohmann_json REQUIRED)
 include(GoogleTest)
 
 # One test executable per room (tests/ mirrors libs/, io/, apps/, gui/); cases are discovered, so
-# ctest lists each one. SANITIZE: the readers' and the caster's tests, which .ci/run also runs in
-# the ASan+UBSan tree (label `sanitize`, built by the target sanitize_tests; docs/robustness.md).
-# The tests that run the rvx executable are not among them: rvx links the benches' library, whose
-# sanitizer build (ITK, VTK, Embree code) costs more than the CI budget leaves.
+# ctest lists each one. SANITIZE: the readers' and the caster's tests and the in-process
+# robustness corpus, which .ci/run also runs in the clang ASan+UBSan tree (label `sanitize`, built
+# by the target sanitize_tests; docs/robustness.md). The tests that run the rvx executable are not
+# among them: rvx links the benches' library, whose sanitizer build (ITK, VTK, Embree code) costs
+# more than the CI budget leaves.
 set_property(GLOBAL PROPERTY RVX_SANITIZE_TESTS "")
 function(rvx_test name)
   cmake_parse_arguments(T "SANITIZE" "" "SOURCES;LIBS" ${ARGN})
@@ -57,9 +55,15 @@ rvx_test(scene_tests SANITIZE SOURCES scene/volume_test.cpp scene/mesh_test.cpp 
 rvx_test(render_tests SANITIZE SOURCES render/caster_test.cpp render/tiles_test.cpp
          render/volume/compositor_test.cpp render/volume/volume_sampler_test.cpp render/volume/accuracy_test.cpp
          render/volume/empty_space_test.cpp render/volume/label_render_test.cpp render/volume/shading_test.cpp
-         render/volume/non_finite_test.cpp render/concurrency_test.cpp render/volume/preintegration_test.cpp
+         render/volume/non_finite_test.cpp render/volume/preintegration_test.cpp
          render/volume/beam_highlight_test.cpp
          LIBS rvx_render TBB::tbb)
+# Frames on several std::threads at once: the caster alone (no test support, so no io/), which
+# is all the ThreadSanitizer tree of docs/robustness.md has to build.
+add_executable(concurrency_tests render/concurrency_test.cpp)
+target_link_libraries(concurrency_tests PRIVATE rvx_render GTest::gtest GTest::gtest_main)
+gtest_discover_tests(concurrency_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS sanitize)
+set_property(GLOBAL APPEND PROPERTY RVX_SANITIZE_TESTS concurrency_tests)
 rvx_test(surface_tests SOURCES render/surface/surface_methods_test.cpp render/surface/intersect_test.cpp
          render/surface/bounding_rects_test.cpp
          LIBS rvx_render rvx_bench TBB::tbb)
@@ -76,8 +80,12 @@ rvx_test(dicom_tests SANITIZE SOURCES io/dicom_series_test.cpp io/nifti_roundtri
 rvx_test(io_robustness_tests SANITIZE SOURCES io/volume_robustness_test.cpp io/mesh_placement_test.cpp io/mesh_reader_test.cpp
          io/volume_reader_test.cpp io/volume_exact_type_test.cpp
          LIBS rvx_io ZLIB::ZLIB)
+# The robustness corpus (robustness_corpus.h) through the readers and the caster in one process:
+# the sanitizer stage's corpus run (the run through rvx is robustness_corpus_tests).
+rvx_test(reader_corpus_tests SANITIZE SOURCES io/reader_corpus_test.cpp LIBS rvx_io rvx_render)
+target_compile_definitions(reader_corpus_tests PRIVATE RVX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Radiotherapy files: RT Plan, RT Structure Set, and the scenes they make.
-rvx_test(rt_tests SOURCES io/rt_plan_test.cpp io/rt_struct_test.cpp io/rt_scene_test.cpp
+rvx_test(rt_tests SANITIZE SOURCES io/rt_plan_test.cpp io/rt_struct_test.cpp io/rt_scene_test.cpp
          LIBS rvx_io rvx_dicom_test_writer nlohmann_json::nlohmann_json)
 # Peak RSS of loading a 512x512x600 CT series; generates ~300 MB in the temp folder first.
 add_executable(dicom_load_memory io/dicom_load_memory.cpp)

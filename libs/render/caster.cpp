@@ -207,8 +207,11 @@ double effective_step_mm(const Scene& scene, const RenderSettings& settings) {
   return scene.volume ? 0.5 * scene.volume->geometry.min_spacing_mm() : 1.0;
 }
 
-Result<RenderStats> render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
-                           Image& image) {
+namespace {
+
+// The frame, inside the arena render() made for it.
+Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                                 Image& image, int threads) {
   if (auto why = camera.validate()) return *why;
   if (auto why = settings.validate()) return *why;
   std::size_t scene_faces = 0;
@@ -320,16 +323,12 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
 
   tbb::enumerable_thread_specific<ThreadState> states;
   std::atomic<bool> cancelled{false};
-  const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
   stats.threads = threads;
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    methods.visit(settings.method, [&](const auto& method) {
-      with_intersect_test(settings.intersect, [&](auto test) {
-        with_voxel_type(scene.volume ? &*scene.volume : nullptr, [&](auto voxel) {
-          cast_tiles<decltype(test)::value, typename decltype(voxel)::type>(frame, method, tiles, settings, image,
-                                                                            states, cancelled);
-        });
+  methods.visit(settings.method, [&](const auto& method) {
+    with_intersect_test(settings.intersect, [&](auto test) {
+      with_voxel_type(scene.volume ? &*scene.volume : nullptr, [&](auto voxel) {
+        cast_tiles<decltype(test)::value, typename decltype(voxel)::type>(frame, method, tiles, settings, image,
+                                                                          states, cancelled);
       });
     });
   });
@@ -352,6 +351,20 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
   const double frame_ticks = double(ticks() - frame_start_ticks);
   if (frame_ticks > 0.0) stats.geometry_ms = double(geometry_ticks) * stats.render_ms / frame_ticks;
   return stats;
+}
+
+}  // namespace
+
+Result<RenderStats> render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                           Image& image) {
+  // The whole frame runs in one arena of `threads`, its preparation too: the empty-space bricks
+  // and the surface cells are built with parallel_for, which outside the arena ran on every core
+  // whatever settings.threads said (so threads = 1 still started TBB workers; found by TSan).
+  const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  std::optional<Result<RenderStats>> result;
+  arena.execute([&] { result.emplace(render_frame(scene, camera, settings, image, threads)); });
+  return std::move(*result);
 }
 
 }  // namespace rvx

@@ -8,33 +8,20 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <limits>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "robustness_corpus.h"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-const fs::path kFuzzCorpus = fs::path(RVX_SOURCE_DIR) / "tests/fuzz/corpus";
-const std::string kPydicom = "/usr/lib/python3/dist-packages/pydicom/data/test_files";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct Seed {
-  std::string name;   // file name to write (its extension picks the reader)
-  std::string bytes;
-};
+using rvx::corpus::kPydicom;
+using rvx::corpus::Seed;
+using rvx::corpus::slurp;
 
 struct Counts {
   int files = 0, accepted = 0, refused = 0, crashes = 0, hangs = 0;
@@ -56,18 +43,7 @@ class Corpus {
 
   // The seed, its truncations and its bit flips.
   void run_variants(const Seed& seed, bool mesh) {
-    std::vector<std::pair<std::string, std::string>> variants = {{"orig", seed.bytes}};
-    const std::size_t n = seed.bytes.size();
-    for (std::size_t cut : {std::size_t(1), std::size_t(7), std::size_t(100), std::size_t(350), n / 3, n / 2, n - n / 5, n - 1})
-      if (cut > 0 && cut < n) variants.push_back({"cut" + std::to_string(cut), seed.bytes.substr(0, cut)});
-    std::mt19937 rng(std::uint32_t(1234 + std::hash<std::string>{}(seed.name) % 1000));
-    for (int f = 0; f < 6 && n > 0; ++f) {
-      std::string b = seed.bytes;
-      const int flips = 1 + f % 3;
-      for (int k = 0; k < flips; ++k) b[rng() % n] ^= char(1 << (rng() % 8));
-      variants.push_back({"flip" + std::to_string(f), b});
-    }
-    for (const auto& [tag, bytes] : variants) run_file(tag + "_" + seed.name, bytes, mesh);
+    for (const auto& [tag, bytes] : rvx::corpus::variants(seed)) run_file(tag + "_" + seed.name, bytes, mesh);
   }
 
   void run_file(const std::string& name, const std::string& bytes, bool mesh) {
@@ -127,58 +103,28 @@ class Corpus {
   Counts counts_;
 };
 
-std::vector<Seed> seeds(const std::string& harness, const std::vector<std::string>& names, bool strip_selector = false) {
-  std::vector<Seed> out;
-  for (const auto& n : names) {
-    std::string b = slurp(kFuzzCorpus / harness / n);
-    if (b.empty()) continue;
-    if (strip_selector) b.erase(0, 1);  // the mesh harness' format byte
-    out.push_back({n, b});
-  }
-  return out;
-}
-
 }  // namespace
 
 TEST(RobustnessCorpus, Nifti) {
   Corpus c("nifti");
-  for (const auto& s : seeds("nifti", {"dt4.nii", "dt16.nii.gz", "dt2.nii", "dt64.nii", "nan.nii", "multimember.nii.gz", "2d.nii"}))
-    c.run_variants(s, false);
-  // Hand-made: a NaN in the sform, a corrupt magic.
-  std::string b = slurp(kFuzzCorpus / "nifti" / "dt4.nii");
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::memcpy(&b[280 + 40], &nan, 4);
-  c.run_file("nan_sform.nii", b, false);
-  std::string m = slurp(kFuzzCorpus / "nifti" / "dt16.nii");
-  m[345] = 'x';
-  c.run_file("bad_magic.nii", m, false);
+  for (const auto& s : rvx::corpus::nifti_seeds()) c.run_variants(s, false);
+  for (const auto& s : rvx::corpus::handmade_nifti()) c.run_file(s.name, s.bytes, false);
 }
 
 TEST(RobustnessCorpus, MetaImage) {
   Corpus c("metaimage");
-  for (const auto& s : seeds("metaimage", {"MET_SHORT.mha", "MET_FLOAT_z.mha", "MET_UCHAR.mha", "MET_DOUBLE_z.mha"}))
-    c.run_variants(s, false);
-  c.run_file("missing_raw.mhd", "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = nowhere.raw\n", false);
+  for (const auto& s : rvx::corpus::metaimage_seeds()) c.run_variants(s, false);
+  for (const auto& s : rvx::corpus::handmade_metaimage()) c.run_file(s.name, s.bytes, false);
 }
 
 TEST(RobustnessCorpus, Dicom) {
   if (!fs::exists(kPydicom)) GTEST_SKIP() << "python3-pydicom not installed";
   Corpus c("dicom");
-  for (const std::string n : {"CT_small.dcm", "MR_small_RLE.dcm", "MR_small_jp2klossless.dcm", "rtdose.dcm", "MR_small_jpeg_ls_lossless.dcm"})
-    c.run_variants({n, slurp(kPydicom + "/" + n)}, false);
+  for (const auto& s : rvx::corpus::dicom_seeds()) c.run_variants(s, false);
 }
 
 TEST(RobustnessCorpus, Meshes) {
   Corpus c("mesh");
-  for (const auto& s : seeds("mesh", {"cube_colours.off", "u.obj", "two.stl", "tri_le.ply", "mesh_with_colors.off", "colored_tetra.ply",
-                                      "tetrahedron.off"},
-                             true))
-    c.run_variants(s, true);
-  // The review's hand-made meshes.
-  c.run_file("crash.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n0\n", true);
-  c.run_file("loop.ply", "ply\nformat ascii 1.0\nelem", true);
-  c.run_file("negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n", true);
-  c.run_file("index99.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                            "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99\n", true);
-  c.run_file("nan.obj", "v 0 0 0\nv nan 10 0\nv 0 1 0\nf 1 2 3\n", true);
+  for (const auto& s : rvx::corpus::mesh_seeds()) c.run_variants(s, true);
+  for (const auto& s : rvx::corpus::handmade_meshes()) c.run_file(s.name, s.bytes, true);
 }

@@ -2,11 +2,13 @@
 """Writes the fuzz seed corpora (tests/fuzz/corpus/NAME) from real files shipped by Debian
 packages (pydicom's test files, CGAL's meshes, mricron's atlas tables) and small generated
 files. Run once by hand; the campaigns' minimised corpora are added beside the seeds.
-Needs /usr/bin/python3 with python3-pydicom for the DICOM series seeds."""
+Needs /usr/bin/python3 with python3-pydicom for the DICOM series and RT seeds.
+`make_seeds.py rt` writes only the RT Plan / RT Structure Set seeds."""
 import gzip, os, struct, sys, tarfile, zlib, io
 
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus")
 PYDICOM = "/usr/lib/python3/dist-packages/pydicom/data/test_files"
+RT_SAMPLES = "/work/shared/data/rt"  # two real RT Plans from PyMedPhys (its README.md)
 CGAL = "/usr/share/doc/libcgal-demo/data.tar.gz"
 MRICRON = "/usr/share/mricron/templates"
 LIMIT = 64 * 1024
@@ -119,5 +121,168 @@ def main():
         put("dicom_series", variant + ".bin", b"\n--\n".join(parts))
 
 
+def rt_dataset(modality, sop_class):
+    from pydicom.dataset import Dataset, FileMetaDataset
+    from pydicom.uid import ExplicitVRLittleEndian
+    ds = Dataset()
+    ds.file_meta = FileMetaDataset()
+    ds.file_meta.MediaStorageSOPClassUID = sop_class
+    ds.file_meta.MediaStorageSOPInstanceUID = "1.2.826.0.1.3680043.9.7777.100"
+    ds.file_meta.TransferSyntaxUID = ExplicitVRLittleEndian
+    ds.is_little_endian, ds.is_implicit_VR = True, False
+    ds.SOPClassUID = sop_class
+    ds.SOPInstanceUID = ds.file_meta.MediaStorageSOPInstanceUID
+    ds.Modality = modality
+    ds.PatientName, ds.PatientID = "Fuzz^Seed", "FUZZ"
+    ds.StudyInstanceUID, ds.SeriesInstanceUID = "1.2.826.0.1.3680043.9.7777.1", "1.2.826.0.1.3680043.9.7777.2"
+    ds.FrameOfReferenceUID = "1.2.826.0.1.3680043.9.7777.9"
+    return ds
+
+
+def dicom_bytes(ds):
+    buf = io.BytesIO()
+    ds.save_as(buf, write_like_original=False)
+    return buf.getvalue()
+
+
+def rt_plan(beams, setups=(("1", "HFS"),)):
+    """beams: dicts with number, name, type, devices [(type, pairs, boundaries)], control points
+    [dict of gantry, collimator, couch, iso, weight, positions {type: [values]}]."""
+    from pydicom.dataset import Dataset
+    from pydicom.sequence import Sequence
+    ds = rt_dataset("RTPLAN", "1.2.840.10008.5.1.4.1.1.481.5")
+    ds.RTPlanLabel, ds.RTPlanName, ds.ApprovalStatus = "Seed", "Seed plan", "UNAPPROVED"
+    ds.PatientSetupSequence = Sequence()
+    for n, position in setups:
+        s = Dataset()
+        s.PatientSetupNumber, s.PatientPosition = n, position
+        ds.PatientSetupSequence.append(s)
+    ds.BeamSequence = Sequence()
+    for b in beams:
+        item = Dataset()
+        item.BeamNumber, item.BeamName, item.BeamType = b["number"], b["name"], b.get("type", "STATIC")
+        item.RadiationType, item.TreatmentMachineName, item.SourceAxisDistance = "PHOTON", "SeedLinac", "1000"
+        item.ReferencedPatientSetupNumber = b.get("setup", 1)
+        item.BeamLimitingDeviceSequence = Sequence()
+        for t, pairs, bounds in b["devices"]:
+            d = Dataset()
+            d.RTBeamLimitingDeviceType, d.NumberOfLeafJawPairs = t, pairs
+            if bounds:
+                d.LeafPositionBoundaries = bounds
+            item.BeamLimitingDeviceSequence.append(d)
+        item.NumberOfControlPoints = len(b["cps"])
+        item.ControlPointSequence = Sequence()
+        for k, cp in enumerate(b["cps"]):
+            c = Dataset()
+            c.ControlPointIndex = k
+            for key, attr in (("gantry", "GantryAngle"), ("collimator", "BeamLimitingDeviceAngle"),
+                              ("couch", "PatientSupportAngle"), ("iso", "IsocenterPosition"),
+                              ("weight", "CumulativeMetersetWeight")):
+                if key in cp:
+                    setattr(c, attr, cp[key])
+            if cp.get("positions"):
+                c.BeamLimitingDevicePositionSequence = Sequence()
+                for t, values in cp["positions"].items():
+                    p = Dataset()
+                    p.RTBeamLimitingDeviceType, p.LeafJawPositions = t, values
+                    c.BeamLimitingDevicePositionSequence.append(p)
+            item.ControlPointSequence.append(c)
+        ds.BeamSequence.append(item)
+    return dicom_bytes(ds)
+
+
+def rt_struct(rois):
+    """rois: dicts with number, name, type, colour (or None), contours [(geometric type, points)]."""
+    from pydicom.dataset import Dataset
+    from pydicom.sequence import Sequence
+    ds = rt_dataset("RTSTRUCT", "1.2.840.10008.5.1.4.1.1.481.3")
+    ds.StructureSetLabel = "Seed"
+    f = Dataset()
+    f.FrameOfReferenceUID = ds.FrameOfReferenceUID
+    ds.ReferencedFrameOfReferenceSequence = Sequence([f])
+    ds.StructureSetROISequence, ds.RTROIObservationsSequence, ds.ROIContourSequence = Sequence(), Sequence(), Sequence()
+    for r in rois:
+        s = Dataset()
+        s.ROINumber, s.ROIName, s.ReferencedFrameOfReferenceUID = r["number"], r["name"], ds.FrameOfReferenceUID
+        ds.StructureSetROISequence.append(s)
+        o = Dataset()
+        o.ObservationNumber, o.ReferencedROINumber, o.RTROIInterpretedType = r["number"], r["number"], r["type"]
+        ds.RTROIObservationsSequence.append(o)
+        c = Dataset()
+        c.ReferencedROINumber = r["number"]
+        if r.get("colour"):
+            c.ROIDisplayColor = r["colour"]
+        c.ContourSequence = Sequence()
+        for geometric, points in r["contours"]:
+            item = Dataset()
+            item.ContourGeometricType, item.NumberOfContourPoints = geometric, len(points) // 3
+            item.ContourData = ["%g" % v for v in points]
+            c.ContourSequence.append(item)
+        ds.ROIContourSequence.append(c)
+    return dicom_bytes(ds)
+
+
+def square(cx, cy, z, half):
+    return [cx - half, cy - half, z, cx + half, cy - half, z, cx + half, cy + half, z, cx - half, cy + half, z]
+
+
+def rt_seeds():
+    """RT Plan and RT Structure Set seeds: the real files (PyMedPhys' two plans, pydicom's plan,
+    truncated plan and structure set), the other RT objects as wrong-type inputs, and generated
+    plans and structure sets covering what the real ones lack (MLC + jaws, arcs, several beams and
+    set-ups, inherited control point values; several ROIs, holes, points, EXTERNAL)."""
+    for name in sorted(os.listdir(RT_SAMPLES)) if os.path.isdir(RT_SAMPLES) else []:
+        if name.endswith(".dcm"):
+            put("rt_plan", "pymedphys_" + name, open(os.path.join(RT_SAMPLES, name), "rb").read())
+    for name in ("rtplan.dcm", "rtplan_truncated.dcm", "rtstruct.dcm", "rtdose_1frame.dcm"):
+        data = open(os.path.join(PYDICOM, name), "rb").read()
+        put("rt_plan", "pydicom_" + name, data)
+        put("rt_struct", "pydicom_" + name, data)
+    jaws = [("ASYMX", 1, None), ("ASYMY", 1, None)]
+    bounds = [-50 + 10 * k for k in range(11)]
+    mlc = [("ASYMX", 1, None), ("ASYMY", 1, None), ("MLCX", 10, bounds)]
+    leaves = [-20] * 3 + [-30] * 4 + [-5] * 3 + [20] * 3 + [35] * 4 + [5] * 3
+    first = {"gantry": "0", "collimator": "0", "couch": "0", "iso": ["0", "0", "0"], "weight": "0"}
+    put("rt_plan", "gen_jaws_4beams.dcm", rt_plan(
+        [dict(number=n + 1, name="F%d" % (n + 1), devices=jaws,
+              cps=[dict(first, gantry=str(90 * n), couch=str(10 * n), iso=["5", "-10", "20"],
+                        positions={"ASYMX": ["-40", "40"], "ASYMY": ["-30", "50"]}), {"weight": "1"}])
+         for n in range(4)]))
+    put("rt_plan", "gen_mlc.dcm", rt_plan(
+        [dict(number=1, name="MLC", devices=mlc,
+              cps=[dict(first, collimator="15", positions={"ASYMX": ["-45", "45"], "ASYMY": ["-40", "40"], "MLCX": leaves}),
+                   {"weight": "1"}])]))
+    put("rt_plan", "gen_arc_mlcy.dcm", rt_plan(
+        [dict(number=3, name="Arc", type="DYNAMIC", setup=2,
+              devices=[("X", 1, None), ("Y", 1, None), ("MLCY", 10, bounds)],
+              cps=[dict(first, gantry="181", positions={"X": ["-30", "30"], "Y": ["-30", "30"], "MLCY": leaves})]
+              + [{"gantry": str(181 + 30 * k), "weight": "%.4g" % (k / 6), "positions": {"MLCY": [v + 2 * k for v in leaves]}}
+                 for k in range(1, 7)])],
+        setups=(("1", "HFS"), ("2", "FFP"))))
+    put("rt_plan", "gen_no_setup_hfdr.dcm", rt_plan(
+        [dict(number=7, name="Lat", setup=9, devices=jaws,
+              cps=[dict(first, gantry="270", positions={"ASYMX": ["-10", "10"], "ASYMY": ["-10", "10"]})])],
+        setups=(("1", "HFDR"), ("2", "FFS"))))
+    body = [(("CLOSED_PLANAR", square(0, 0, z, 60))) for z in (-8, -4, 0, 4, 8)]
+    tumour = [("CLOSED_PLANAR", square(10, -5, z, 12)) for z in (-4, 0, 4)]
+    ring = [("CLOSED_PLANAR", square(-20, 20, 0, 15)), ("CLOSED_PLANAR", square(-20, 20, 0, 5))]
+    put("rt_struct", "gen_rois.dcm", rt_struct(
+        [dict(number=1, name="BODY", type="EXTERNAL", colour=["0", "255", "0"], contours=body),
+         dict(number=2, name="PTV", type="PTV", colour=["255", "0", "0"], contours=tumour),
+         dict(number=5, name="Ring", type="ORGAN", colour=None, contours=ring),
+         dict(number=6, name="Marker", type="MARKER", colour=None, contours=[("POINT", [1, 2, 0])]),
+         dict(number=7, name="Line", type="ORGAN", colour=None,
+              contours=[("OPEN_PLANAR", [0, 0, 4, 10, 0, 4, 10, 10, 4]), ("CLOSED_PLANAR", [0, 0, 4, 10, 0, 4, 5, 8, 4])])]))
+    concave = [0, 0, 0, 30, 0, 0, 30, 30, 0, 20, 30, 0, 20, 10, 0, 10, 10, 0, 10, 30, 0, 0, 30, 0]
+    put("rt_struct", "gen_concave_oblique.dcm", rt_struct(
+        [dict(number=1, name="U", type="GTV", colour=["10", "20", "30"], contours=[("CLOSED_PLANAR", concave)]),
+         dict(number=2, name="Far", type="ORGAN", colour=None,
+              contours=[("CLOSED_PLANAR", square(200, -300, 150.5, 40)), ("CLOSED_PLANAR", square(200, -300, 152.5, 20))])]))
+
+
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:] == ["rt"]:
+        rt_seeds()
+    else:
+        main()
+        rt_seeds()

@@ -4,6 +4,8 @@
 // meaningful under ThreadSanitizer even with the uninstrumented system TBB (docs/robustness.md).
 #include <gtest/gtest.h>
 
+#include <tbb/task_scheduler_observer.h>
+
 #include <atomic>
 #include <cstring>
 #include <thread>
@@ -54,6 +56,33 @@ TEST(Concurrency, FramesOnSeveralThreadsMatchOneThread) {
               0)
         << "thread " << t;
   }
+}
+
+// threads = 1 runs the whole frame on the calling thread: the preparation too (the empty-space
+// bricks, the surface cells use parallel_for). It ran in the caller's arena before, so TBB's
+// workers joined it whatever settings.threads said (TSan reported their accesses as races with
+// the uninstrumented TBB). The observer sees every worker entering the caller's (default) arena.
+TEST(Concurrency, OneThreadStartsNoTbbWorkerInTheCallersArena) {
+  struct WorkerCount : tbb::task_scheduler_observer {
+    std::atomic<int> entries{0};
+    void on_scheduler_entry(bool is_worker) override {
+      if (is_worker) ++entries;
+    }
+  } observer;
+  observer.observe(true);
+  const Scene scene = make_demo_scene();
+  Camera cam;
+  cam.width = cam.height = 32;
+  RenderSettings one;
+  one.threads = 1;
+  for (int frame = 0; frame < 3; ++frame) {
+    FrameCache cache;  // a new cache: the bricks are built in every frame
+    one.cache = &cache;
+    Image image;
+    ASSERT_TRUE(render(scene, cam, one, image).ok());
+  }
+  observer.observe(false);
+  EXPECT_EQ(observer.entries.load(), 0);
 }
 
 }  // namespace rvx

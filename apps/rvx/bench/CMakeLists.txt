@@ -30,6 +30,15 @@ add_library(rvx_bench
   peers_bench.h peers_bench.cpp
   beams_bench.h beams_bench.cpp
 )
+# UBSan, sanitizer builds only (docs/robustness.md): ITK 5.2's ConnectedComponentImageFilter
+# (ScanlineFilterCommon::SetupLineOffsets) builds a neighbourhood iterator over a buffer-less
+# "pretend" image only to read its offsets, and ConstNeighborhoodIterator::SetPixelPointers
+# (itkConstNeighborhoodIterator.hxx:705) adds them to the null buffer pointer: "applying non-zero
+# offset to null pointer". Those pointers are never dereferenced. Only that check, only this file
+# (runtime suppressions do not apply with -fno-sanitize-recover).
+if(RVX_SANITIZE MATCHES "undefined")
+  set_source_files_properties(head_mesh.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=pointer-overflow)
+endif()
 target_include_directories(rvx_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rvx_bench PUBLIC rvx_render rvx_io PRIVATE TBB::tbb ${ITK_LIBRARIES} OpenMeshCore OpenMeshTools
   nlohmann_json::nlohmann_json ZLIB::ZLIB ${CMAKE_DL_LIBS})
