@@ -26,8 +26,8 @@ namespace {
 const char* kUsage =
     "usage: rvx chart speed-accuracy -o FILE.svg [options]\n"
     "Renders each scene with steps 4, 2, 1, 1/2, 1/4 voxel, opacity correction on/off, empty-space\n"
-    "skipping on/off and ERT 1.0/0.99/0.9, and with pre-integrated classification and a fixed\n"
-    "sampling phase, times each (median of --repeat), compares it with a reference at 1/16 voxel\n"
+    "skipping on/off and ERT 1.0/0.99/0.9, and with pre-integrated or adaptive classification and a\n"
+    "fixed sampling phase, times each (median of --repeat), compares it with a reference at 1/16 voxel\n"
     "(RMSE, max error, rings: the error neighbouring pixels share) and writes the chart (FILE.svg)\n"
     "and the table (FILE.csv beside it). VTK's CPU ray caster joins as points on scenes without meshes when its peer is\n"
     "installed (packaging/install-bench-peers.sh).\n\n"
@@ -42,6 +42,8 @@ const char* kUsage =
     "  --azimuth DEG, --elevation DEG   view (default 30, 15)\n"
     "  --zoom F             magnification (default 1: the scene fills the image)\n"
     "  --no-vtk             leave VTK's points out even when its peer is installed\n"
+    "  --quick              18 configurations instead of 80 (steps 1, 1/2, 1/4: default, other phase,\n"
+    "                       pre-integrated, adaptive), for iterating\n"
     "  --images DIR         also write, per scene, the reference and the images of the settings at\n"
     "                       1/2 voxel with ERT 0.99 (fixed phase, jitter, pre-integrated, both) as PNG\n"
     "  --brain PATH, --head PATH        paper scene files (default Colin27 from mricron-data)\n";
@@ -71,6 +73,10 @@ int chart(const Args& args) {
     }
     if (a == "--no-vtk") {
       with_vtk = false;
+      continue;
+    }
+    if (a == "--quick") {
+      opt.configs = speed_accuracy_quick_configs();
       continue;
     }
     if (i + 1 >= args.size()) return fail(a + ": missing value (see rvx chart --help)");
@@ -130,6 +136,7 @@ int chart(const Args& args) {
       else if (label == "1/2v oc ess .99 jit") what = "jitter";
       else if (label == "1/2v oc ess .99 pre") what = "pre";
       else if (label == "1/2v oc ess .99 pre jit") what = "pre_jitter";
+      else if (label == "1/2v oc ess .99 adapt jit") what = "adaptive";
       else if (label == "VTK 1/2v") what = "vtk";
       else return;
       const std::string path = (fs::path(images_dir) / (stem + "_" + what + ".png")).string();

@@ -270,7 +270,7 @@ std::vector<OptionSpec> make_specs() {
                [](RenderJob& j, const std::string& v) {
                  return set_count(j.settings.cells, v, 1, 16777216, "a positive cell count");
                }});
-  s.push_back({"--step", "step_mm", "MM", "volume sample step (default: half the smallest voxel spacing)",
+  s.push_back({"--step", "step_mm", "MM", "volume sample step (default: half the smallest voxel spacing, a quarter when the table has a band narrower than 10 % of its span)",
                [](RenderJob& j, const std::string& v) {
                  return set_number(j.settings.step_mm, v, 1e-3, 100.0, "a step in mm");
                }});
@@ -288,13 +288,15 @@ std::vector<OptionSpec> make_specs() {
                  j.settings.empty_space_skipping = false;
                  return std::string();
                }});
-  s.push_back({"--classify", "classify", "point|preintegrated",
-               "segment classification: one sample at the midpoint, or pre-integrated between the "
-               "samples at both ends (catches thin shells and narrow table bands)",
+  s.push_back({"--classify", "classify", "point|preintegrated|adaptive",
+               "segment classification: one sample at the midpoint, pre-integrated between the "
+               "samples at both ends (catches thin shells and narrow table bands), or adaptive: point "
+               "samples, pre-integrated between neighbours on different pieces of the table",
                [](RenderJob& j, const std::string& v) {
                  return set_choice(j.settings.classify, v,
                                    {{"point", SegmentClassification::point},
-                                    {"preintegrated", SegmentClassification::preintegrated}});
+                                    {"preintegrated", SegmentClassification::preintegrated},
+                                    {"adaptive", SegmentClassification::adaptive}});
                }});
   s.push_back({"--jitter", "jitter", nullptr,
                "per-pixel phase of the sampling start (deterministic; default): no contour rings, fine noise instead",

@@ -1,5 +1,7 @@
 #include "render/caster.h"
 
+#include <limits>
+
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -199,12 +201,37 @@ std::optional<Error> RenderSettings::validate() const {
 }
 
 const char* to_string(SegmentClassification c) {
-  return c == SegmentClassification::point ? "point" : "preintegrated";
+  switch (c) {
+    case SegmentClassification::point: return "point";
+    case SegmentClassification::preintegrated: return "preintegrated";
+    case SegmentClassification::adaptive: return "adaptive";
+  }
+  return "point";
+}
+
+double narrowest_band(const TransferFunction& tf) {
+  // A band: opacity 0 at a control point, > 0 at the next ones, 0 again; its width is from the
+  // first zero to the second.
+  double narrowest = std::numeric_limits<double>::infinity();
+  const auto& pts = tf.points;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    if (pts[i].rgba.a > 0.f || !(pts[i + 1].rgba.a > 0.f)) continue;
+    std::size_t j = i + 1;
+    while (j < pts.size() && pts[j].rgba.a > 0.f) ++j;
+    if (j < pts.size()) narrowest = std::min(narrowest, pts[j].value - pts[i].value);
+  }
+  return narrowest;
+}
+
+double default_step_voxels(const TransferFunction& tf) {
+  if (tf.points.size() < 2) return 0.5;
+  const double span = tf.points.back().value - tf.points.front().value;
+  return narrowest_band(tf) < kNarrowBandFraction * span ? 0.25 : 0.5;
 }
 
 double effective_step_mm(const Scene& scene, const RenderSettings& settings) {
   if (settings.step_mm > 0.0) return settings.step_mm;
-  return scene.volume ? 0.5 * scene.volume->geometry.min_spacing_mm() : 1.0;
+  return scene.volume ? default_step_voxels(scene.transfer_function) * scene.volume->geometry.min_spacing_mm() : 1.0;
 }
 
 Result<RenderStats> render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
@@ -279,16 +306,23 @@ Result<RenderStats> render(const Scene& scene, const Camera& camera, const Rende
       frame.pre = &pre.table(scene.transfer_function);
       if (scene.labels) frame.label_pre = &pre.labels(scene.labels->table);
       frame.params.preintegrated = true;
+    } else if (settings.classify == SegmentClassification::adaptive && !scene.labels) {
+      // Segmented volumes keep to point samples (the labels' masks are blended per sample).
+      frame.pre = &frame.cache->parts().preintegration.table(scene.transfer_function);
+      frame.params.adaptive = true;
     }
     stats.lut_ms = ms_since(lut_start);
-    if (settings.empty_space_skipping) {
+    // Adaptive classification reads the bricks with or without skipping (its rule for pairs in
+    // empty bricks keeps the two images the same).
+    if (settings.empty_space_skipping || frame.params.adaptive) {
       EmptySpaceCache& ess = frame.cache->parts().empty_space;
       const EmptySpaceMap& map = ess.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
                                          scene.labels ? &frame.label_classes : nullptr);
       stats.bricks_ms = ess.last_bricks_ms;
       stats.occupancy_ms = ess.last_map_ms;
       frame.ess_view = view_of(map);
-      frame.params.ess = &frame.ess_view;
+      if (settings.empty_space_skipping) frame.params.ess = &frame.ess_view;
+      if (frame.params.adaptive) frame.params.adaptive_bricks = &frame.ess_view;
     }
     // Gradients are taken per index unit; world normals need the inverse transpose.
     const glm::dmat3 index_to_world(scene.volume->geometry.index_to_world_matrix());

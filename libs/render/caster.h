@@ -19,8 +19,11 @@ struct PreparedFaces;
 
 // How a segment of the ray is classified: by one sample at its midpoint (`point`), or from the
 // samples at its two ends, integrating the table between them (`preintegrated`, Engel, Kraus and
-// Ertl 2001; catches thin shells and narrow table bands that point samples step over).
-enum class SegmentClassification { point, preintegrated };
+// Ertl 2001; catches thin shells and narrow table bands that point samples step over), or
+// `adaptive`: point samples, and between two neighbouring samples whose values lie on different
+// linear pieces of the table (a band, a shell's edge) the table pre-integrated from one to the
+// other instead (compositor.h, composite_adaptive_run).
+enum class SegmentClassification { point, preintegrated, adaptive };
 const char* to_string(SegmentClassification c);
 
 struct RenderSettings {
@@ -31,7 +34,7 @@ struct RenderSettings {
   // the view), after the scene was validated; nullptr, or a count that does not match the scene:
   // prepared per frame.
   const PreparedFaces* prepared_faces = nullptr;
-  double step_mm = 0.0;      // volume sample step; 0: half the smallest voxel spacing
+  double step_mm = 0.0;      // volume sample step; 0: default_step_voxels (half a voxel, a quarter for narrow bands)
   double ert_threshold = 0.99;  // early ray termination; 1.0 switches it off
   bool opacity_correction = true;
   // A ray stopped by early termination is closed with the mean colour it has so far (colour /
@@ -67,7 +70,20 @@ struct RenderSettings {
 Result<RenderStats> render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
                            Image& image);
 
-// The step the caster uses for `settings` on `scene`.
+// The step the caster uses for `settings` on `scene`: settings.step_mm, or by default half the
+// smallest voxel spacing, a quarter where the scene's table has a narrow band (below).
 double effective_step_mm(const Scene& scene, const RenderSettings& settings);
+
+// The narrowest band of a table: control points whose opacity rises from 0 and falls back to 0,
+// its width from the first zero to the second (value units); +infinity when there is none (a
+// table whose opacity only rises, as ct-bone or mr-brain).
+double narrowest_band(const TransferFunction& tf);
+// A band narrower than this fraction of the table's value span is stepped over by point samples
+// at half a voxel where the data's edges are steep (the demo's 90-190 HU tumour band, 5 % of its
+// table: 1.21 % RMSE at 1/2 voxel, 0.30 % at 1/4; docs/classification.md), so the default step
+// is then a quarter voxel.
+inline constexpr double kNarrowBandFraction = 0.1;
+// The default step in units of the smallest voxel spacing: 0.5, or 0.25 for a narrow band.
+double default_step_voxels(const TransferFunction& tf);
 
 }  // namespace rvx

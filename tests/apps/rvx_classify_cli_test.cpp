@@ -86,9 +86,10 @@ TEST_F(ClassifyCli, ChartWritesSvgAndCsv) {
   EXPECT_NE(s.str().find("Pareto"), std::string::npos);
   const std::string table = c.str();
   // header + 60 point-sampled configurations + 5 steps x (jitter, pre-integrated, both)
-  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 76);
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 81);
   EXPECT_NE(table.find(",classify,jitter,peer,ring_pct\n"), std::string::npos);
   EXPECT_NE(table.find("1/2v oc ess .99 pre jit,"), std::string::npos);
+  EXPECT_NE(table.find("1/2v oc ess .99 adapt jit,"), std::string::npos);
   EXPECT_NE(r.output().find("bitwise identical"), std::string::npos) << r.output();
   EXPECT_NE(r.output().find("rings (coherent error, <= 0: none): fixed phase"), std::string::npos) << r.output();
   // The demo has a mesh, which the VTK peer cannot render: the chart says so instead of points.

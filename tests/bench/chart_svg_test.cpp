@@ -45,15 +45,21 @@ TEST(Chart, SvgHasPanelsPointsLabelsAndLegend) {
 
 // 60 with the default classification and phase, 5 steps for each of the other three of
 // point/pre-integrated x fixed phase/jitter.
-TEST(SpeedAccuracy, SeventyFiveConfigurationsEachOnce) {
+TEST(SpeedAccuracy, EightyConfigurationsEachOnce) {
   const auto configs = speed_accuracy_configs();
-  ASSERT_EQ(configs.size(), 75u);
+  ASSERT_EQ(configs.size(), 80u);
   std::vector<std::string> labels;
   for (const auto& c : configs) labels.push_back(c.label());
   std::sort(labels.begin(), labels.end());
   EXPECT_EQ(std::unique(labels.begin(), labels.end()), labels.end());
   EXPECT_EQ(configs.front().label(), "4v oc 1.0 jit");
-  EXPECT_EQ(configs.back().label(), "1/4v oc ess .99 pre jit");
+  EXPECT_EQ(configs.back().label(), "1/4v oc ess .99 adapt jit");
+  const auto quick = speed_accuracy_quick_configs();
+  ASSERT_EQ(quick.size(), 18u);
+  labels.clear();
+  for (const auto& c : quick) labels.push_back(c.label());
+  std::sort(labels.begin(), labels.end());
+  EXPECT_EQ(std::unique(labels.begin(), labels.end()), labels.end());
 }
 
 // The ring metric: a pattern shared by neighbours (rings of period 8 px) counts, an error that

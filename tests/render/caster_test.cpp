@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -219,7 +220,8 @@ TEST(Caster, TilesStartFromTheCentre) {
 // is bitwise the same with and without empty-space skipping and whatever the thread count.
 TEST(Caster, PreintegratedAndJitteredFramesAreExact) {
   const Scene scene = make_demo_scene();
-  for (const auto classify : {SegmentClassification::point, SegmentClassification::preintegrated})
+  for (const auto classify : {SegmentClassification::point, SegmentClassification::preintegrated,
+                              SegmentClassification::adaptive})
     for (const bool jitter : {false, true})
       for (const bool shading : {false, true}) {
         RenderSettings s;
@@ -241,6 +243,77 @@ TEST(Caster, PreintegratedAndJitteredFramesAreExact) {
       }
 }
 
+// Adaptive classification where skipping matters most: ct-bone on the demo leaves the brain and
+// scalp transparent, so skips end right at the bone shells, whose ramps the adaptive pairs
+// pre-integrate. Bitwise the image without skipping, for any thread count, beams tinting or not.
+TEST(Caster, AdaptiveSkipsExactlyNextToShells) {
+  Scene scene = make_demo_scene();
+  scene.transfer_function = *preset_transfer_function("ct-bone", -1000.0, 1000.0);
+  for (const bool shading : {false, true}) {
+    RenderSettings s;
+    s.classify = SegmentClassification::adaptive;
+    s.shading = shading;
+    s.tile_px = 8;
+    Image with_ess, without_ess, one_thread;
+    s.threads = 2;
+    ASSERT_TRUE(render(scene, demo_camera(64), s, with_ess).ok());
+    s.empty_space_skipping = false;
+    ASSERT_TRUE(render(scene, demo_camera(64), s, without_ess).ok());
+    s.threads = 1;
+    ASSERT_TRUE(render(scene, demo_camera(64), s, one_thread).ok());
+    const std::size_t bytes = with_ess.pixels.size() * sizeof(glm::vec4);
+    EXPECT_EQ(std::memcmp(with_ess.pixels.data(), without_ess.pixels.data(), bytes), 0) << shading;
+    EXPECT_EQ(std::memcmp(one_thread.pixels.data(), without_ess.pixels.data(), bytes), 0) << shading;
+  }
+}
+
+// Where no two neighbouring samples lie on different pieces of the table (one linear piece over
+// every value: two control points spanning the volume's range), adaptive is the point image bit
+// for bit; with the demo's narrow band it is closer to the fine reference than point samples.
+TEST(Caster, AdaptiveIsPointWhereTheTableIsLinearAndCatchesBands) {
+  Scene scene = make_demo_scene();
+  scene.meshes.clear();
+  const Scene banded = scene;
+  scene.transfer_function.points = {{-2000.0, {0.2f, 0.3f, 0.4f, 0.f}}, {2000.0, {1.f, 0.9f, 0.8f, 0.02f}}};
+  RenderSettings s;
+  s.step_mm = 0.8;
+  Image point, adaptive;
+  ASSERT_TRUE(render(scene, demo_camera(48), s, point).ok());
+  s.classify = SegmentClassification::adaptive;
+  ASSERT_TRUE(render(scene, demo_camera(48), s, adaptive).ok());
+  EXPECT_EQ(std::memcmp(point.pixels.data(), adaptive.pixels.data(), point.pixels.size() * sizeof(glm::vec4)), 0);
+
+  auto rmse = [](const Image& a, const Image& b) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i)
+      for (int c = 0; c < 3; ++c) sum += std::pow(double(a.pixels[i][c]) - double(b.pixels[i][c]), 2.0);
+    return std::sqrt(sum / double(3 * a.pixels.size()));
+  };
+  RenderSettings r;
+  r.step_mm = 0.1;
+  r.ert_threshold = 1.0;
+  Image reference, p_img, a_img;
+  ASSERT_TRUE(render(banded, demo_camera(48), r, reference).ok());
+  s.classify = SegmentClassification::point;
+  ASSERT_TRUE(render(banded, demo_camera(48), s, p_img).ok());
+  s.classify = SegmentClassification::adaptive;
+  ASSERT_TRUE(render(banded, demo_camera(48), s, a_img).ok());
+  EXPECT_LT(rmse(a_img, reference), 0.5 * rmse(p_img, reference));
+}
+
+// The default step: half a voxel, a quarter for a table with a band narrower than a tenth of its
+// span (the demo's 90-190 HU band in a -1000..1000 table), and the bands measured exactly.
+TEST(Caster, DefaultStepFollowsTheNarrowestBand) {
+  const TransferFunction demo = make_demo_transfer_function();
+  EXPECT_DOUBLE_EQ(narrowest_band(demo), 100.0);  // 90 -> 190 HU (the skin band -400 -> 90 is wider)
+  EXPECT_DOUBLE_EQ(default_step_voxels(demo), 0.25);
+  const TransferFunction bone = *preset_transfer_function("ct-bone", -1000.0, 1000.0);
+  EXPECT_EQ(narrowest_band(bone), std::numeric_limits<double>::infinity());
+  EXPECT_DOUBLE_EQ(default_step_voxels(bone), 0.5);
+  const Scene scene = make_demo_scene();
+  EXPECT_DOUBLE_EQ(effective_step_mm(scene, RenderSettings{}), 0.25 * 1.6);
+}
+
 // A float volume may hold NaN and infinities (readers keep them): the classification reads
 // them as the table's first entry (NaN) or its ends (+-Inf), never outside the table, and no
 // pixel becomes NaN, with or without shading and skipping.
@@ -253,10 +326,12 @@ TEST(Caster, NonFiniteVoxelsGiveFinitePixels) {
   for (std::size_t i = 0; i < voxels.size(); i += 53) voxels[i] = bad[(i / 53) % 3];
   scene.volume->voxels = std::move(voxels);
   for (const bool shading : {false, true})
-    for (const bool ess : {false, true}) {
+    for (const bool ess : {false, true})
+      for (const auto classify : {SegmentClassification::point, SegmentClassification::adaptive}) {
       RenderSettings s;
       s.shading = shading;
       s.empty_space_skipping = ess;
+      s.classify = classify;
       Image img;
       ASSERT_TRUE(render(scene, demo_camera(48), s, img).ok());
       std::size_t bad_pixels = 0, lit = 0;
@@ -264,7 +339,7 @@ TEST(Caster, NonFiniteVoxelsGiveFinitePixels) {
         bad_pixels += !(std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b) && std::isfinite(p.a));
         lit += p.a > 0.1f;
       }
-      EXPECT_EQ(bad_pixels, 0u) << "shading " << shading << " ess " << ess;
+      EXPECT_EQ(bad_pixels, 0u) << "shading " << shading << " ess " << ess << " " << to_string(classify);
       EXPECT_GT(lit, 500u);  // the head is still there
     }
 }

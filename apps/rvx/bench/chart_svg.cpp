@@ -58,6 +58,15 @@ std::string marker(const ChartStyle& st, double x, double y, double r) {
       o << "<path d=\"M" << x - r << "," << y - r << "L" << x + r << "," << y + r << "M" << x - r << "," << y + r << "L"
         << x + r << "," << y - r << "\" fill=\"none\" stroke=\"" << st.color << "\" stroke-width=\"2.5\"/>";
       break;
+    case 7: {  // a five-pointed star
+      o << "<polygon points=\"";
+      for (int k = 0; k < 10; ++k) {
+        const double rr = (k % 2 ? 0.55 : 1.35) * r, a = -1.5707963267948966 + k * 0.6283185307179586;
+        o << x + rr * std::cos(a) << "," << y + rr * std::sin(a) << " ";
+      }
+      o << "\"" << attrs << "/>";
+      break;
+    }
     default: o << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"" << r << "\"" << attrs << "/>"; break;
   }
   return o.str();

@@ -13,7 +13,7 @@ std::vector<std::size_t> pareto_front(const std::vector<double>& x, const std::v
 struct ChartStyle {
   std::string color = "#1f77b4";
   bool filled = true;
-  int shape = 0;  // 0 circle, 1 square, 2 triangle, 3 diamond, 4 triangle down, 5 hexagon, 6 cross
+  int shape = 0;  // 0 circle, 1 square, 2 triangle, 3 diamond, 4 triangle down, 5 hexagon, 6 cross, 7 star
 };
 
 struct ChartPoint {

@@ -34,11 +34,12 @@ std::string ert_text(double t) {
   return s.substr(s.find('.'));
 }
 
-// The configuration RenderSettings' defaults give (the step default: half the smallest voxel).
-SpeedAccuracyConfig default_config() {
+// The configuration RenderSettings' defaults give on a scene whose table is `tf` (the step:
+// default_step_voxels, half the smallest voxel or a quarter for a narrow band).
+SpeedAccuracyConfig default_config(double step_voxels) {
   const RenderSettings d;
   SpeedAccuracyConfig c;
-  c.step_voxels = 0.5;
+  c.step_voxels = step_voxels;
   c.opacity_correction = d.opacity_correction;
   c.ess = d.empty_space_skipping;
   c.ert = d.ert_threshold;
@@ -141,7 +142,10 @@ ImageErrorPct speed_accuracy_error(const Image& img, const Image& ref) {
 
 std::string SpeedAccuracyConfig::label() const {
   return step_text(step_voxels) + "v " + (opacity_correction ? "oc" : "no-oc") + (ess ? " ess " : " ") +
-         ert_text(ert) + (classify == SegmentClassification::preintegrated ? " pre" : "") + (jitter ? " jit" : "");
+         ert_text(ert) + (classify == SegmentClassification::preintegrated ? " pre"
+                          : classify == SegmentClassification::adaptive    ? " adapt"
+                                                                            : "") +
+         (jitter ? " jit" : "");
 }
 
 std::vector<SpeedAccuracyConfig> speed_accuracy_configs() {
@@ -156,6 +160,22 @@ std::vector<SpeedAccuracyConfig> speed_accuracy_configs() {
       if (classify == RenderSettings().classify && jitter == RenderSettings().jitter) continue;  // above
       for (double step : {4.0, 2.0, 1.0, 0.5, 0.25}) out.push_back({step, true, true, 0.99, classify, jitter});
     }
+  for (double step : {4.0, 2.0, 1.0, 0.5, 0.25})
+    out.push_back({step, true, true, 0.99, SegmentClassification::adaptive, RenderSettings().jitter});
+  return out;
+}
+
+std::vector<SpeedAccuracyConfig> speed_accuracy_quick_configs() {
+  std::vector<SpeedAccuracyConfig> out;
+  const bool jit = RenderSettings().jitter;
+  for (double step : {1.0, 0.5, 0.25}) {
+    out.push_back({step, true, false, 1.0});  // the ESS-off image the next one must reproduce
+    out.push_back({step, true, true, 0.99});
+    out.push_back({step, true, true, 0.99, SegmentClassification::point, !jit});
+    out.push_back({step, true, true, 0.99, SegmentClassification::preintegrated, jit});
+    out.push_back({step, true, false, 0.99, SegmentClassification::adaptive, jit});
+    out.push_back({step, true, true, 0.99, SegmentClassification::adaptive, jit});
+  }
   return out;
 }
 
@@ -220,6 +240,7 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
     const std::vector<double>& times = options.cpu_time ? cpu : wall;
     SpeedAccuracyRow row;
     row.scene = name;
+    row.default_step_voxels = default_step_voxels(scene.transfer_function);
     row.config = cfg;
     row.step_mm = s.step_mm;
     row.median_ms = times[times.size() / 2];
@@ -277,6 +298,7 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
       std::sort(w.begin(), w.end());
       SpeedAccuracyRow row;
       row.scene = name;
+      row.default_step_voxels = default_step_voxels(scene.transfer_function);
       row.peer = "VTK " + peer.version();
       row.config.step_voxels = step;
       row.step_mm = vs.step_mm;
@@ -327,7 +349,10 @@ std::vector<std::string> speed_accuracy_summary(const std::vector<SpeedAccuracyR
       o.str("");
       o << "    ";
     };
-    const SpeedAccuracyConfig dc = default_config();
+    double step = 0.5;
+    for (const auto& r : rows)
+      if (r.scene == scene) step = r.default_step_voxels;
+    const SpeedAccuracyConfig dc = default_config(step);
     SpeedAccuracyConfig bare_c = dc;
     bare_c.ess = false;
     bare_c.ert = 1.0;
@@ -420,6 +445,7 @@ Chart speed_accuracy_chart(const std::vector<SpeedAccuracyRow>& rows, std::vecto
   auto shape_of = [](const SpeedAccuracyRow& r) {
     if (!r.peer.empty()) return 6;  // VTK: a cross
     if (r.config.classify == SegmentClassification::preintegrated) return r.config.jitter ? 5 : 3;
+    if (r.config.classify == SegmentClassification::adaptive) return 7;
     if (r.config.jitter) return 4;
     return r.config.ert >= 1.0 ? 0 : r.config.ert >= 0.99 ? 1 : 2;
   };
@@ -451,6 +477,7 @@ Chart speed_accuracy_chart(const std::vector<SpeedAccuracyRow>& rows, std::vecto
   chart.legend.push_back({"jitter (ERT 0.99)", {"#333", true, 4}, false});
   chart.legend.push_back({"pre-integrated (ERT 0.99)", {"#333", true, 3}, false});
   chart.legend.push_back({"pre-integrated + jitter (ERT 0.99)", {"#333", true, 5}, false});
+  chart.legend.push_back({"adaptive + jitter (ERT 0.99)", {"#333", true, 7}, false});
   chart.legend.push_back({"VTK fixed-point ray caster (8-bit output)", {"#333", true, 6}, false});
   chart.legend.push_back({"filled: opacity correction on; hollow: off", {"#333", false, 0}, false});
   chart.legend.push_back({"Pareto front (ringed points: best time for their error)", {"#d62728", false, 0}, true});

@@ -30,13 +30,19 @@ struct SpeedAccuracyConfig {
 // Steps 4, 2, 1, 1/2, 1/4 voxel x correction on/off x ESS on/off x ERT 1.0/0.99/0.9 with the
 // default classification and jitter (60), then the same steps with correction, ESS and ERT 0.99
 // for the other three of point/pre-integrated x fixed phase/jitter (15).
+// ... and the adaptive classification at the same steps (5): 80 in all.
 std::vector<SpeedAccuracyConfig> speed_accuracy_configs();
+// `rvx chart --quick`: steps 1, 1/2, 1/4 with correction and ERT 0.99: the default, the other
+// phase, pre-integrated and adaptive (with skipping, and adaptive without it to compare
+// bitwise), and point without skipping or ERT (18).
+std::vector<SpeedAccuracyConfig> speed_accuracy_quick_configs();
 
 class VtkPeer;
 
 struct SpeedAccuracyRow {
   std::string scene;
   std::string peer;  // empty: ours; else the peer ("VTK 9.1.0"), config.step_voxels its step
+  double default_step_voxels = 0.5;  // the scene's default step (default_step_voxels of its table)
   SpeedAccuracyConfig config;
   double step_mm = 0.0;
   double median_ms = 0.0, min_ms = 0.0;  // of the chosen time basis (SpeedAccuracyOptions::cpu_time)

@@ -1,5 +1,6 @@
 #include "render/volume/classification_lut.h"
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 
@@ -22,6 +23,13 @@ ClassificationLut::ClassificationLut(const TransferFunction& tf, double step_mm,
     // empty-space map and the pre-integrated table agree on which entries are transparent.
     if (a > 0.0 && !(c.a > 0.f)) c.a = std::numeric_limits<float>::denorm_min();
     rgba_step[std::size_t(i)] = c;
+  }
+  piece.assign(std::size_t(size) + 1, 0);
+  std::size_t below = 0;
+  for (int i = 0; i < size; ++i) {
+    const double v = first + span * i / (size - 1);
+    while (below < tf.points.size() && tf.points[below].value <= v) ++below;
+    piece[std::size_t(i)] = std::uint16_t(std::min<std::size_t>(below, 0xffff));
   }
   opaque_before.assign(std::size_t(size) + 2, 0);
   for (int i = 0; i <= size; ++i)

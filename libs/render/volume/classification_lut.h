@@ -26,6 +26,11 @@ struct ClassificationLut {
   // in O(1) for empty-space skipping.
   std::vector<std::uint32_t> opaque_before;
   float last_index = 0.f;  // size - 1, the clamp bound of index()
+  // piece[i]: the control-point interval of the table entry i lies in (the count of control
+  // points at or below its value). The table is linear between control points, so two samples
+  // whose entries have the same piece see no bend of it between them (adaptive classification
+  // pre-integrates only between samples with different pieces).
+  std::vector<std::uint16_t> piece;
 
   ClassificationLut() = default;
   ClassificationLut(const TransferFunction& tf, double step_mm, int size = 4096);

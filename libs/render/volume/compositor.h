@@ -80,6 +80,11 @@ struct CompositeParams {
   // Segments classified from their two end samples (the models' `pre` tables) instead of their
   // midpoint.
   bool preintegrated = false;
+  // Adaptive (tables only, needs TableModel::pre): point samples, and where two neighbouring
+  // samples lie on different linear pieces of the table, the stretch between them pre-integrated
+  // (composite_adaptive_run).
+  bool adaptive = false;
+  const EmptySpaceView* adaptive_bricks = nullptr;  // the bricks, with or without skipping
   // Every segment through composite_segment, one sample at a time: the reference the fast runs
   // (four lanes, registers, shading inside the run) are tested against bit for bit.
   bool reference_path = false;
@@ -471,6 +476,221 @@ template <bool Shaded, bool Tinted, class Model>
   return {k, stopped};
 }
 
+// Where the stretch between two neighbouring samples of adaptive classification is refined:
+// sampled at kAdaptiveRefine - 1 more points, each piece pre-integrated. The value is linear
+// between samples only approximately (trilinear interpolation bends at every voxel face), and a
+// band's ramp crossed inside one step is where that matters (docs/classification.md: the demo's
+// RMSE at 1/2 voxel is 0.46 % unrefined, 0.21 % with 2 pieces, 0.17 % with 4).
+inline constexpr int kAdaptiveRefine = 4;
+
+// The pending sample's part and the pre-integrated stretch to its right neighbour, where the two
+// lie on different pieces of the table (`bend`) or its left half went into the stretch before it
+// (`left_taken`). pair.a < 0: no stretch (no bend; a NaN or infinite value in the pair; or both
+// samples in empty bricks, whose stretch adds nothing with or without skipping).
+struct AdaptiveParts {
+  glm::vec4 sample;  // opacity 0: nothing to add
+  glm::vec4 pair;
+};
+[[gnu::always_inline]] inline glm::vec4 adaptive_half(const glm::vec4& c) {
+  return glm::vec4(glm::vec3(c), 1.f - std::sqrt(1.f - c.a));
+}
+template <bool Shaded, bool Tinted, class Sampler>
+[[gnu::noinline]] AdaptiveParts adaptive_parts(const Sampler& sampler, const PreIntegrationTable& pre,
+                                               const CompositeParams& p, const glm::vec3& dir_world,
+                                               const glm::vec3& mid_k, const glm::vec3& step_dir, float s, float pv,
+                                               float v, std::uint16_t pp0, std::uint16_t pp1, bool left_taken, const glm::vec4& pc,
+                                               const BeamInside& beams) {
+  const CellLocator& cells = sampler.cells;
+  bool bend = pp0 != pp1 && std::isfinite(v - pv);
+  if (bend && p.adaptive_bricks && p.adaptive_bricks->distance_of(cells.locate(mid_k)) &&
+      p.adaptive_bricks->distance_of(cells.locate(mid_k + s * step_dir)))
+    bend = false;
+  AdaptiveParts parts{glm::vec4(0.f), glm::vec4(0.f, 0.f, 0.f, -1.f)};
+  if (!bend) {
+    if (left_taken) parts.sample = adaptive_half(pc);  // its right half
+    else parts.sample = pc;
+    return parts;
+  }
+  if (!left_taken) parts.sample = adaptive_half(pc);
+  const float l = s / float(kAdaptiveRefine);
+  TablePoint front = pre.locate(pv);
+  glm::vec3 rgb(0.f);
+  float a = 0.f;
+  for (int j = 1; j <= kAdaptiveRefine; ++j) {
+    const float vj = j < kAdaptiveRefine ? sampler.interpolate(cells.locate(mid_k + (float(j) * l) * step_dir)) : v;
+    const TablePoint back = pre.locate(vj);
+    const glm::vec4 part = pre.segment(front, back, l);
+    const float w = (1.f - a) * part.a;
+    rgb += w * glm::vec3(part);
+    a += w;
+    front = back;
+  }
+  glm::vec4 c = a > 0.f ? glm::vec4(rgb / a, a) : glm::vec4(0.f);
+  if constexpr (Tinted) c = beams.apply(c);
+  if constexpr (Shaded) c = lit(sampler, p, dir_world, mid_k + (0.5f * s) * step_dir, c);
+  parts.pair = c;
+  return parts;
+}
+
+// Adaptive classification of a hit-free run (the table model; otherwise as
+// composite_hit_free_run). Each sample k at its segment's midpoint m_k stands for that segment,
+// as in the point path, except where it and its right neighbour lie on different linear pieces of
+// the table (ClassificationLut::piece: a control point, i.e. a band edge or a shell's ramp, lies
+// between their values). There the stretch [m_k, m_k+1] is pre-integrated, refined
+// (kAdaptiveRefine), and the two samples keep only their outer halves (opacity 1 - sqrt(1 - a)).
+// Where the table is linear between neighbours the point sample is already second-order accurate
+// (midpoint rule; pre-integrating would only trade it for the trapezoid rule's twice larger
+// error); where it bends, a narrow band or a thin shell's ramp between the samples is integrated.
+// Pairs are linear almost everywhere, so the run costs about what the point run does.
+// A sample is composited once its right neighbour is known (the pending sample). The run's ends
+// (a surface hit, the last segment, the span's start) pair with nothing: the point sample there.
+// Empty-space skips: a pair of two samples in empty bricks adds nothing (both transparent, and
+// the rule above is applied with or without skipping, CompositeParams::adaptive_bricks), so a
+// skip needs the values only of the samples that pair with occupied ones: the image is bitwise
+// the one without skipping.
+template <bool Shaded, bool Tinted, class Voxel>
+[[gnu::always_inline]] inline StepEnd composite_adaptive_run(const TableModel<Voxel>& model, const Segments& seg,
+                                                             const CompositeParams& p, const glm::vec3& dir_world,
+                                                             float next_hit_t, int k, RayAccumulator& acc,
+                                                             MarchCounts& counts, const BeamInside& beams) {
+  const auto& sampler = *model.sampler;
+  const ClassificationLut& lut = *model.lut;
+  const std::uint16_t* const piece = lut.piece.data();
+  const glm::vec4* const rgba = lut.rgba_step.data();
+  const PreIntegrationTable& pre = *model.pre;
+  const CellLocator cells = sampler.cells;
+  const EmptySpaceView* const ess = p.ess;
+  const float ert = p.ert_threshold;
+  const glm::vec3 o = seg.o, d = seg.d;
+  const float t0 = seg.t0, s = seg.s;
+  const int segments = seg.count;
+  const bool four = FourSamples::available && FourSamples::takes(sampler);
+  RunAccumulator run(acc);
+  std::uint64_t classified = 0;
+  bool stopped = false;
+  int unchecked = 0;
+  // The pending sample: its segment, value, piece, colour (tinted, lit), and whether its left half
+  // went into the stretch before it. `lazy`: the last sample of an empty-space skip, its value
+  // not taken yet (needed only if the next sample is classified).
+  bool pending = false, left_taken = false, lazy = false;
+  int pk = 0;
+  float pv = 0.f;
+  std::uint16_t ppiece = 0;
+  glm::vec4 pc(0.f);
+  auto mid_of = [&](int j) __attribute__((always_inline)) { return o + ((t0 + float(j) * s) + 0.5f * s) * d; };
+  // Composites the pending sample now that its right neighbour (value v, entry i) is known; true
+  // when the ray terminated. The bend is rare: its parts come from out of line.
+  auto settle = [&](float v, std::uint32_t i) __attribute__((always_inline)) {
+    if (lazy) {
+      lazy = false;
+      pv = sampler.interpolate(cells.locate(mid_of(pk)));
+      const std::uint32_t pi = std::uint32_t(lut.index(pv));
+      ppiece = piece[pi];
+      pc = rgba[pi];  // transparent (an empty brick): not tinted or lit
+      left_taken = false;
+    }
+    const bool bend = piece[i] != ppiece;
+    if (!bend && !left_taken) [[likely]]
+      return run.add(pc, ert);
+    const AdaptiveParts parts = adaptive_parts<Shaded, Tinted>(sampler, pre, p, dir_world, mid_of(pk), d, s, pv, v,
+                                                               ppiece, piece[i], left_taken, pc, beams);
+    left_taken = parts.pair.a >= 0.f;
+    if (parts.sample.a > 0.f && run.add(parts.sample, ert)) return true;
+    return left_taken && run.add(parts.pair, ert);
+  };
+  auto take = [&](int j, float v, std::uint32_t i) __attribute__((always_inline)) {
+    glm::vec4 c = rgba[i];
+    if constexpr (Tinted) c = beams.apply(c);
+    if constexpr (Shaded) c = lit(sampler, p, dir_world, mid_of(j), c);
+    pending = true;
+    pk = j;
+    pv = v;
+    ppiece = piece[i];
+    pc = c;
+  };
+  // An empty-space skip from sample k (in an empty brick, `cell`): k settles a pending occupied
+  // sample, and the last skipped sample becomes pending, lazily.
+  auto skip = [&](const SampleCell& cell, std::uint8_t dist) __attribute__((always_inline)) {
+    const int last = skip_empty_bricks(seg, cell, dist, k, double(next_hit_t), counts.skipped);
+    if (pending && !lazy) {
+      const float v = sampler.interpolate(cell);
+      if (settle(v, std::uint32_t(lut.index(v)))) return true;
+    }
+    pending = lazy = true;
+    pk = last;
+    k = last;
+    return false;
+  };
+  for (; k + 1 < segments; ++k) {
+    if constexpr (FourSamples::available) {
+      if (four && unchecked == 0 && k + 4 < segments && next_hit_t >= (t0 + float(k + 3) * s) + s) {
+        if (ess) {
+          const SampleCell cell0 = cells.locate(mid_of(k));
+          if (const std::uint8_t dist = ess->distance_of(cell0)) {
+            if (skip(cell0, dist)) {
+              k = pk;
+              stopped = true;
+              break;
+            }
+            continue;
+          }
+        }
+        const FourSamples four_samples(cells, o, d, t0, s, k);
+        std::uint32_t index[4];
+        float value[4];
+        four_samples.lookup(sampler, lut, index, value);
+        classified += 4;
+        int l = 0;
+        for (; l < 4; ++l) {
+          if (pending && settle(value[l], index[l])) break;
+          take(k + l, value[l], index[l]);
+        }
+        if (l < 4) {
+          k = pk;
+          stopped = true;
+          break;
+        }
+        k += 3;
+        continue;
+      }
+    }
+    const float seg_start = t0 + float(k) * s;
+    if (!(next_hit_t >= seg_start + s)) break;  // a hit in this segment (or a NaN t)
+    const SampleCell cell = cells.locate(o + (seg_start + 0.5f * s) * d);
+    if (ess) {
+      if (unchecked > 0) {
+        --unchecked;
+      } else if (const std::uint8_t dist = ess->distance_of(cell)) {
+        if (skip(cell, dist)) {
+          k = pk;
+          stopped = true;
+          break;
+        }
+        continue;
+      } else {
+        unchecked = kUncheckedAfterOccupied;
+      }
+    }
+    ++classified;
+    const float v = sampler.interpolate(cell);
+    const std::uint32_t i = std::uint32_t(lut.index(v));
+    if (pending && settle(v, i)) {
+      k = pk;
+      stopped = true;
+      break;
+    }
+    take(k, v, i);
+  }
+  // The run's last sample pairs with nothing (a lazy one is transparent).
+  if (!stopped && pending && !lazy && run.add(left_taken ? adaptive_half(pc) : pc, ert)) {
+    k = pk;
+    stopped = true;
+  }
+  acc = run.result();
+  counts.samples += classified;
+  return {k, stopped};
+}
+
 // A sample's colour tinted as the beams the ray is in now and shaded: what composite_hit_free_run
 // makes of it. Out of line: called only where a ray is inside a beam or crosses one, it keeps the
 // general segment step as small as without beams.
@@ -487,6 +707,11 @@ template <class Model>
 [[gnu::noinline]] StepEnd composite_tinted_run(const Model& model, const Segments& seg, const CompositeParams& p,
                                                const glm::vec3& dir_world, float next_hit_t, int k, RayAccumulator& acc,
                                                MarchCounts& counts, const BeamInside& beams) {
+  if constexpr (std::is_same_v<Model, TableModel<typename Model::voxel_type>>) {
+    if (p.adaptive)
+      return p.shading ? composite_adaptive_run<true, true>(model, seg, p, dir_world, next_hit_t, k, acc, counts, beams)
+                       : composite_adaptive_run<false, true>(model, seg, p, dir_world, next_hit_t, k, acc, counts, beams);
+  }
   return p.shading ? composite_hit_free_run<true, true>(model, seg, p, dir_world, next_hit_t, k, acc, counts, beams)
                    : composite_hit_free_run<false, true>(model, seg, p, dir_world, next_hit_t, k, acc, counts, beams);
 }
@@ -692,16 +917,26 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
         return acc;
       }
     } else {
+      constexpr bool table_model = std::is_same_v<Model, TableModel<typename Model::voxel_type>>;
+      const bool adaptive = table_model && p.adaptive;
+      auto adaptive_run = [&](int k) -> StepEnd {
+        if constexpr (table_model)
+          return p.shading ? composite_adaptive_run<true, false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams)
+                           : composite_adaptive_run<false, false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams);
+        return {k, false};
+      };
       for (int k = 0; k < seg.count; ++k) {
         // The hit-free runs take full segments only: a first segment shortened by the phase goes
         // through the general step.
         if (!p.reference_path && !(k == 0 && seg.first_partial)) {
-          const StepEnd run =
-              beams.tint.strength > 0.f
-                  ? composite_tinted_run(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams)
-              : p.shading
-                  ? composite_hit_free_run<true, false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams)
-                  : composite_hit_free_run<false, false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams);
+          StepEnd run;
+          if (beams.tint.strength > 0.f)
+            run = composite_tinted_run(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams);
+          else if (adaptive)
+            run = adaptive_run(k);
+          else
+            run = p.shading ? composite_hit_free_run<true, false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams)
+                            : composite_hit_free_run<false, false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams);
           k = run.last;
           if (run.terminated) {
             terminates(acc, p);  // closes the ray (mean fill)

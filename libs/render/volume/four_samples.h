@@ -31,6 +31,16 @@ struct FourSamples {
                                      std::uint32_t index[4]) const {
     if constexpr (kFourLaneVoxel<Voxel>) lut.index4(sampler.interpolate4(cells), index);
   }
+  // The same, keeping the four interpolated values too.
+  template <class Voxel>
+  [[gnu::always_inline]] void lookup(const VolumeSampler<Voxel>& sampler, const ClassificationLut& lut,
+                                     std::uint32_t index[4], float value[4]) const {
+    if constexpr (kFourLaneVoxel<Voxel>) {
+      const __m128 v = sampler.interpolate4(cells);
+      _mm_storeu_ps(value, v);
+      lut.index4(v, index);
+    }
+  }
 
   Cells4 cells;
 };
@@ -42,6 +52,8 @@ struct FourSamples {
   FourSamples(const CellLocator&, const glm::vec3&, const glm::vec3&, float, float, int) {}
   template <class Voxel>
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4]) const {}
+  template <class Voxel>
+  void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4], float[4]) const {}
 };
 #endif
 
