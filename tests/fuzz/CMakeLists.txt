@@ -1,7 +1,7 @@
 # Fuzz harnesses (LLVMFuzzerTestOneInput), one per reader. Always built as replay programs
 # (fuzz_NAME_replay) that ctest runs over the committed corpus in corpus/NAME; with RVX_FUZZ
 # (clang, libFuzzer) also as libFuzzer programs fuzz_NAME. docs/robustness.md has the commands.
-set(RVX_FUZZ_HARNESSES mesh nifti metaimage dicom_file dicom_series transfer_function label_table rt_plan rt_struct)
+set(RVX_FUZZ_HARNESSES mesh nifti metaimage dicom_file dicom_series transfer_function label_table rt_plan rt_struct scene_file)
 foreach(h IN LISTS RVX_FUZZ_HARNESSES)
   add_executable(fuzz_${h}_replay fuzz_${h}.cpp replay_main.cpp)
   target_link_libraries(fuzz_${h}_replay PRIVATE rvx_io)
