@@ -17,8 +17,6 @@
 #include <QMouseEvent>
 #include <QTimer>
 
-#include <time.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -26,12 +24,15 @@
 #include <vector>
 
 #include "bench/paper_scene.h"
+#include "bench/machine_load.h"
 #include "cli/parse.h"
 #include "gui/main_window.h"
 #include "gui/volume_info.h"
 
 namespace {
 
+using rvx::load_average;
+using rvx::thread_cpu_ms;
 using rvx::gui::FrameInfo;
 using rvx::gui::SteadyClock;
 
@@ -54,19 +55,6 @@ void mouse(QWidget* w, QEvent::Type type, QPointF at, Qt::MouseButtons buttons) 
   QMouseEvent e(type, at, w->mapToGlobal(at), type == QEvent::MouseMove ? Qt::NoButton : Qt::LeftButton, buttons,
                 Qt::NoModifier);
   QApplication::sendEvent(w, &e);
-}
-
-std::string load_average() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
-
-double thread_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) / 1e6;
 }
 
 // Times every event the UI thread handles (outermost delivery only): wall time, which includes

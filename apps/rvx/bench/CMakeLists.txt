@@ -11,6 +11,7 @@ include(${ITK_USE_FILE})
 find_package(OpenMesh REQUIRED)
 
 add_library(rvx_bench
+  machine_load.h machine_load.cpp
   paper_bench.h paper_bench.cpp
   paper_scene.h paper_scene.cpp
   paper_measurements.h paper_measurements.cpp

@@ -1,9 +1,10 @@
 #include "bench/beams_bench.h"
 
+#include "bench/machine_load.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <fstream>
 #include <ostream>
 #include <vector>
 
@@ -87,13 +88,6 @@ std::vector<Case> cases() {
           {"9 beams", highlight_only(nine)},
           {"MLC, 60 leaf pairs", highlight_only({mlc_beam(1)})},
           {"4 beams + surfaces", four}};
-}
-
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  f >> a >> b >> c;
-  return a + " " + b + " " + c;
 }
 
 ClinicalCtOptions ct_options(bool quick) {

@@ -1,5 +1,7 @@
 #include "bench/peers_bench.h"
 
+#include "bench/machine_load.h"
+
 #include <unistd.h>
 
 #include <tbb/task_arena.h>
@@ -62,22 +64,6 @@ std::string cell(const std::string& s, int w) {
 
 std::string dims_text(const glm::ivec3& d) {
   return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
-}
-
-// The machine's load, printed beside the numbers (the machine is shared).
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  f >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
-
-// CPU time of the calling thread: on the shared machine a wall time is mostly the wait for a
-// core (at load 15 on 2 cores, a thread runs a seventh of the time); CPU time is not.
-double thread_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
 // --- Our frames -------------------------------------------------------------------------------
