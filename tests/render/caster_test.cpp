@@ -216,6 +216,22 @@ TEST(Caster, TilesStartFromTheCentre) {
   for (std::size_t i = 1; i < order.size(); ++i) EXPECT_LE(dist2(order[i - 1]), dist2(order[i]));
 }
 
+// The 64x64 demo view rendered with `s` on 2 threads with empty-space skipping, and without it on
+// 2 and on 1 thread: the three images bitwise equal.
+void expect_exact_across_ess_and_threads(const Scene& scene, RenderSettings s, const std::string& what) {
+  s.tile_px = 8;
+  Image with_ess, without_ess, one_thread;
+  s.threads = 2;
+  ASSERT_TRUE(render(scene, demo_camera(64), s, with_ess).ok());
+  s.empty_space_skipping = false;
+  ASSERT_TRUE(render(scene, demo_camera(64), s, without_ess).ok());
+  s.threads = 1;
+  ASSERT_TRUE(render(scene, demo_camera(64), s, one_thread).ok());
+  const std::size_t bytes = with_ess.pixels.size() * sizeof(glm::vec4);
+  EXPECT_EQ(std::memcmp(with_ess.pixels.data(), without_ess.pixels.data(), bytes), 0) << what;
+  EXPECT_EQ(std::memcmp(one_thread.pixels.data(), without_ess.pixels.data(), bytes), 0) << what;
+}
+
 // Pre-integrated classification and the per-pixel jitter keep the caster's guarantees: the image
 // is bitwise the same with and without empty-space skipping and whatever the thread count.
 TEST(Caster, PreintegratedAndJitteredFramesAreExact) {
@@ -228,18 +244,8 @@ TEST(Caster, PreintegratedAndJitteredFramesAreExact) {
         s.classify = classify;
         s.jitter = jitter;
         s.shading = shading;
-        s.tile_px = 8;
-        Image with_ess, without_ess, one_thread;
-        s.threads = 2;
-        ASSERT_TRUE(render(scene, demo_camera(64), s, with_ess).ok());
-        s.empty_space_skipping = false;
-        ASSERT_TRUE(render(scene, demo_camera(64), s, without_ess).ok());
-        s.threads = 1;
-        ASSERT_TRUE(render(scene, demo_camera(64), s, one_thread).ok());
-        const std::size_t bytes = with_ess.pixels.size() * sizeof(glm::vec4);
-        const std::string what = std::string(to_string(classify)) + (jitter ? " jitter" : "") + (shading ? " shading" : "");
-        EXPECT_EQ(std::memcmp(with_ess.pixels.data(), without_ess.pixels.data(), bytes), 0) << what;
-        EXPECT_EQ(std::memcmp(one_thread.pixels.data(), without_ess.pixels.data(), bytes), 0) << what;
+        expect_exact_across_ess_and_threads(scene, s,
+            std::string(to_string(classify)) + (jitter ? " jitter" : "") + (shading ? " shading" : ""));
       }
 }
 
@@ -253,17 +259,7 @@ TEST(Caster, AdaptiveSkipsExactlyNextToShells) {
     RenderSettings s;
     s.classify = SegmentClassification::adaptive;
     s.shading = shading;
-    s.tile_px = 8;
-    Image with_ess, without_ess, one_thread;
-    s.threads = 2;
-    ASSERT_TRUE(render(scene, demo_camera(64), s, with_ess).ok());
-    s.empty_space_skipping = false;
-    ASSERT_TRUE(render(scene, demo_camera(64), s, without_ess).ok());
-    s.threads = 1;
-    ASSERT_TRUE(render(scene, demo_camera(64), s, one_thread).ok());
-    const std::size_t bytes = with_ess.pixels.size() * sizeof(glm::vec4);
-    EXPECT_EQ(std::memcmp(with_ess.pixels.data(), without_ess.pixels.data(), bytes), 0) << shading;
-    EXPECT_EQ(std::memcmp(one_thread.pixels.data(), without_ess.pixels.data(), bytes), 0) << shading;
+    expect_exact_across_ess_and_threads(scene, s, shading ? "shading" : "flat");
   }
 }
 
