@@ -3,6 +3,7 @@
 #include "render/timing.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <type_traits>
 
@@ -24,82 +25,142 @@ void voxel_range(int b, int n, int& first, int& last) {
   last = std::min(first + kBrickCells, n - 1);
 }
 
-// Element-wise lo = min(lo, row), hi = max(hi, row) over n values, 16 bytes at a time. Each
-// lane keeps the scalar std::min/std::max semantics (for float: a NaN voxel leaves the bound
-// as it was, since _mm_min_ps(v, lo) is v < lo ? v : lo).
+// One lane of T for the folds below: std::min / std::max semantics, the new value second (for
+// float: a NaN voxel leaves the bound as it was).
 template <class T>
-void minmax_rows(T* lo, T* hi, const T* row, std::size_t n) {
-  std::size_t x = 0;
+struct ScalarLanes {
+  using V = T;
+  static constexpr std::size_t n = 1;
+  static V splat(T x) { return x; }
+  static V load(const T* p) { return *p; }
+  static void store(T* p, V v) { *p = v; }
+  static V min(V acc, V v) { return std::min(acc, v); }
+  static V max(V acc, V v) { return std::max(acc, v); }
+};
+
 #if defined(__SSE2__)
-  constexpr std::size_t lanes = 16 / sizeof(T);
-  for (; x + lanes <= n; x += lanes) {
-    if constexpr (std::is_same_v<T, float>) {
-      const __m128 v = _mm_loadu_ps(row + x);
-      _mm_storeu_ps(lo + x, _mm_min_ps(v, _mm_loadu_ps(lo + x)));
-      _mm_storeu_ps(hi + x, _mm_max_ps(v, _mm_loadu_ps(hi + x)));
-    } else {
-      auto load = [](const T* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
-      auto store = [](T* p, __m128i v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); };
-      const __m128i v = load(row + x);
-      if constexpr (std::is_same_v<T, std::uint8_t>) {
-        store(lo + x, _mm_min_epu8(v, load(lo + x)));
-        store(hi + x, _mm_max_epu8(v, load(hi + x)));
-      } else if constexpr (std::is_same_v<T, std::int16_t>) {
-        store(lo + x, _mm_min_epi16(v, load(lo + x)));
-        store(hi + x, _mm_max_epi16(v, load(hi + x)));
-      } else {  // uint16: ordered as int16 after flipping the sign bit (SSE2 has no unsigned 16-bit min)
-        const __m128i flip = _mm_set1_epi16(std::int16_t(0x8000));
-        const __m128i s = _mm_xor_si128(v, flip);
-        store(lo + x, _mm_xor_si128(_mm_min_epi16(s, _mm_xor_si128(load(lo + x), flip)), flip));
-        store(hi + x, _mm_xor_si128(_mm_max_epi16(s, _mm_xor_si128(load(hi + x), flip)), flip));
-      }
-    }
-  }
+// 16 bytes of T. Each lane keeps ScalarLanes' semantics (_mm_min_ps(v, acc) is v < acc ? v : acc).
+template <class T>
+struct Lanes;
+template <>
+struct Lanes<float> {
+  using V = __m128;
+  static constexpr std::size_t n = 4;
+  static V splat(float x) { return _mm_set1_ps(x); }
+  static V load(const float* p) { return _mm_loadu_ps(p); }
+  static void store(float* p, V v) { _mm_storeu_ps(p, v); }
+  static V min(V acc, V v) { return _mm_min_ps(v, acc); }
+  static V max(V acc, V v) { return _mm_max_ps(v, acc); }
+};
+template <class T>
+struct IntLanes {
+  using V = __m128i;
+  static constexpr std::size_t n = 16 / sizeof(T);
+  static V raw(const T* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+  static void raw_store(T* p, V v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+};
+template <>
+struct Lanes<std::uint8_t> : IntLanes<std::uint8_t> {
+  static V splat(std::uint8_t x) { return _mm_set1_epi8(char(x)); }
+  static V load(const std::uint8_t* p) { return raw(p); }
+  static void store(std::uint8_t* p, V v) { raw_store(p, v); }
+  static V min(V acc, V v) { return _mm_min_epu8(acc, v); }
+  static V max(V acc, V v) { return _mm_max_epu8(acc, v); }
+};
+template <>
+struct Lanes<std::int16_t> : IntLanes<std::int16_t> {
+  static V splat(std::int16_t x) { return _mm_set1_epi16(x); }
+  static V load(const std::int16_t* p) { return raw(p); }
+  static void store(std::int16_t* p, V v) { raw_store(p, v); }
+  static V min(V acc, V v) { return _mm_min_epi16(acc, v); }
+  static V max(V acc, V v) { return _mm_max_epi16(acc, v); }
+};
+// uint16 is folded as int16 with the sign bit flipped (SSE2 has no unsigned 16-bit min/max):
+// flipped on loading, flipped back on storing.
+template <>
+struct Lanes<std::uint16_t> : IntLanes<std::uint16_t> {
+  static V flip() { return _mm_set1_epi16(std::int16_t(0x8000)); }
+  static V splat(std::uint16_t x) { return _mm_set1_epi16(std::int16_t(std::uint16_t(x ^ 0x8000u))); }
+  static V load(const std::uint16_t* p) { return _mm_xor_si128(raw(p), flip()); }
+  static void store(std::uint16_t* p, V v) { raw_store(p, _mm_xor_si128(v, flip())); }
+  static V min(V acc, V v) { return _mm_min_epi16(acc, v); }
+  static V max(V acc, V v) { return _mm_max_epi16(acc, v); }
+};
+#else
+template <class T>
+struct Lanes : ScalarLanes<T> {};
 #endif
+
+// lo[x] = the least of rows[r][x] over r (and of numeric_limits::max()), hi[x] the greatest (and
+// of lowest()), for x < n. 64 bytes of each row at a time, held in registers across all rows:
+// one load, min and max per 16 bytes of voxels, and lo/hi written once.
+template <class T>
+void fold_rows(const T* const* rows, int nrows, std::size_t n, T* lo, T* hi) {
+  using L = Lanes<T>;
+  using V = typename L::V;
+  constexpr T top = std::numeric_limits<T>::max(), bottom = std::numeric_limits<T>::lowest();
+  std::size_t x = 0;
+  for (; x + 4 * L::n <= n; x += 4 * L::n) {
+    V l0 = L::splat(top), l1 = l0, l2 = l0, l3 = l0;
+    V h0 = L::splat(bottom), h1 = h0, h2 = h0, h3 = h0;
+    for (int r = 0; r < nrows; ++r) {
+      const T* p = rows[r] + x;
+      const V v0 = L::load(p), v1 = L::load(p + L::n), v2 = L::load(p + 2 * L::n), v3 = L::load(p + 3 * L::n);
+      l0 = L::min(l0, v0), l1 = L::min(l1, v1), l2 = L::min(l2, v2), l3 = L::min(l3, v3);
+      h0 = L::max(h0, v0), h1 = L::max(h1, v1), h2 = L::max(h2, v2), h3 = L::max(h3, v3);
+    }
+    L::store(lo + x, l0), L::store(lo + x + L::n, l1), L::store(lo + x + 2 * L::n, l2), L::store(lo + x + 3 * L::n, l3);
+    L::store(hi + x, h0), L::store(hi + x + L::n, h1), L::store(hi + x + 2 * L::n, h2), L::store(hi + x + 3 * L::n, h3);
+  }
+  for (; x + L::n <= n; x += L::n) {
+    V l = L::splat(top), h = L::splat(bottom);
+    for (int r = 0; r < nrows; ++r) {
+      const V v = L::load(rows[r] + x);
+      l = L::min(l, v), h = L::max(h, v);
+    }
+    L::store(lo + x, l), L::store(hi + x, h);
+  }
+  using S = ScalarLanes<T>;
   for (; x < n; ++x) {
-    lo[x] = std::min(lo[x], row[x]);
-    hi[x] = std::max(hi[x], row[x]);
+    T l = top, h = bottom;
+    for (int r = 0; r < nrows; ++r) l = S::min(l, rows[r][x]), h = S::max(h, rows[r][x]);
+    lo[x] = l, hi[x] = h;
   }
 }
 
-// The intensity range of every brick, one slab of bricks (4 voxel layers plus the shared one) at
-// a time, in parallel over slabs: each voxel row of the slab is folded element-wise into the
-// running range of the one or two brick rows whose cells touch it (SIMD, one pass over the
-// voxels), then each brick takes the range of its 5 columns of those rows.
+// The intensity range of every brick, in parallel over slabs of bricks: for each row of bricks,
+// the voxel rows its cells touch (5 x 5: 4 layers and rows plus the shared one) are folded
+// column by column (fold_rows: one pass over them), then each brick takes the range of its 5
+// columns.
 template <class T>
 void brick_ranges(const std::vector<T>& voxels, const glm::ivec3& n, const glm::ivec3& count, std::vector<float>& lo_out,
                   std::vector<float>& hi_out) {
   const std::size_t nx = std::size_t(n.x);
   tbb::parallel_for(tbb::blocked_range<int>(0, count.z, 1), [&](const tbb::blocked_range<int>& slabs) {
-    std::vector<T> lo(std::size_t(count.y) * nx), hi(lo.size());
+    std::vector<T> lo(nx), hi(nx);
+    const T* rows[(kBrickCells + 1) * (kBrickCells + 1)];
     for (int bz = slabs.begin(); bz != slabs.end(); ++bz) {
-      std::fill(lo.begin(), lo.end(), std::numeric_limits<T>::max());
-      std::fill(hi.begin(), hi.end(), std::numeric_limits<T>::lowest());
       int k0, k1;
       voxel_range(bz, n.z, k0, k1);
-      for (int k = k0; k <= k1; ++k)
-        for (int j = 0; j < n.y; ++j) {
-          const T* row = voxels.data() + (std::size_t(k) * std::size_t(n.y) + std::size_t(j)) * nx;
-          const int by = j >> kBrickShift;
-          if (by < count.y) minmax_rows(lo.data() + std::size_t(by) * nx, hi.data() + std::size_t(by) * nx, row, nx);
-          if (by > 0 && (j & (kBrickCells - 1)) == 0)  // also the last voxel row of the brick row before
-            minmax_rows(lo.data() + std::size_t(by - 1) * nx, hi.data() + std::size_t(by - 1) * nx, row, nx);
-        }
       for (int by = 0; by < count.y; ++by) {
-        const T* l = lo.data() + std::size_t(by) * nx;
-        const T* h = hi.data() + std::size_t(by) * nx;
+        int j0, j1;
+        voxel_range(by, n.y, j0, j1);
+        int nrows = 0;
+        for (int k = k0; k <= k1; ++k)
+          for (int j = j0; j <= j1; ++j)
+            rows[nrows++] = voxels.data() + (std::size_t(k) * std::size_t(n.y) + std::size_t(j)) * nx;
+        fold_rows(rows, nrows, nx, lo.data(), hi.data());
+        const std::size_t out = (std::size_t(bz) * std::size_t(count.y) + std::size_t(by)) * std::size_t(count.x);
         for (int bx = 0; bx < count.x; ++bx) {
           int i0, i1;
           voxel_range(bx, n.x, i0, i1);
-          T a = l[i0], b = h[i0];
+          T a = lo[std::size_t(i0)], b = hi[std::size_t(i0)];
           for (int i = i0 + 1; i <= i1; ++i) {
-            a = std::min(a, l[i]);
-            b = std::max(b, h[i]);
+            a = std::min(a, lo[std::size_t(i)]);
+            b = std::max(b, hi[std::size_t(i)]);
           }
-          const std::size_t out = (std::size_t(bz) * std::size_t(count.y) + std::size_t(by)) * std::size_t(count.x) +
-                                  std::size_t(bx);
-          lo_out[out] = float(a);
-          hi_out[out] = float(b);
+          lo_out[out + std::size_t(bx)] = float(a);
+          hi_out[out + std::size_t(bx)] = float(b);
         }
       }
     }
@@ -146,65 +207,135 @@ void brick_labels(const LabelVolume& labels, const glm::ivec3& n, const glm::ive
 // Chessboard distance to the nearest occupied brick, capped at 255, by repeated dilation of the
 // occupied set with the 3x3x3 cube: a brick first reached by the r-th dilation lies at distance
 // r. The cube is separable (one brick along x, then y, then z), and the set is kept as bits, 64
-// bricks of a row per word, so one dilation costs a few operations per 64 bricks.
-void fill_distance(EmptySpaceMap& m) {
+// bricks of a row per word (`covered`: the occupied bricks, row r = z * count.y + y at word
+// r * words), so one dilation costs a few operations per 64 bricks; the y and z passes run over
+// whole planes and the whole grid as flat arrays (neighbouring rows are `words` and a plane
+// apart).
+void fill_distance(EmptySpaceMap& m, std::vector<std::uint64_t>& covered, std::size_t words, std::size_t occupied) {
   const glm::ivec3 c = m.count;
-  const std::size_t words = (std::size_t(c.x) + 63) / 64, rows = std::size_t(c.y) * std::size_t(c.z);
+  const std::size_t rows = std::size_t(c.y) * std::size_t(c.z), total = words * rows;
+  const std::size_t plane_step = words * std::size_t(c.y);
   const std::uint64_t last_mask = c.x % 64 ? (std::uint64_t(1) << (c.x % 64)) - 1 : ~std::uint64_t(0);
-  std::vector<std::uint64_t> covered(words * rows, 0), grown(covered.size()), tmp(covered.size());
-  m.distance.assign(m.occupied.size(), 255);
-  std::size_t remaining = m.occupied.size();
-  for (std::size_t r = 0; r < rows; ++r)
-    for (int x = 0; x < c.x; ++x) {
-      const std::size_t b = r * std::size_t(c.x) + std::size_t(x);
-      if (!m.occupied[b]) continue;
-      covered[r * words + std::size_t(x) / 64] |= std::uint64_t(1) << (x % 64);
-      m.distance[b] = 0;
-      --remaining;
+  const std::size_t bricks = std::size_t(c.x) * rows;
+  m.distance.assign(bricks, 255);
+  // Sets the distance of the bricks whose bits are set in words[i] (flat index over the grid's
+  // words); returns how many.
+  auto mark = [&](const std::uint64_t* bits_of, std::uint8_t dist) {
+    std::size_t n = 0;
+    std::uint8_t* row = m.distance.data();
+    for (std::size_t i = 0, in_row = 0; i < total; ++i) {
+      std::uint64_t bits = bits_of[i];
+      std::uint8_t* d = row + in_row * 64;
+      while (bits) {
+        d[__builtin_ctzll(bits)] = dist;
+        bits &= bits - 1;
+        ++n;
+      }
+      if (++in_row == words) in_row = 0, row += c.x;
     }
-  if (remaining == m.occupied.size()) return;  // nothing occupied: every distance saturates
+    return n;
+  };
+  mark(covered.data(), 0);
+  if (occupied == 0) return;  // nothing occupied: every distance saturates
+  std::size_t remaining = bricks - occupied;
+  std::vector<std::uint64_t> a(total), b(total);
+  // out[i] = in[i - step] | in[i] | in[i + step] over [0, n), the missing neighbours at the ends
+  // (the first and last `step` words: the first and last row or plane) left out. n is a multiple
+  // of step.
+  auto spread = [](const std::uint64_t* in, std::uint64_t* out, std::size_t n, std::size_t step) {
+    if (n <= step) {
+      std::copy(in, in + n, out);
+      return;
+    }
+    for (std::size_t i = 0; i < step; ++i) out[i] = in[i] | in[i + step];
+    for (std::size_t i = step; i + step < n; ++i) out[i] = in[i - step] | in[i] | in[i + step];
+    for (std::size_t i = n - step; i < n; ++i) out[i] = in[i - step] | in[i];
+  };
   for (int dist = 1; dist < 255 && remaining > 0; ++dist) {
-    // Along x: each bit and its two neighbours in the row (carries across words).
-    for (std::size_t r = 0; r < rows; ++r) {
-      const std::uint64_t* w = covered.data() + r * words;
-      std::uint64_t* o = tmp.data() + r * words;
-      for (std::size_t i = 0; i < words; ++i) {
-        std::uint64_t v = w[i] | (w[i] << 1) | (w[i] >> 1);
-        if (i > 0) v |= w[i - 1] >> 63;
-        if (i + 1 < words) v |= w[i + 1] << 63;
-        o[i] = i + 1 == words ? v & last_mask : v;
+    // Along x: each bit and its two neighbours in the row (carries across the row's words).
+    if (words == 1) {
+      for (std::size_t i = 0; i < total; ++i) {
+        const std::uint64_t w = covered[i];
+        a[i] = (w | (w << 1) | (w >> 1)) & last_mask;
+      }
+    } else {
+      for (std::size_t r = 0; r < total; r += words) {
+        const std::uint64_t* w = covered.data() + r;
+        std::uint64_t* o = a.data() + r;
+        o[0] = w[0] | (w[0] << 1) | (w[0] >> 1) | (w[1] << 63);
+        for (std::size_t i = 1; i + 1 < words; ++i) o[i] = w[i] | (w[i] << 1) | (w[i] >> 1) | (w[i - 1] >> 63) | (w[i + 1] << 63);
+        const std::size_t e = words - 1;
+        o[e] = (w[e] | (w[e] << 1) | (w[e] >> 1) | (w[e - 1] >> 63)) & last_mask;
       }
     }
-    // Along y, then z: each row and its neighbouring rows.
-    auto along = [&](const std::vector<std::uint64_t>& in, std::vector<std::uint64_t>& out, int axis) {
-      for (int z = 0; z < c.z; ++z)
-        for (int y = 0; y < c.y; ++y) {
-          const std::size_t r = std::size_t(z) * std::size_t(c.y) + std::size_t(y);
-          const bool has_lo = axis == 1 ? y > 0 : z > 0;
-          const bool has_hi = axis == 1 ? y + 1 < c.y : z + 1 < c.z;
-          const std::size_t step = axis == 1 ? 1 : std::size_t(c.y);
-          for (std::size_t i = 0; i < words; ++i) {
-            std::uint64_t v = in[r * words + i];
-            if (has_lo) v |= in[(r - step) * words + i];
-            if (has_hi) v |= in[(r + step) * words + i];
-            out[r * words + i] = v;
-          }
-        }
-    };
-    along(tmp, grown, 1);
-    along(grown, tmp, 2);
-    for (std::size_t r = 0; r < rows; ++r)
-      for (std::size_t i = 0; i < words; ++i) {
-        std::uint64_t fresh = tmp[r * words + i] & ~covered[r * words + i];
-        while (fresh) {
-          const int bit = __builtin_ctzll(fresh);
-          fresh &= fresh - 1;
-          m.distance[r * std::size_t(c.x) + i * 64 + std::size_t(bit)] = std::uint8_t(dist);
-          --remaining;
-        }
-      }
-    covered.swap(tmp);
+    // Along y, plane by plane; then along z over the whole grid.
+    for (std::size_t z = 0; z < std::size_t(c.z); ++z) spread(a.data() + z * plane_step, b.data() + z * plane_step, plane_step, words);
+    spread(b.data(), a.data(), total, plane_step);
+    // The bricks first reached now: b = a & ~covered.
+    for (std::size_t i = 0; i < total; ++i) b[i] = a[i] & ~covered[i];
+    remaining -= mark(b.data(), std::uint8_t(dist));
+    covered.swap(a);
   }
+}
+
+#if defined(__SSE2__)
+// Which of four bricks ClassificationLut::transparent calls not transparent, as the low 4 bits
+// (bit i: brick i), from the same float operations in the same order, lane by lane: std::max(a,
+// 0) and std::min(a, last) keep a NaN as they do (a < 0 ? 0 : a; last < a ? last : a), and a
+// NaN range counts as visible.
+int visible4(const ClassificationLut& lut, __m128 vlo, __m128 vhi) {
+  const __m128 sign = _mm_set1_ps(-0.f), k = _mm_set1_ps(4e-6f), tiny = _mm_set1_ps(1e-30f);
+  const __m128 lo = _mm_set1_ps(lut.lo), scale = _mm_set1_ps(lut.scale), last = _mm_set1_ps(lut.last_index);
+  const __m128 zero = _mm_setzero_ps();
+  auto continuous = [&](__m128 v) {
+    const __m128 a = _mm_mul_ps(_mm_sub_ps(v, lo), scale);
+    const __m128 b = _mm_andnot_ps(_mm_cmplt_ps(a, zero), a);
+    const __m128 over = _mm_cmplt_ps(last, b);
+    return _mm_or_ps(_mm_and_ps(over, last), _mm_andnot_ps(over, b));
+  };
+  const __m128 slack_lo = _mm_add_ps(_mm_mul_ps(k, _mm_andnot_ps(sign, vlo)), tiny);
+  const __m128 slack_hi = _mm_add_ps(_mm_mul_ps(k, _mm_andnot_ps(sign, vhi)), tiny);
+  const __m128 flo = continuous(_mm_sub_ps(vlo, slack_lo)), fhi = continuous(_mm_add_ps(vhi, slack_hi));
+  const __m128 ordered = _mm_cmple_ps(flo, fhi);
+  // Lanes that are not ordered hold NaN or garbage: index 0 there (their answer is "visible").
+  const __m128i ia = _mm_and_si128(_mm_cvttps_epi32(flo), _mm_castps_si128(ordered));
+  __m128i ib = _mm_and_si128(_mm_cvttps_epi32(fhi), _mm_castps_si128(ordered));
+  ib = _mm_sub_epi32(ib, _mm_and_si128(_mm_castps_si128(_mm_cmplt_ps(_mm_cvtepi32_ps(ib), fhi)),
+                                       _mm_castps_si128(ordered)));
+  alignas(16) std::uint32_t a[4], b[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(a), ia);
+  _mm_store_si128(reinterpret_cast<__m128i*>(b), ib);
+  const int unordered = ~_mm_movemask_ps(ordered) & 0xf;
+  const std::uint32_t* before = lut.opaque_before.data();
+  int visible = unordered;
+  for (int i = 0; i < 4; ++i) visible |= int(before[b[i] + 1] != before[a[i]]) << i;
+  return visible;
+}
+#endif
+
+// Occupancy bits from a per-brick visibility rule (`row_bits(first brick, bricks, words)`
+// ORs the visible bricks of one row into its words), in parallel over rows; then the distances
+// the ray jumps use.
+template <class RowBits>
+EmptySpaceMap classify_bricks_by(const MinMaxBricks& bricks, RowBits row_bits) {
+  EmptySpaceMap m;
+  m.count = bricks.count;
+  const std::size_t cx = std::size_t(std::max(0, m.count.x));
+  const std::size_t words = (cx + 63) / 64, rows = std::size_t(std::max(0, m.count.y)) * std::size_t(std::max(0, m.count.z));
+  std::vector<std::uint64_t> covered(words * rows, 0);
+  std::atomic<std::size_t> occupied{0};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::size_t n = 0;
+    for (std::size_t row = r.begin(); row != r.end(); ++row) {
+      std::uint64_t* w = covered.data() + row * words;
+      row_bits(row * cx, cx, w);
+      for (std::size_t i = 0; i < words; ++i) n += std::size_t(__builtin_popcountll(w[i]));
+    }
+    occupied += n;
+  });
+  m.empty_bricks = cx * rows - occupied;
+  fill_distance(m, covered, words, occupied);
+  return m;
 }
 
 }  // namespace
@@ -224,34 +355,29 @@ MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels
   return out;
 }
 
-namespace {
-
-// Occupancy from a per-brick visibility rule, then the distances the ray jumps use.
-template <class Visible>
-EmptySpaceMap classify_bricks_by(const MinMaxBricks& bricks, Visible visible) {
-  EmptySpaceMap m;
-  m.count = bricks.count;
-  m.occupied.resize(bricks.brick_count());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bricks.brick_count(), 16384),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t b = r.begin(); b != r.end(); ++b) m.occupied[b] = visible(b);
-                    });
-  m.empty_bricks = std::size_t(std::count(m.occupied.begin(), m.occupied.end(), 0));
-  fill_distance(m);
-  return m;
-}
-
-}  // namespace
-
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut) {
-  return classify_bricks_by(bricks, [&](std::size_t b) { return !lut.transparent(bricks.lo[b], bricks.hi[b]); });
+  return classify_bricks_by(bricks, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
+    const float* lo = bricks.lo.data() + first;
+    const float* hi = bricks.hi.data() + first;
+    std::size_t x = 0;
+#if defined(__SSE2__)
+    // Groups of 4 never straddle a word (64 is a multiple of 4).
+    for (; x + 4 <= n; x += 4)
+      w[x / 64] |= std::uint64_t(visible4(lut, _mm_loadu_ps(lo + x), _mm_loadu_ps(hi + x))) << (x % 64);
+#endif
+    for (; x < n; ++x) w[x / 64] |= std::uint64_t(!lut.transparent(lo[x], hi[x])) << (x % 64);
+  });
 }
 
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels) {
-  return classify_bricks_by(bricks, [&](std::size_t b) {
-    for (std::uint32_t i = bricks.label_begin[b]; i < bricks.label_begin[b + 1]; ++i)
-      if (!labels.transparent(bricks.label_values[i], bricks.lo[b], bricks.hi[b])) return true;
-    return false;
+  return classify_bricks_by(bricks, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
+    for (std::size_t x = 0; x < n; ++x) {
+      const std::size_t b = first + x;
+      bool visible = false;
+      for (std::uint32_t i = bricks.label_begin[b]; i < bricks.label_begin[b + 1] && !visible; ++i)
+        visible = !labels.transparent(bricks.label_values[i], bricks.lo[b], bricks.hi[b]);
+      w[x / 64] |= std::uint64_t(visible) << (x % 64);
+    }
   });
 }
 

@@ -48,8 +48,8 @@ std::uint64_t volume_fingerprint(const Volume& volume, const LabelVolume* labels
 
 struct EmptySpaceMap {
   glm::ivec3 count{0};
-  std::vector<std::uint8_t> occupied;  // 1: some sample may be visible
-  // Chessboard distance, in bricks, to the nearest occupied brick (0: occupied; capped at 255):
+  // Chessboard distance, in bricks, to the nearest occupied brick (0: occupied, some sample in
+  // it may be visible; capped at 255):
   // every brick within distance - 1 is empty too, so a ray can jump that whole cube at once.
   std::vector<std::uint8_t> distance;
   std::size_t empty_bricks = 0;
