@@ -151,7 +151,16 @@ void brick_ranges(const std::vector<T>& voxels, const glm::ivec3& n, const glm::
             rows[nrows++] = voxels.data() + (std::size_t(k) * std::size_t(n.y) + std::size_t(j)) * nx;
         fold_rows(rows, nrows, nx, lo.data(), hi.data());
         const std::size_t out = (std::size_t(bz) * std::size_t(count.y) + std::size_t(by)) * std::size_t(count.x);
-        for (int bx = 0; bx < count.x; ++bx) {
+        // Bricks whose 5 columns all lie inside the row, unrolled; then the last, clipped ones.
+        const int whole = std::min(count.x, (n.x - 1) / kBrickCells);
+        for (int bx = 0; bx < whole; ++bx) {
+          const T* l = lo.data() + std::size_t(bx) * kBrickCells;
+          const T* h = hi.data() + std::size_t(bx) * kBrickCells;
+          static_assert(kBrickCells == 4);
+          lo_out[out + std::size_t(bx)] = float(std::min(std::min(std::min(l[0], l[1]), std::min(l[2], l[3])), l[4]));
+          hi_out[out + std::size_t(bx)] = float(std::max(std::max(std::max(h[0], h[1]), std::max(h[2], h[3])), h[4]));
+        }
+        for (int bx = whole; bx < count.x; ++bx) {
           int i0, i1;
           voxel_range(bx, n.x, i0, i1);
           T a = lo[std::size_t(i0)], b = hi[std::size_t(i0)];
@@ -204,78 +213,78 @@ void brick_labels(const LabelVolume& labels, const glm::ivec3& n, const glm::ive
   for (const auto& s : per_brick) out.label_values.insert(out.label_values.end(), s.begin(), s.end());
 }
 
-// Chessboard distance to the nearest occupied brick, capped at 255, by repeated dilation of the
-// occupied set with the 3x3x3 cube: a brick first reached by the r-th dilation lies at distance
-// r. The cube is separable (one brick along x, then y, then z), and the set is kept as bits, 64
-// bricks of a row per word (`covered`: the occupied bricks, row r = z * count.y + y at word
-// r * words), so one dilation costs a few operations per 64 bricks; the y and z passes run over
-// whole planes and the whole grid as flat arrays (neighbouring rows are `words` and a plane
-// apart).
-void fill_distance(EmptySpaceMap& m, std::vector<std::uint64_t>& covered, std::size_t words, std::size_t occupied) {
+// Chessboard distance to the nearest occupied brick, capped at 255: a two-pass chamfer transform
+// with the 3x3x3 cube of unit steps. The chessboard distance is the length of the shortest path
+// of such steps; a shortest path can take its steps towards earlier bricks (in storage order)
+// first and the others after, so a forward pass (each brick from its 13 neighbours before it)
+// and a backward pass (from the 13 after it) give it exactly. Per row, the neighbours in the
+// rows before (up to 4 rows: 3 columns each) are folded 16 bricks at a time; the one before in
+// the same row is a sequential scan. Distances saturate at 255.
+void fill_distance(EmptySpaceMap& m, const std::vector<std::uint64_t>& covered, std::size_t words, std::size_t occupied) {
   const glm::ivec3 c = m.count;
-  const std::size_t rows = std::size_t(c.y) * std::size_t(c.z), total = words * rows;
-  const std::size_t plane_step = words * std::size_t(c.y);
-  const std::uint64_t last_mask = c.x % 64 ? (std::uint64_t(1) << (c.x % 64)) - 1 : ~std::uint64_t(0);
-  const std::size_t bricks = std::size_t(c.x) * rows;
-  m.distance.assign(bricks, 255);
-  // Sets the distance of the bricks whose bits are set in words[i] (flat index over the grid's
-  // words); returns how many.
-  auto mark = [&](const std::uint64_t* bits_of, std::uint8_t dist) {
-    std::size_t n = 0;
-    std::uint8_t* row = m.distance.data();
-    for (std::size_t i = 0, in_row = 0; i < total; ++i) {
-      std::uint64_t bits = bits_of[i];
-      std::uint8_t* d = row + in_row * 64;
-      while (bits) {
-        d[__builtin_ctzll(bits)] = dist;
-        bits &= bits - 1;
-        ++n;
-      }
-      if (++in_row == words) in_row = 0, row += c.x;
-    }
-    return n;
-  };
-  mark(covered.data(), 0);
+  const std::size_t cx = std::size_t(c.x), rows = std::size_t(c.y) * std::size_t(c.z);
+  m.distance.assign(cx * rows, 255);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t i = 0; i < words; ++i)
+      for (std::uint64_t bits = covered[r * words + i]; bits; bits &= bits - 1)
+        m.distance[r * cx + i * 64 + std::size_t(__builtin_ctzll(bits))] = 0;
   if (occupied == 0) return;  // nothing occupied: every distance saturates
-  std::size_t remaining = bricks - occupied;
-  std::vector<std::uint64_t> a(total), b(total);
-  // out[i] = in[i - step] | in[i] | in[i + step] over [0, n), the missing neighbours at the ends
-  // (the first and last `step` words: the first and last row or plane) left out. n is a multiple
-  // of step.
-  auto spread = [](const std::uint64_t* in, std::uint64_t* out, std::size_t n, std::size_t step) {
-    if (n <= step) {
-      std::copy(in, in + n, out);
-      return;
+  // v: the rows' column minima, with one 255 either side so that x - 1 and x + 1 always exist.
+  std::vector<std::uint8_t> v(cx + 2, 255);
+  auto pass = [&](bool forward) {
+    const int dir = forward ? -1 : 1;  // towards the neighbours already done
+    for (int step = 0; step < c.z * c.y; ++step) {
+      const int row_index = forward ? step : c.z * c.y - 1 - step;
+      const int z = row_index / c.y, y = row_index % c.y;
+      std::uint8_t* row = m.distance.data() + std::size_t(row_index) * cx;
+      const std::uint8_t* before[4];
+      int nb = 0;
+      const int zn = z + dir, yn = y + dir;
+      if (zn >= 0 && zn < c.z)
+        for (int dy = -1; dy <= 1; ++dy)
+          if (y + dy >= 0 && y + dy < c.y)
+            before[nb++] = m.distance.data() + (std::size_t(zn) * std::size_t(c.y) + std::size_t(y + dy)) * cx;
+      if (yn >= 0 && yn < c.y) before[nb++] = m.distance.data() + (std::size_t(z) * std::size_t(c.y) + std::size_t(yn)) * cx;
+      if (nb > 0) {
+        std::uint8_t* vm = v.data() + 1;
+        std::size_t x = 0;
+#if defined(__SSE2__)
+        for (; x + 16 <= cx; x += 16) {
+          __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(before[0] + x));
+          for (int i = 1; i < nb; ++i) a = _mm_min_epu8(a, _mm_loadu_si128(reinterpret_cast<const __m128i*>(before[i] + x)));
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(vm + x), a);
+        }
+#endif
+        for (; x < cx; ++x) {
+          std::uint8_t a = before[0][x];
+          for (int i = 1; i < nb; ++i) a = std::min(a, before[i][x]);
+          vm[x] = a;
+        }
+        x = 0;
+#if defined(__SSE2__)
+        const __m128i one = _mm_set1_epi8(1);
+        for (; x + 16 <= cx; x += 16) {
+          const __m128i h = _mm_min_epu8(_mm_min_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(vm + x - 1)),
+                                                      _mm_loadu_si128(reinterpret_cast<const __m128i*>(vm + x))),
+                                         _mm_loadu_si128(reinterpret_cast<const __m128i*>(vm + x + 1)));
+          __m128i* out = reinterpret_cast<__m128i*>(row + x);
+          _mm_storeu_si128(out, _mm_min_epu8(_mm_loadu_si128(out), _mm_adds_epu8(h, one)));
+        }
+#endif
+        for (; x < cx; ++x) {
+          const int h = std::min({vm[x - 1], vm[x], vm[x + 1]});
+          row[x] = std::uint8_t(std::min(int(row[x]), std::min(h + 1, 255)));
+        }
+      }
+      if (forward) {
+        for (std::size_t x = 1; x < cx; ++x) row[x] = std::uint8_t(std::min(int(row[x]), int(row[x - 1]) + 1));
+      } else {
+        for (std::size_t x = cx - 1; x-- > 0;) row[x] = std::uint8_t(std::min(int(row[x]), int(row[x + 1]) + 1));
+      }
     }
-    for (std::size_t i = 0; i < step; ++i) out[i] = in[i] | in[i + step];
-    for (std::size_t i = step; i + step < n; ++i) out[i] = in[i - step] | in[i] | in[i + step];
-    for (std::size_t i = n - step; i < n; ++i) out[i] = in[i - step] | in[i];
   };
-  for (int dist = 1; dist < 255 && remaining > 0; ++dist) {
-    // Along x: each bit and its two neighbours in the row (carries across the row's words).
-    if (words == 1) {
-      for (std::size_t i = 0; i < total; ++i) {
-        const std::uint64_t w = covered[i];
-        a[i] = (w | (w << 1) | (w >> 1)) & last_mask;
-      }
-    } else {
-      for (std::size_t r = 0; r < total; r += words) {
-        const std::uint64_t* w = covered.data() + r;
-        std::uint64_t* o = a.data() + r;
-        o[0] = w[0] | (w[0] << 1) | (w[0] >> 1) | (w[1] << 63);
-        for (std::size_t i = 1; i + 1 < words; ++i) o[i] = w[i] | (w[i] << 1) | (w[i] >> 1) | (w[i - 1] >> 63) | (w[i + 1] << 63);
-        const std::size_t e = words - 1;
-        o[e] = (w[e] | (w[e] << 1) | (w[e] >> 1) | (w[e - 1] >> 63)) & last_mask;
-      }
-    }
-    // Along y, plane by plane; then along z over the whole grid.
-    for (std::size_t z = 0; z < std::size_t(c.z); ++z) spread(a.data() + z * plane_step, b.data() + z * plane_step, plane_step, words);
-    spread(b.data(), a.data(), total, plane_step);
-    // The bricks first reached now: b = a & ~covered.
-    for (std::size_t i = 0; i < total; ++i) b[i] = a[i] & ~covered[i];
-    remaining -= mark(b.data(), std::uint8_t(dist));
-    covered.swap(a);
-  }
+  pass(true);
+  pass(false);
 }
 
 #if defined(__SSE2__)
