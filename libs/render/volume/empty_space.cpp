@@ -213,6 +213,65 @@ void brick_labels(const LabelVolume& labels, const glm::ivec3& n, const glm::ive
   for (const auto& s : per_brick) out.label_values.insert(out.label_values.end(), s.begin(), s.end());
 }
 
+// The in-row steps of the chamfer passes: row[x] = min(row[x], row[x - 1] + 1) from left to
+// right (forward) or min(row[x], row[x + 1] + 1) from right to left, that is row[x] = the least
+// row[x'] + |x - x'| over x' on the side already done. Eight bricks at a time as a running
+// minimum of row[x'] -/+ x' in 16-bit lanes (rows up to 30,000 bricks; longer ones scalar).
+void scan_forward(std::uint8_t* row, std::size_t n) {
+  std::size_t x = 1;
+  int carry = n ? int(row[0]) : 0;  // min over x' < x of row[x'] - x', plus x - 1 ... as row[x-1]
+#if defined(__SSE2__)
+  if (n <= 30000) {
+    // s = row - index, prefix minimum, + index.
+    const __m128i lanes = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7), zero = _mm_setzero_si128();
+    const __m128i inf1 = _mm_setr_epi16(0x7fff, 0, 0, 0, 0, 0, 0, 0), inf2 = _mm_setr_epi16(0x7fff, 0x7fff, 0, 0, 0, 0, 0, 0);
+    const __m128i inf4 = _mm_setr_epi16(0x7fff, 0x7fff, 0x7fff, 0x7fff, 0, 0, 0, 0);
+    __m128i run = _mm_set1_epi16(std::int16_t(row[0]));  // min of row[x'] - x' so far (x' = 0)
+    for (x = 1; x + 8 <= n; x += 8) {
+      const __m128i index = _mm_add_epi16(lanes, _mm_set1_epi16(std::int16_t(x)));
+      __m128i v = _mm_sub_epi16(_mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + x)), zero), index);
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_slli_si128(v, 2), inf1));
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_slli_si128(v, 4), inf2));
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_slli_si128(v, 8), inf4));
+      v = _mm_min_epi16(v, run);
+      run = _mm_unpackhi_epi64(_mm_shufflehi_epi16(v, 0xff), _mm_shufflehi_epi16(v, 0xff));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(row + x), _mm_packus_epi16(_mm_add_epi16(v, index), zero));
+    }
+    if (x > 1) carry = int(row[x - 1]);
+  }
+#endif
+  for (; x < n; ++x) carry = row[x] = std::uint8_t(std::min(int(row[x]), carry + 1));
+}
+
+void scan_backward(std::uint8_t* row, std::size_t n) {
+  if (n < 2) return;
+  std::size_t end = n - 1;  // row[end] is done; next: end - 1, down to 0
+  int carry = int(row[end]);
+#if defined(__SSE2__)
+  if (n <= 30000) {
+    // t = row + index, suffix minimum, - index.
+    const __m128i lanes = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7), zero = _mm_setzero_si128();
+    const __m128i inf1 = _mm_setr_epi16(0, 0, 0, 0, 0, 0, 0, 0x7fff), inf2 = _mm_setr_epi16(0, 0, 0, 0, 0, 0, 0x7fff, 0x7fff);
+    const __m128i inf4 = _mm_setr_epi16(0, 0, 0, 0, 0x7fff, 0x7fff, 0x7fff, 0x7fff);
+    __m128i run = _mm_set1_epi16(std::int16_t(int(row[end]) + int(end)));
+    while (end >= 8) {
+      const std::size_t x = end - 8;  // bricks x .. x + 7
+      const __m128i index = _mm_add_epi16(lanes, _mm_set1_epi16(std::int16_t(x)));
+      __m128i v = _mm_add_epi16(_mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + x)), zero), index);
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_srli_si128(v, 2), inf1));
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_srli_si128(v, 4), inf2));
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_srli_si128(v, 8), inf4));
+      v = _mm_min_epi16(v, run);
+      run = _mm_unpacklo_epi64(_mm_shufflelo_epi16(v, 0), _mm_shufflelo_epi16(v, 0));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(row + x), _mm_packus_epi16(_mm_sub_epi16(v, index), zero));
+      end = x;
+    }
+    carry = int(row[end]);
+  }
+#endif
+  while (end-- > 0) carry = row[end] = std::uint8_t(std::min(int(row[end]), carry + 1));
+}
+
 // Chessboard distance to the nearest occupied brick, capped at 255: a two-pass chamfer transform
 // with the 3x3x3 cube of unit steps. The chessboard distance is the length of the shortest path
 // of such steps; a shortest path can take its steps towards earlier bricks (in storage order)
@@ -276,11 +335,8 @@ void fill_distance(EmptySpaceMap& m, const std::vector<std::uint64_t>& covered, 
           row[x] = std::uint8_t(std::min(int(row[x]), std::min(h + 1, 255)));
         }
       }
-      if (forward) {
-        for (std::size_t x = 1; x < cx; ++x) row[x] = std::uint8_t(std::min(int(row[x]), int(row[x - 1]) + 1));
-      } else {
-        for (std::size_t x = cx - 1; x-- > 0;) row[x] = std::uint8_t(std::min(int(row[x]), int(row[x + 1]) + 1));
-      }
+      if (forward) scan_forward(row, cx);
+      else scan_backward(row, cx);
     }
   };
   pass(true);
