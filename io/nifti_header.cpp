@@ -58,6 +58,32 @@ std::string non_scalar(int datatype) {
   }
 }
 
+// Where NIfTI-1 and NIfTI-2 keep the fields read here: the same fields, in NIfTI-2 wider
+// (64-bit dims and vox_offset, double reals, 32-bit codes) and at other byte offsets.
+struct FieldOffsets {
+  std::size_t datatype, bitpix, dim, pixdim, vox_offset, scl_slope, scl_inter, qform_code, sform_code, quatern, srow;
+};
+constexpr FieldOffsets kNifti1{70, 72, 40, 76, 108, 112, 116, 252, 254, 256, 280};
+constexpr FieldOffsets kNifti2{12, 14, 16, 104, 168, 176, 184, 344, 348, 352, 400};
+
+// quatern: b, c, d, then the offsets x, y, z.
+template <class Dim, class Real, class VoxOffset, class Code>
+void read_fields(const Fields& f, const FieldOffsets& at, NiftiHeader& h, double& vox_offset, double quatern[6],
+                 double srow[3][4]) {
+  h.datatype = f.get<std::int16_t>(at.datatype);
+  h.bitpix = f.get<std::int16_t>(at.bitpix);
+  for (std::size_t d = 0; d < 8; ++d) h.dim[d] = f.get<Dim>(at.dim + sizeof(Dim) * d);
+  for (std::size_t d = 0; d < 8; ++d) h.pixdim[d] = f.get<Real>(at.pixdim + sizeof(Real) * d);
+  vox_offset = double(f.get<VoxOffset>(at.vox_offset));
+  h.scl_slope = f.get<Real>(at.scl_slope);
+  h.scl_inter = f.get<Real>(at.scl_inter);
+  h.qform_code = f.get<Code>(at.qform_code);
+  h.sform_code = f.get<Code>(at.sform_code);
+  for (std::size_t i = 0; i < 6; ++i) quatern[i] = f.get<Real>(at.quatern + sizeof(Real) * i);
+  for (std::size_t r = 0; r < 3; ++r)
+    for (std::size_t c = 0; c < 4; ++c) srow[r][c] = f.get<Real>(at.srow + sizeof(Real) * (4 * r + c));
+}
+
 }  // namespace
 
 bool NiftiHeader::scaled() const {
@@ -92,39 +118,12 @@ Result<NiftiHeader> parse_nifti_header(std::string_view b) {
     return Error{"not a NIfTI-" + std::to_string(h.version) + " file (magic '" + printable(magic) +
                  "'; an Analyze 7.5 or damaged header, whose orientation cannot be trusted)"};
   }
-  double qb, qc, qd, qx, qy, qz, srow[3][4];
-  std::int64_t vox_offset_i = 0;
-  double vox_offset_f = 0.0;
-  if (h.version == 1) {
-    for (int d = 0; d < 8; ++d) h.dim[std::size_t(d)] = f.get<std::int16_t>(40 + 2 * std::size_t(d));
-    h.datatype = f.get<std::int16_t>(70);
-    h.bitpix = f.get<std::int16_t>(72);
-    for (int d = 0; d < 8; ++d) h.pixdim[std::size_t(d)] = f.get<float>(76 + 4 * std::size_t(d));
-    vox_offset_f = f.get<float>(108);
-    h.scl_slope = f.get<float>(112);
-    h.scl_inter = f.get<float>(116);
-    h.qform_code = f.get<std::int16_t>(252);
-    h.sform_code = f.get<std::int16_t>(254);
-    qb = f.get<float>(256), qc = f.get<float>(260), qd = f.get<float>(264);
-    qx = f.get<float>(268), qy = f.get<float>(272), qz = f.get<float>(276);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) srow[r][c] = f.get<float>(280 + 16 * std::size_t(r) + 4 * std::size_t(c));
-  } else {
-    h.datatype = f.get<std::int16_t>(12);
-    h.bitpix = f.get<std::int16_t>(14);
-    for (int d = 0; d < 8; ++d) h.dim[std::size_t(d)] = f.get<std::int64_t>(16 + 8 * std::size_t(d));
-    for (int d = 0; d < 8; ++d) h.pixdim[std::size_t(d)] = f.get<double>(104 + 8 * std::size_t(d));
-    vox_offset_i = f.get<std::int64_t>(168);
-    vox_offset_f = double(vox_offset_i);
-    h.scl_slope = f.get<double>(176);
-    h.scl_inter = f.get<double>(184);
-    h.qform_code = f.get<std::int32_t>(344);
-    h.sform_code = f.get<std::int32_t>(348);
-    qb = f.get<double>(352), qc = f.get<double>(360), qd = f.get<double>(368);
-    qx = f.get<double>(376), qy = f.get<double>(384), qz = f.get<double>(392);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) srow[r][c] = f.get<double>(400 + 32 * std::size_t(r) + 8 * std::size_t(c));
-  }
+  double quatern[6], srow[3][4], vox_offset_f;
+  if (h.version == 1)
+    read_fields<std::int16_t, float, float, std::int16_t>(f, kNifti1, h, vox_offset_f, quatern, srow);
+  else
+    read_fields<std::int64_t, double, std::int64_t, std::int32_t>(f, kNifti2, h, vox_offset_f, quatern, srow);
+  const auto [qb, qc, qd, qx, qy, qz] = quatern;
   h.ndim = int(h.dim[0]);
   if (h.dim[0] < 1 || h.dim[0] > 7)
     return Error{"inconsistent header: dim[0] = " + std::to_string(h.dim[0]) + " (must be 1..7)"};
