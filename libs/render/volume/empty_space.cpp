@@ -133,8 +133,8 @@ void fold_rows(const T* const* rows, int nrows, std::size_t n, T* lo, T* hi) {
 // column by column (fold_rows: one pass over them), then each brick takes the range of its 5
 // columns.
 template <class T>
-void brick_ranges(const std::vector<T>& voxels, const glm::ivec3& n, const glm::ivec3& count, std::vector<float>& lo_out,
-                  std::vector<float>& hi_out) {
+void brick_ranges(const std::vector<T>& voxels, const glm::ivec3& n, const glm::ivec3& count, std::vector<T>& lo_out,
+                  std::vector<T>& hi_out) {
   const std::size_t nx = std::size_t(n.x);
   tbb::parallel_for(tbb::blocked_range<int>(0, count.z, 1), [&](const tbb::blocked_range<int>& slabs) {
     std::vector<T> lo(nx), hi(nx);
@@ -157,8 +157,8 @@ void brick_ranges(const std::vector<T>& voxels, const glm::ivec3& n, const glm::
           const T* l = lo.data() + std::size_t(bx) * kBrickCells;
           const T* h = hi.data() + std::size_t(bx) * kBrickCells;
           static_assert(kBrickCells == 4);
-          lo_out[out + std::size_t(bx)] = float(std::min(std::min(std::min(l[0], l[1]), std::min(l[2], l[3])), l[4]));
-          hi_out[out + std::size_t(bx)] = float(std::max(std::max(std::max(h[0], h[1]), std::max(h[2], h[3])), h[4]));
+          lo_out[out + std::size_t(bx)] = std::min(std::min(std::min(l[0], l[1]), std::min(l[2], l[3])), l[4]);
+          hi_out[out + std::size_t(bx)] = std::max(std::max(std::max(h[0], h[1]), std::max(h[2], h[3])), h[4]);
         }
         for (int bx = whole; bx < count.x; ++bx) {
           int i0, i1;
@@ -168,8 +168,8 @@ void brick_ranges(const std::vector<T>& voxels, const glm::ivec3& n, const glm::
             a = std::min(a, lo[std::size_t(i)]);
             b = std::max(b, hi[std::size_t(i)]);
           }
-          lo_out[out + std::size_t(bx)] = float(a);
-          hi_out[out + std::size_t(bx)] = float(b);
+          lo_out[out + std::size_t(bx)] = a;
+          hi_out[out + std::size_t(bx)] = b;
         }
       }
     }
@@ -348,7 +348,7 @@ void fill_distance(EmptySpaceMap& m, const std::vector<std::uint64_t>& covered, 
 // (bit i: brick i), from the same float operations in the same order, lane by lane: std::max(a,
 // 0) and std::min(a, last) keep a NaN as they do (a < 0 ? 0 : a; last < a ? last : a), and a
 // NaN range counts as visible.
-int visible4(const ClassificationLut& lut, __m128 vlo, __m128 vhi) {
+[[gnu::always_inline]] inline int visible4(const ClassificationLut& lut, __m128 vlo, __m128 vhi) {
   const __m128 sign = _mm_set1_ps(-0.f), k = _mm_set1_ps(4e-6f), tiny = _mm_set1_ps(1e-30f);
   const __m128 lo = _mm_set1_ps(lut.lo), scale = _mm_set1_ps(lut.scale), last = _mm_set1_ps(lut.last_index);
   const __m128 zero = _mm_setzero_ps();
@@ -375,6 +375,25 @@ int visible4(const ClassificationLut& lut, __m128 vlo, __m128 vhi) {
   int visible = unordered;
   for (int i = 0; i < 4; ++i) visible |= int(before[b[i] + 1] != before[a[i]]) << i;
   return visible;
+}
+#endif
+
+#if defined(__SSE2__)
+// Four brick bounds as floats (exact: float(v) of each).
+__m128 four_floats(const float* p) { return _mm_loadu_ps(p); }
+__m128 four_floats(const std::int16_t* p) {
+  const __m128i v = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+  return _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(v, v), 16));
+}
+__m128 four_floats(const std::uint16_t* p) {
+  const __m128i v = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+  return _mm_cvtepi32_ps(_mm_unpacklo_epi16(v, _mm_setzero_si128()));
+}
+__m128 four_floats(const std::uint8_t* p) {
+  std::int32_t bytes;
+  std::memcpy(&bytes, p, 4);
+  const __m128i v = _mm_unpacklo_epi8(_mm_cvtsi32_si128(bytes), _mm_setzero_si128());
+  return _mm_cvtepi32_ps(_mm_unpacklo_epi16(v, _mm_setzero_si128()));
 }
 #endif
 
@@ -411,27 +430,39 @@ MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels
   out.dims = n;
   out.count = {bricks_along(n.x), bricks_along(n.y), bricks_along(n.z)};
   const std::size_t bricks = std::size_t(out.count.x) * out.count.y * out.count.z;
-  out.lo.resize(bricks);
-  out.hi.resize(bricks);
   out.voxels = std::visit([](const auto& v) -> const void* { return v.data(); }, volume.voxels);
   out.labels = labels ? labels->labels.data() : nullptr;
-  std::visit([&](const auto& voxels) { brick_ranges(voxels, n, out.count, out.lo, out.hi); }, volume.voxels);
+  std::visit(
+      [&](const auto& voxels) {
+        using T = typename std::decay_t<decltype(voxels)>::value_type;
+        std::vector<T> lo(bricks), hi(bricks);
+        brick_ranges(voxels, n, out.count, lo, hi);
+        out.lo = std::move(lo);
+        out.hi = std::move(hi);
+      },
+      volume.voxels);
   if (labels) brick_labels(*labels, n, out.count, out);
   return out;
 }
 
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut) {
-  return classify_bricks_by(bricks, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
-    const float* lo = bricks.lo.data() + first;
-    const float* hi = bricks.hi.data() + first;
-    std::size_t x = 0;
+  return std::visit(
+      [&](const auto& lo_all) {
+        using T = typename std::decay_t<decltype(lo_all)>::value_type;
+        const auto& hi_all = std::get<std::vector<T>>(bricks.hi);
+        return classify_bricks_by(bricks, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
+          const T* lo = lo_all.data() + first;
+          const T* hi = hi_all.data() + first;
+          std::size_t x = 0;
 #if defined(__SSE2__)
-    // Groups of 4 never straddle a word (64 is a multiple of 4).
-    for (; x + 4 <= n; x += 4)
-      w[x / 64] |= std::uint64_t(visible4(lut, _mm_loadu_ps(lo + x), _mm_loadu_ps(hi + x))) << (x % 64);
+          // Groups of 4 never straddle a word (64 is a multiple of 4).
+          for (; x + 4 <= n; x += 4)
+            w[x / 64] |= std::uint64_t(visible4(lut, four_floats(lo + x), four_floats(hi + x))) << (x % 64);
 #endif
-    for (; x < n; ++x) w[x / 64] |= std::uint64_t(!lut.transparent(lo[x], hi[x])) << (x % 64);
-  });
+          for (; x < n; ++x) w[x / 64] |= std::uint64_t(!lut.transparent(float(lo[x]), float(hi[x]))) << (x % 64);
+        });
+      },
+      bricks.lo);
 }
 
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels) {
@@ -440,7 +471,7 @@ EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassificat
       const std::size_t b = first + x;
       bool visible = false;
       for (std::uint32_t i = bricks.label_begin[b]; i < bricks.label_begin[b + 1] && !visible; ++i)
-        visible = !labels.transparent(bricks.label_values[i], bricks.lo[b], bricks.hi[b]);
+        visible = !labels.transparent(bricks.label_values[i], bricks.lo_at(b), bricks.hi_at(b));
       w[x / 64] |= std::uint64_t(visible) << (x % 64);
     }
   });

@@ -219,10 +219,10 @@ TEST(EmptySpace, BricksHoldTheRangeOfTheVoxelsTheirCellsTouch) {
   v.voxels = voxels;
   const MinMaxBricks b = build_minmax_bricks(v, nullptr);
   ASSERT_EQ(b.count, glm::ivec3(2, 1, 1));
-  EXPECT_EQ(b.lo[0], 0.f);
-  EXPECT_EQ(b.hi[0], 500.f);
-  EXPECT_EQ(b.lo[1], -7.f);
-  EXPECT_EQ(b.hi[1], 500.f);
+  EXPECT_EQ(b.lo_at(0), 0.f);
+  EXPECT_EQ(b.hi_at(0), 500.f);
+  EXPECT_EQ(b.lo_at(1), -7.f);
+  EXPECT_EQ(b.hi_at(1), 500.f);
 }
 
 TEST(EarlyTermination, ErrorWithinThreshold) {
@@ -327,8 +327,8 @@ void expect_ranges_match_fold(const glm::ivec3& dims, std::uint32_t seed) {
               hi = std::max(hi, x);
             }
         const std::size_t at = (std::size_t(bz) * count.y + std::size_t(by)) * count.x + std::size_t(bx);
-        ASSERT_EQ(b.lo[at], lo) << bx << " " << by << " " << bz;
-        ASSERT_EQ(b.hi[at], hi) << bx << " " << by << " " << bz;
+        ASSERT_EQ(b.lo_at(at), lo) << bx << " " << by << " " << bz;
+        ASSERT_EQ(b.hi_at(at), hi) << bx << " " << by << " " << bz;
         ++checked;
       }
   EXPECT_EQ(checked, b.brick_count());
@@ -362,8 +362,7 @@ TEST(EmptySpace, DistanceEqualsTheChessboardDistanceToTheNearestOccupiedBrick) {
     MinMaxBricks b;
     b.count = c.count;
     const std::size_t n = std::size_t(c.count.x) * c.count.y * c.count.z;
-    b.lo.assign(n, 0.f);
-    b.hi.assign(n, 0.f);
+    std::vector<float> range(n, 0.f);
     std::vector<glm::ivec3> occupied;
     for (std::size_t i = 0; i < n; ++i) {
       x ^= x << 13;
@@ -371,10 +370,12 @@ TEST(EmptySpace, DistanceEqualsTheChessboardDistanceToTheNearestOccupiedBrick) {
       x ^= x << 5;
       const bool on = c.one_in == 0 ? i == 0 : x % std::uint32_t(c.one_in) == 0;
       if (!on) continue;
-      b.lo[i] = b.hi[i] = 1.f;
+      range[i] = 1.f;
       occupied.push_back({int(i % std::size_t(c.count.x)), int(i / std::size_t(c.count.x) % std::size_t(c.count.y)),
                           int(i / (std::size_t(c.count.x) * c.count.y))});
     }
+    b.lo = range;
+    b.hi = range;
     const EmptySpaceMap m = classify_bricks(b, lut);
     ASSERT_EQ(m.distance.size(), n);
     EXPECT_EQ(m.empty_bricks, n - occupied.size());
@@ -389,6 +390,71 @@ TEST(EmptySpace, DistanceEqualsTheChessboardDistanceToTheNearestOccupiedBrick) {
       ASSERT_EQ(int(m.distance[i]), best) << p.x << " " << p.y << " " << p.z;
     }
   }
+}
+
+}  // namespace
+}  // namespace rvx
+
+namespace rvx {
+namespace {
+
+// The occupancy (four bricks at a time, from the bounds in the voxel type) against
+// ClassificationLut::transparent brick by brick, for every voxel type: random ranges over the
+// type's values and a table with narrow opaque bands; for float also NaN, infinite and inverted
+// ranges.
+template <class T>
+void expect_occupancy_matches_transparent(const ClassificationLut& lut, std::uint32_t seed) {
+  std::uint32_t x = seed;
+  auto next = [&] {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    return x;
+  };
+  constexpr std::size_t n = 1003;  // not a multiple of 4: the scalar tail too
+  std::vector<T> lo(n), hi(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if constexpr (std::is_same_v<T, float>) {
+      const float special[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                               -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::max(),
+                               -std::numeric_limits<float>::max(), 0.f, -0.f};
+      auto value = [&] {
+        const std::uint32_t r = next();
+        return r % 11 == 0 ? special[r / 11 % 7] : float(std::int32_t(r % 4001) - 1500) * 0.83f;
+      };
+      lo[i] = value();
+      hi[i] = next() % 13 == 0 ? value() : lo[i] + float(next() % 300);  // sometimes inverted
+    } else {
+      const T a = T(next() >> 8), b = T(next() >> 8);
+      lo[i] = std::min(a, b);
+      hi[i] = next() % 3 == 0 ? lo[i] : std::max(a, b);
+    }
+  }
+  MinMaxBricks b;
+  b.count = {int(n), 1, 1};
+  b.lo = lo;
+  b.hi = hi;
+  const EmptySpaceMap m = classify_bricks(b, lut);
+  std::size_t visible = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool expect = !lut.transparent(float(lo[i]), float(hi[i]));
+    ASSERT_EQ(m.distance[i] == 0, expect) << i << ": " << float(lo[i]) << " " << float(hi[i]);
+    visible += expect;
+  }
+  EXPECT_GT(visible, 0u);
+  EXPECT_LT(visible, n);
+}
+
+TEST(EmptySpace, OccupancyEqualsTheTablesTransparencyForEveryVoxelType) {
+  TransferFunction tf;
+  tf.points = {{-1000.0, {1.f, 1.f, 1.f, 0.f}}, {100.0, {1.f, 1.f, 1.f, 0.f}}, {101.0, {1.f, 1.f, 1.f, 0.3f}},
+               {102.0, {1.f, 1.f, 1.f, 0.f}},   {220.0, {1.f, 1.f, 1.f, 0.f}}, {240.0, {1.f, 1.f, 1.f, 0.6f}},
+               {3000.0, {1.f, 1.f, 1.f, 0.f}}};
+  const ClassificationLut lut(tf, 0.5);
+  expect_occupancy_matches_transparent<std::uint8_t>(lut, 11);
+  expect_occupancy_matches_transparent<std::int16_t>(lut, 12);
+  expect_occupancy_matches_transparent<std::uint16_t>(lut, 13);
+  expect_occupancy_matches_transparent<float>(lut, 14);
 }
 
 }  // namespace
