@@ -132,9 +132,12 @@ void fold_rows(const T* const* rows, int nrows, std::size_t n, T* lo, T* hi) {
 // the voxel rows its cells touch (5 x 5: 4 layers and rows plus the shared one) are folded
 // column by column (fold_rows: one pass over them), then each brick takes the range of its 5
 // columns.
-template <class T>
+//
+// row_done(brick row index bz * count.y + by, its first brick) runs after each row of bricks,
+// while its ranges are in cache (see build_bricks_and_classify).
+template <class T, class RowDone>
 void brick_ranges(const std::vector<T>& voxels, const glm::ivec3& n, const glm::ivec3& count, std::vector<T>& lo_out,
-                  std::vector<T>& hi_out) {
+                  std::vector<T>& hi_out, RowDone row_done) {
   const std::size_t nx = std::size_t(n.x);
   tbb::parallel_for(tbb::blocked_range<int>(0, count.z, 1), [&](const tbb::blocked_range<int>& slabs) {
     std::vector<T> lo(nx), hi(nx);
@@ -171,6 +174,7 @@ void brick_ranges(const std::vector<T>& voxels, const glm::ivec3& n, const glm::
           lo_out[out + std::size_t(bx)] = a;
           hi_out[out + std::size_t(bx)] = b;
         }
+        row_done(std::size_t(bz) * std::size_t(count.y) + std::size_t(by), out);
       }
     }
   });
@@ -400,12 +404,30 @@ __m128 four_floats(const std::uint8_t* p) {
 // Occupancy bits from a per-brick visibility rule (`row_bits(first brick, bricks, words)`
 // ORs the visible bricks of one row into its words), in parallel over rows; then the distances
 // the ray jumps use.
+// The map from the occupancy bits (row r of bricks at words [r * words, (r + 1) * words)).
+EmptySpaceMap map_from_bits(const glm::ivec3& count, const std::vector<std::uint64_t>& covered, std::size_t occupied) {
+  EmptySpaceMap m;
+  m.count = count;
+  const std::size_t cx = std::size_t(count.x), rows = std::size_t(count.y) * std::size_t(count.z);
+  m.empty_bricks = cx * rows - occupied;
+  fill_distance(m, covered, (cx + 63) / 64, occupied);
+  return m;
+}
+
+std::size_t popcount(const std::uint64_t* w, std::size_t words) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < words; ++i) n += std::size_t(__builtin_popcountll(w[i]));
+  return n;
+}
+
+// Occupancy bits from a per-brick visibility rule (`row_bits(first brick, bricks, words)`
+// ORs the visible bricks of one row into its words), in parallel over rows; then the distances
+// the ray jumps use.
 template <class RowBits>
 EmptySpaceMap classify_bricks_by(const MinMaxBricks& bricks, RowBits row_bits) {
-  EmptySpaceMap m;
-  m.count = bricks.count;
-  const std::size_t cx = std::size_t(std::max(0, m.count.x));
-  const std::size_t words = (cx + 63) / 64, rows = std::size_t(std::max(0, m.count.y)) * std::size_t(std::max(0, m.count.z));
+  const glm::ivec3 count = bricks.count;
+  const std::size_t cx = std::size_t(count.x);
+  const std::size_t words = (cx + 63) / 64, rows = std::size_t(count.y) * std::size_t(count.z);
   std::vector<std::uint64_t> covered(words * rows, 0);
   std::atomic<std::size_t> occupied{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, 64), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -413,13 +435,22 @@ EmptySpaceMap classify_bricks_by(const MinMaxBricks& bricks, RowBits row_bits) {
     for (std::size_t row = r.begin(); row != r.end(); ++row) {
       std::uint64_t* w = covered.data() + row * words;
       row_bits(row * cx, cx, w);
-      for (std::size_t i = 0; i < words; ++i) n += std::size_t(__builtin_popcountll(w[i]));
+      n += popcount(w, words);
     }
     occupied += n;
   });
-  m.empty_bricks = cx * rows - occupied;
-  fill_distance(m, covered, words, occupied);
-  return m;
+  return map_from_bits(count, covered, occupied);
+}
+
+// The visible bricks among lo[0, n), hi[0, n) by the table, ORed into the words w.
+template <class T>
+void lut_row_bits(const ClassificationLut& lut, const T* lo, const T* hi, std::size_t n, std::uint64_t* w) {
+  std::size_t x = 0;
+#if defined(__SSE2__)
+  // Groups of 4 never straddle a word (64 is a multiple of 4).
+  for (; x + 4 <= n; x += 4) w[x / 64] |= std::uint64_t(visible4(lut, four_floats(lo + x), four_floats(hi + x))) << (x % 64);
+#endif
+  for (; x < n; ++x) w[x / 64] |= std::uint64_t(!lut.transparent(float(lo[x]), float(hi[x]))) << (x % 64);
 }
 
 }  // namespace
@@ -436,7 +467,7 @@ MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels
       [&](const auto& voxels) {
         using T = typename std::decay_t<decltype(voxels)>::value_type;
         std::vector<T> lo(bricks), hi(bricks);
-        brick_ranges(voxels, n, out.count, lo, hi);
+        brick_ranges(voxels, n, out.count, lo, hi, [](std::size_t, std::size_t) {});
         out.lo = std::move(lo);
         out.hi = std::move(hi);
       },
@@ -447,22 +478,60 @@ MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels
 
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut) {
   return std::visit(
-      [&](const auto& lo_all) {
-        using T = typename std::decay_t<decltype(lo_all)>::value_type;
-        const auto& hi_all = std::get<std::vector<T>>(bricks.hi);
+      [&](const auto& lo) {
+        using T = typename std::decay_t<decltype(lo)>::value_type;
+        const auto& hi = std::get<std::vector<T>>(bricks.hi);
         return classify_bricks_by(bricks, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
-          const T* lo = lo_all.data() + first;
-          const T* hi = hi_all.data() + first;
-          std::size_t x = 0;
-#if defined(__SSE2__)
-          // Groups of 4 never straddle a word (64 is a multiple of 4).
-          for (; x + 4 <= n; x += 4)
-            w[x / 64] |= std::uint64_t(visible4(lut, four_floats(lo + x), four_floats(hi + x))) << (x % 64);
-#endif
-          for (; x < n; ++x) w[x / 64] |= std::uint64_t(!lut.transparent(float(lo[x]), float(hi[x]))) << (x % 64);
+          lut_row_bits(lut, lo.data() + first, hi.data() + first, n, w);
         });
       },
       bricks.lo);
+}
+
+namespace {
+
+// The bricks of a volume without labels, and the table's occupancy bits of each row of bricks
+// computed as soon as the row's ranges are done.
+struct BricksAndBits {
+  MinMaxBricks bricks;
+  std::vector<std::uint64_t> covered;
+  std::size_t occupied = 0;
+};
+
+BricksAndBits bricks_and_bits(const Volume& volume, const ClassificationLut& lut) {
+  BricksAndBits r;
+  MinMaxBricks& out = r.bricks;
+  const glm::ivec3 n = volume.geometry.dims;
+  out.dims = n;
+  out.count = {bricks_along(n.x), bricks_along(n.y), bricks_along(n.z)};
+  const std::size_t cx = std::size_t(out.count.x), words = (cx + 63) / 64;
+  const std::size_t bricks = cx * std::size_t(out.count.y) * std::size_t(out.count.z);
+  out.voxels = std::visit([](const auto& v) -> const void* { return v.data(); }, volume.voxels);
+  r.covered.assign(words * std::size_t(out.count.y) * std::size_t(out.count.z), 0);
+  std::atomic<std::size_t> occupied{0};
+  std::visit(
+      [&](const auto& voxels) {
+        using T = typename std::decay_t<decltype(voxels)>::value_type;
+        std::vector<T> lo(bricks), hi(bricks);
+        brick_ranges(voxels, n, out.count, lo, hi, [&](std::size_t row, std::size_t first) {
+          std::uint64_t* w = r.covered.data() + row * words;
+          lut_row_bits(lut, lo.data() + first, hi.data() + first, cx, w);
+          occupied.fetch_add(popcount(w, words), std::memory_order_relaxed);
+        });
+        out.lo = std::move(lo);
+        out.hi = std::move(hi);
+      },
+      volume.voxels);
+  r.occupied = occupied;
+  return r;
+}
+
+}  // namespace
+
+std::pair<MinMaxBricks, EmptySpaceMap> build_bricks_and_classify(const Volume& volume, const ClassificationLut& lut) {
+  BricksAndBits r = bricks_and_bits(volume, lut);
+  EmptySpaceMap map = map_from_bits(r.bricks.count, r.covered, r.occupied);
+  return {std::move(r.bricks), std::move(map)};
 }
 
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels) {
@@ -506,17 +575,31 @@ const EmptySpaceMap& EmptySpaceCache::get(const Volume& volume, const LabelVolum
   const void* label_data = labels ? labels->labels.data() : nullptr;
   const std::uint64_t fingerprint = volume_fingerprint(volume, labels);
   last_bricks_ms = last_map_ms = 0.0;
+  const std::uint64_t key = label_classes ? label_classes->transparency_key() ^ 0x9e3779b97f4a7c15ull
+                                          : lut.transparency_key();
   if (bricks_.voxels != voxels || bricks_.labels != label_data || bricks_.dims != volume.geometry.dims ||
       bricks_.fingerprint != fingerprint || bricks_.brick_count() == 0) {
     const auto start = Clock::now();
-    bricks_ = build_minmax_bricks(volume, labels);
-    last_bricks_ms = ms_since(start);
+    if (!labels && !label_classes) {
+      // The table's occupancy in the same pass (build_bricks_and_classify): the distances are
+      // what is left for the map.
+      BricksAndBits r = bricks_and_bits(volume, lut);
+      bricks_ = std::move(r.bricks);
+      last_bricks_ms = ms_since(start);
+      const auto map_start = Clock::now();
+      map_ = map_from_bits(bricks_.count, r.covered, r.occupied);
+      last_map_ms = ms_since(map_start);
+      key_ = key;
+      have_map_ = true;
+      ++map_builds;
+    } else {
+      bricks_ = build_minmax_bricks(volume, labels);
+      last_bricks_ms = ms_since(start);
+      have_map_ = false;
+    }
     bricks_.fingerprint = fingerprint;
     ++brick_builds;
-    have_map_ = false;
   }
-  const std::uint64_t key = label_classes ? label_classes->transparency_key() ^ 0x9e3779b97f4a7c15ull
-                                          : lut.transparency_key();
   if (!have_map_ || key != key_) {
     const auto start = Clock::now();
     map_ = label_classes ? classify_bricks(bricks_, *label_classes) : classify_bricks(bricks_, lut);

@@ -11,6 +11,7 @@
 //                 and rebuilds the map when the tables' transparency key changes.
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "render/volume/label_classifier.h"
@@ -61,6 +62,10 @@ struct EmptySpaceMap {
 };
 
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut);
+// build_minmax_bricks(volume, nullptr) and classify_bricks(them, lut) in one pass over the voxels:
+// each row of bricks is classified while its ranges are in cache, in the time the brick pass
+// spends waiting for the voxels from memory. The same bricks and map as the two calls.
+std::pair<MinMaxBricks, EmptySpaceMap> build_bricks_and_classify(const Volume& volume, const ClassificationLut& lut);
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels);
 
 // One per render loop (e.g. the application's view): get() is called by render() before the

@@ -334,6 +334,37 @@ void expect_ranges_match_fold(const glm::ivec3& dims, std::uint32_t seed) {
   EXPECT_EQ(checked, b.brick_count());
 }
 
+// The one-pass bricks and map equal the two passes' (build_minmax_bricks, classify_bricks).
+template <class T>
+void expect_fused_equals_two_passes(const glm::ivec3& dims, std::uint32_t seed, const ClassificationLut& lut) {
+  Volume v;
+  v.geometry.dims = dims;
+  v.voxels = random_voxels<T>(v.geometry.voxel_count(), seed);
+  const MinMaxBricks b = build_minmax_bricks(v, nullptr);
+  const EmptySpaceMap m = classify_bricks(b, lut);
+  const auto [fb, fm] = build_bricks_and_classify(v, lut);
+  ASSERT_EQ(fb.count, b.count);
+  ASSERT_TRUE(std::get<std::vector<T>>(fb.lo) == std::get<std::vector<T>>(b.lo));
+  ASSERT_TRUE(std::get<std::vector<T>>(fb.hi) == std::get<std::vector<T>>(b.hi));
+  EXPECT_EQ(fm.count, m.count);
+  EXPECT_EQ(fm.distance, m.distance);
+  EXPECT_EQ(fm.empty_bricks, m.empty_bricks);
+}
+
+TEST(EmptySpace, OnePassBricksAndMapEqualTheTwoPasses) {
+  TransferFunction tf;
+  tf.points = {{0.0, {1.f, 1.f, 1.f, 0.f}}, {200.0, {1.f, 1.f, 1.f, 0.f}}, {201.0, {1.f, 1.f, 1.f, 0.4f}},
+               {203.0, {1.f, 1.f, 1.f, 0.f}}, {3000.0, {1.f, 1.f, 1.f, 0.f}}};
+  const ClassificationLut lut(tf, 0.5);
+  for (const glm::ivec3 dims : {glm::ivec3(1, 1, 1), glm::ivec3(17, 33, 13), glm::ivec3(70, 21, 5), glm::ivec3(261, 9, 6)}) {
+    SCOPED_TRACE(std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z));
+    expect_fused_equals_two_passes<std::uint8_t>(dims, 5, lut);
+    expect_fused_equals_two_passes<std::int16_t>(dims, 6, lut);
+    expect_fused_equals_two_passes<std::uint16_t>(dims, 7, lut);
+    expect_fused_equals_two_passes<float>(dims, 8, lut);
+  }
+}
+
 TEST(EmptySpace, BrickRangesEqualAPlainFoldForEveryVoxelType) {
   for (const glm::ivec3 dims : {glm::ivec3(1, 1, 1), glm::ivec3(2, 1, 3), glm::ivec3(5, 9, 2), glm::ivec3(17, 33, 13),
                                 glm::ivec3(41, 6, 9), glm::ivec3(70, 21, 5)}) {
