@@ -94,6 +94,11 @@ struct Lanes : ScalarLanes<T> {};
 // lo[x] = the least of rows[r][x] over r (and of numeric_limits::max()), hi[x] the greatest (and
 // of lowest()), for x < n. 64 bytes of each row at a time, held in registers across all rows:
 // one load, min and max per 16 bytes of voxels, and lo/hi written once.
+// The fold reads 25 rows side by side, more streams than the hardware prefetcher follows: each
+// row's line 256 bytes ahead is asked for explicitly (one core, 512x512x140 int16 CT: 10.5 ->
+// 8.8 ms; 128 bytes: 9.6, 1,024: 11.5; docs/measurements.md).
+constexpr std::size_t kPrefetchBytes = 256;
+
 template <class T>
 void fold_rows(const T* const* rows, int nrows, std::size_t n, T* lo, T* hi) {
   using L = Lanes<T>;
@@ -105,6 +110,8 @@ void fold_rows(const T* const* rows, int nrows, std::size_t n, T* lo, T* hi) {
     V h0 = L::splat(bottom), h1 = h0, h2 = h0, h3 = h0;
     for (int r = 0; r < nrows; ++r) {
       const T* p = rows[r] + x;
+      // (an address, not a pointer into the row: past the last voxel it points nowhere)
+      __builtin_prefetch(reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(p) + kPrefetchBytes));
       const V v0 = L::load(p), v1 = L::load(p + L::n), v2 = L::load(p + 2 * L::n), v3 = L::load(p + 3 * L::n);
       l0 = L::min(l0, v0), l1 = L::min(l1, v1), l2 = L::min(l2, v2), l3 = L::min(l3, v3);
       h0 = L::max(h0, v0), h1 = L::max(h1, v1), h2 = L::max(h2, v2), h3 = L::max(h3, v3);
