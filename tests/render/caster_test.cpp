@@ -46,7 +46,8 @@ TEST(Caster, ImageDoesNotDependOnThreadCount) {
 // 8- and 16-bit volumes composite through a four-lane path (compositor.h); the same voxel
 // values as floats take the scalar one. The images must agree bit for bit, with and without
 // empty-space skipping, with a mesh splitting segments and early termination cutting rays short.
-void expect_renders_as_float_copy(const Scene& scene, const std::string& what) {
+void expect_renders_as_float_copy(const Scene& scene, const std::string& what,
+                                  SegmentClassification classify = SegmentClassification::point) {
   Scene as_float = scene;
   as_float.volume->voxels = std::visit(
       [](const auto& v) { return VoxelStorage(std::vector<float>(v.begin(), v.end())); }, scene.volume->voxels);
@@ -56,6 +57,7 @@ void expect_renders_as_float_copy(const Scene& scene, const std::string& what) {
       cam.azimuth_deg = azimuth;
       RenderSettings s;
       s.empty_space_skipping = ess;
+      s.classify = classify;
       Image a, b;
       auto sa = render(scene, cam, s, a);
       auto sb = render(as_float, cam, s, b);
@@ -86,6 +88,18 @@ TEST(Caster, IntegerVolumesRenderAsTheirFloatCopies) {
   u8.transfer_function.points = {{80.0, {0, 0, 0, 0}}, {95.0, {0.9f, 0.6f, 0.5f, 0.05f}},
                                  {110.0, {1, 0.8f, 0.7f, 0.3f}}, {200.0, {1, 1, 1, 0.9f}}};
   expect_renders_as_float_copy(u8, "uint8");
+}
+
+// Adaptive classification's four-lane path (its samples four at a time, the no-bend batches
+// composited as the point run composites them, the refined values of a bend in the lanes of
+// interpolate4) against the scalar path the same values take as floats: bit for bit, and the
+// same sample counts, on the demo's table (bends at every skull crossing) and on ct-bone (skips
+// ending at the shells).
+TEST(Caster, AdaptiveIntegerVolumesRenderAsTheirFloatCopies) {
+  Scene ct = make_demo_scene();
+  expect_renders_as_float_copy(ct, "adaptive int16", SegmentClassification::adaptive);
+  ct.transfer_function = *preset_transfer_function("ct-bone", -1000.0, 1000.0);
+  expect_renders_as_float_copy(ct, "adaptive int16 ct-bone", SegmentClassification::adaptive);
 }
 
 // The compositor's fast paths (runs in registers, four lanes for 8- and 16-bit voxels, lighting

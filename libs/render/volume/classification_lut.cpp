@@ -1,6 +1,7 @@
 #include "render/volume/classification_lut.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -24,12 +25,26 @@ ClassificationLut::ClassificationLut(const TransferFunction& tf, double step_mm,
     if (a > 0.0 && !(c.a > 0.f)) c.a = std::numeric_limits<float>::denorm_min();
     rgba_step[std::size_t(i)] = c;
   }
+  // Pieces by control-point interval (the count of control points at or below the value),
+  // consecutive faint intervals merged into one (kFaintPieceOpacity).
+  const std::size_t n = tf.points.size();
+  auto step_opacity = [&](std::size_t i) { return 1.0 - std::pow(1.0 - double(tf.points[i].rgba.a), exponent); };
+  auto faint = [&](std::size_t interval) {  // interval i: between points i - 1 and i (0, n: the ends)
+    if (n == 0) return true;
+    double a = 0.0;
+    if (interval > 0) a = std::max(a, step_opacity(interval - 1));
+    if (interval < n) a = std::max(a, step_opacity(interval));
+    return a < kFaintPieceOpacity;
+  };
+  std::vector<std::uint16_t> merged(n + 1, 0);
+  for (std::size_t i = 1; i <= n; ++i)
+    merged[i] = std::uint16_t(std::min<std::size_t>(faint(i) && faint(i - 1) ? merged[i - 1] : merged[i - 1] + 1u, 0xffff));
   piece.assign(std::size_t(size) + 1, 0);
   std::size_t below = 0;
   for (int i = 0; i < size; ++i) {
     const double v = first + span * i / (size - 1);
-    while (below < tf.points.size() && tf.points[below].value <= v) ++below;
-    piece[std::size_t(i)] = std::uint16_t(std::min<std::size_t>(below, 0xffff));
+    while (below < n && tf.points[below].value <= v) ++below;
+    piece[std::size_t(i)] = merged[below];
   }
   opaque_before.assign(std::size_t(size) + 2, 0);
   for (int i = 0; i <= size; ++i)

@@ -15,6 +15,14 @@
 
 namespace rvx {
 
+// Adaptive classification leaves to point samples the bends of table intervals whose opacity
+// stays below this per step: a stretch between two samples there adds at most that opacity, and
+// the point samples' error on it is a small part of it. On the demo (256x256) it halves the
+// pairs pre-integrated at 1/2 voxel (318k -> 194k; the scalp's faint 0-0.01/mm ramps) for an RMSE
+// of 0.179 % instead of 0.172 % (docs/classification.md). Transparent intervals are faint at
+// every step.
+inline constexpr double kFaintPieceOpacity = 0.02;
+
 // Transfer function sampled at `size` values over its control-point range; alpha already
 // converted from "per unit distance" to "per sample step".
 struct ClassificationLut {
@@ -26,9 +34,10 @@ struct ClassificationLut {
   // in O(1) for empty-space skipping.
   std::vector<std::uint32_t> opaque_before;
   float last_index = 0.f;  // size - 1, the clamp bound of index()
-  // piece[i]: the control-point interval of the table entry i lies in (the count of control
-  // points at or below its value). The table is linear between control points, so two samples
-  // whose entries have the same piece see no bend of it between them (adaptive classification
+  // piece[i]: the control-point interval of the table entry i lies in (by the count of control
+  // points at or below its value), consecutive faint intervals (kFaintPieceOpacity) counted as
+  // one. The table is linear between control points, so two samples whose entries have the same
+  // piece see no bend of it between them, or only bends of a faint one (adaptive classification
   // pre-integrates only between samples with different pieces).
   std::vector<std::uint16_t> piece;
 

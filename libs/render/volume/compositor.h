@@ -483,16 +483,17 @@ template <bool Shaded, bool Tinted, class Model>
 }
 
 // Where the stretch between two neighbouring samples of adaptive classification is refined:
-// sampled at kAdaptiveRefine - 1 more points, each piece pre-integrated. The value is linear
-// between samples only approximately (trilinear interpolation bends at every voxel face), and a
-// band's ramp crossed inside one step is where that matters (docs/classification.md: the demo's
-// RMSE at 1/2 voxel is 0.46 % unrefined, 0.21 % with 2 pieces, 0.17 % with 4).
+// sampled at kAdaptiveRefine - 1 more points, each piece pre-integrated (the four pieces in the
+// lanes of PreIntegrationTable::stretch4, one exponential for all). The value is linear between
+// samples only approximately (trilinear interpolation bends at every voxel face), and a band's
+// ramp crossed inside one step is where that matters (docs/classification.md: the demo's RMSE at
+// 1/2 voxel is 0.46 % unrefined, 0.21 % with 2 pieces, 0.17 % with 4).
 inline constexpr int kAdaptiveRefine = 4;
 
-// The pending sample's part and the pre-integrated stretch to its right neighbour, where the two
-// lie on different pieces of the table (`bend`) or its left half went into the stretch before it
-// (`left_taken`). pair.a < 0: no stretch (no bend; a NaN or infinite value in the pair; or both
-// samples in empty bricks, whose stretch adds nothing with or without skipping).
+// The pending sample's part and the pre-integrated stretch to its right neighbour, for two
+// samples on different pieces of the table. pair.a < 0: no stretch after all (a NaN or infinite
+// value in the pair; or both samples in empty bricks, whose stretch adds nothing with or without
+// skipping).
 struct AdaptiveParts {
   glm::vec4 sample;  // opacity 0: nothing to add
   glm::vec4 pair;
@@ -500,15 +501,18 @@ struct AdaptiveParts {
 [[gnu::always_inline]] inline glm::vec4 adaptive_half(const glm::vec4& c) {
   return glm::vec4(glm::vec3(c), 1.f - std::sqrt(1.f - c.a));
 }
-template <bool Shaded, bool Tinted, class Sampler>
-[[gnu::noinline]] AdaptiveParts adaptive_parts(const Sampler& sampler, const PreIntegrationTable& pre,
+template <bool Shaded, bool Tinted, class Voxel>
+[[gnu::noinline]] AdaptiveParts adaptive_parts(const VolumeSampler<Voxel>& sampler, const PreIntegrationTable& pre,
                                                const CompositeParams& p, const glm::vec3& dir_world,
                                                const glm::vec3& mid_k, const glm::vec3& step_dir, float s, float pv,
-                                               float v, std::uint16_t pp0, std::uint16_t pp1, bool left_taken, const glm::vec4& pc,
+                                               float v, bool both_clear, bool left_taken, const glm::vec4& pc,
                                                const BeamInside& beams) {
+  static_assert(kAdaptiveRefine == 4, "stretch4 takes the refined pieces in four lanes");
   const CellLocator& cells = sampler.cells;
-  bool bend = pp0 != pp1 && std::isfinite(v - pv);
-  if (bend && p.adaptive_bricks && p.adaptive_bricks->distance_of(cells.locate(mid_k)) &&
+  bool bend = std::isfinite(v - pv);
+  // Samples in empty bricks are transparent, so only a transparent pair (`both_clear`) needs the
+  // bricks looked up.
+  if (bend && both_clear && p.adaptive_bricks && p.adaptive_bricks->distance_of(cells.locate(mid_k)) &&
       p.adaptive_bricks->distance_of(cells.locate(mid_k + s * step_dir)))
     bend = false;
   AdaptiveParts parts{glm::vec4(0.f), glm::vec4(0.f, 0.f, 0.f, -1.f)};
@@ -518,20 +522,32 @@ template <bool Shaded, bool Tinted, class Sampler>
     return parts;
   }
   if (!left_taken) parts.sample = adaptive_half(pc);
+  // The values at the pieces' ends: mid_k + j l d for j = 1, 2, 3, and the right sample's.
   const float l = s / float(kAdaptiveRefine);
-  TablePoint front = pre.locate(pv);
-  glm::vec3 rgb(0.f);
-  float a = 0.f;
-  for (int j = 1; j <= kAdaptiveRefine; ++j) {
-    const float vj = j < kAdaptiveRefine ? sampler.interpolate(cells.locate(mid_k + (float(j) * l) * step_dir)) : v;
-    const TablePoint back = pre.locate(vj);
-    const glm::vec4 part = pre.segment(front, back, l);
-    const float w = (1.f - a) * part.a;
-    rgb += w * glm::vec3(part);
-    a += w;
-    front = back;
+  float back[4];
+  const SampleCell c1 = cells.locate(mid_k + (1.f * l) * step_dir), c2 = cells.locate(mid_k + (2.f * l) * step_dir),
+                   c3 = cells.locate(mid_k + (3.f * l) * step_dir);
+  bool interpolated = false;
+#if defined(__SSE2__)
+  if constexpr (kFourLaneVoxel<Voxel>) {
+    if (cells.di == 1) {
+      // The three in the lanes of interpolate4 (the same bits as interpolate; lane 3 unused).
+      const Cells4 q{{c1.base, c2.base, c3.base, c3.base},
+                     _mm_setr_ps(c1.fx, c2.fx, c3.fx, c3.fx),
+                     _mm_setr_ps(c1.fy, c2.fy, c3.fy, c3.fy),
+                     _mm_setr_ps(c1.fz, c2.fz, c3.fz, c3.fz)};
+      _mm_storeu_ps(back, sampler.interpolate4(q));
+      interpolated = true;
+    }
   }
-  glm::vec4 c = a > 0.f ? glm::vec4(rgb / a, a) : glm::vec4(0.f);
+#endif
+  if (!interpolated) {
+    back[0] = sampler.interpolate(c1);
+    back[1] = sampler.interpolate(c2);
+    back[2] = sampler.interpolate(c3);
+  }
+  back[3] = v;
+  glm::vec4 c = pre.stretch4(pv, back, l);
   if constexpr (Tinted) c = beams.apply(c);
   if constexpr (Shaded) c = lit(sampler, p, dir_world, mid_k + (0.5f * s) * step_dir, c);
   parts.pair = c;
@@ -541,15 +557,18 @@ template <bool Shaded, bool Tinted, class Sampler>
 // Adaptive classification of a hit-free run (the table model; otherwise as
 // composite_hit_free_run). Each sample k at its segment's midpoint m_k stands for that segment,
 // as in the point path, except where it and its right neighbour lie on different linear pieces of
-// the table (ClassificationLut::piece: a control point, i.e. a band edge or a shell's ramp, lies
-// between their values). There the stretch [m_k, m_k+1] is pre-integrated, refined
-// (kAdaptiveRefine), and the two samples keep only their outer halves (opacity 1 - sqrt(1 - a)).
-// Where the table is linear between neighbours the point sample is already second-order accurate
-// (midpoint rule; pre-integrating would only trade it for the trapezoid rule's twice larger
-// error); where it bends, a narrow band or a thin shell's ramp between the samples is integrated.
-// Pairs are linear almost everywhere, so the run costs about what the point run does.
+// the table (ClassificationLut::piece: a control point with opacity on either side, i.e. a band
+// edge or a shell's ramp, lies between their values). There the stretch [m_k, m_k+1] is
+// pre-integrated, refined (kAdaptiveRefine), and the two samples keep only their outer halves
+// (opacity 1 - sqrt(1 - a)). Where the table is linear between neighbours the point sample is
+// already second-order accurate (midpoint rule; pre-integrating would only trade it for the
+// trapezoid rule's twice larger error); where it bends, a narrow band or a thin shell's ramp
+// between the samples is integrated.
 // A sample is composited once its right neighbour is known (the pending sample). The run's ends
 // (a surface hit, the last segment, the span's start) pair with nothing: the point sample there.
+// Four samples at a time where FourSamples applies, as the point run takes them; where none of
+// the four pairs they close bends (their pieces and the pending sample's all equal, the common
+// case), they are composited as the point run composites them, one sample later.
 // Empty-space skips: a pair of two samples in empty bricks adds nothing (both transparent, and
 // the rule above is applied with or without skipping, CompositeParams::adaptive_bricks), so a
 // skip needs the values only of the samples that pair with occupied ones: the image is bitwise
@@ -584,8 +603,15 @@ template <bool Shaded, bool Tinted, class Voxel>
   std::uint16_t ppiece = 0;
   glm::vec4 pc(0.f);
   auto mid_of = [&](int j) __attribute__((always_inline)) { return o + ((t0 + float(j) * s) + 0.5f * s) * d; };
+  // A sample's colour as the point run composites it.
+  auto colour = [&](int j, std::uint32_t i) __attribute__((always_inline)) {
+    glm::vec4 c = rgba[i];
+    if constexpr (Tinted) c = beams.apply(c);
+    if constexpr (Shaded) c = lit(sampler, p, dir_world, mid_of(j), c);
+    return c;
+  };
   // Composites the pending sample now that its right neighbour (value v, entry i) is known; true
-  // when the ray terminated. The bend is rare: its parts come from out of line.
+  // when the ray terminated. A pair on two pieces is rare: its parts come from out of line.
   auto settle = [&](float v, std::uint32_t i) __attribute__((always_inline)) {
     if (lazy) {
       lazy = false;
@@ -595,24 +621,26 @@ template <bool Shaded, bool Tinted, class Voxel>
       pc = rgba[pi];  // transparent (an empty brick): not tinted or lit
       left_taken = false;
     }
-    const bool bend = piece[i] != ppiece;
-    if (!bend && !left_taken) [[likely]]
-      return run.add(pc, ert);
+    if (piece[i] == ppiece) [[likely]] {
+      if (!left_taken) [[likely]]
+        return run.add(pc, ert);
+      left_taken = false;
+      const glm::vec4 right = adaptive_half(pc);  // its right half: the left went into the stretch
+      return right.a > 0.f && run.add(right, ert);
+    }
+    const bool both_clear = !(pc.a > 0.f) && !(rgba[i].a > 0.f);
     const AdaptiveParts parts = adaptive_parts<Shaded, Tinted>(sampler, pre, p, dir_world, mid_of(pk), d, s, pv, v,
-                                                               ppiece, piece[i], left_taken, pc, beams);
+                                                               both_clear, left_taken, pc, beams);
     left_taken = parts.pair.a >= 0.f;
     if (parts.sample.a > 0.f && run.add(parts.sample, ert)) return true;
     return left_taken && run.add(parts.pair, ert);
   };
   auto take = [&](int j, float v, std::uint32_t i) __attribute__((always_inline)) {
-    glm::vec4 c = rgba[i];
-    if constexpr (Tinted) c = beams.apply(c);
-    if constexpr (Shaded) c = lit(sampler, p, dir_world, mid_of(j), c);
+    pc = colour(j, i);
     pending = true;
     pk = j;
     pv = v;
     ppiece = piece[i];
-    pc = c;
   };
   // An empty-space skip from sample k (in an empty brick, `cell`): k settles a pending occupied
   // sample, and the last skipped sample becomes pending, lazily.
@@ -645,12 +673,39 @@ template <bool Shaded, bool Tinted, class Voxel>
         std::uint32_t index[4];
         float value[4];
         four_samples.lookup(sampler, lut, index, value);
-        classified += 4;
+        // Counted as the one-at-a-time path counts them: where the ray terminates, the samples
+        // up to the one whose value settled the terminating sample.
+        const std::uint32_t q0 = piece[index[0]], q1 = piece[index[1]], q2 = piece[index[2]], q3 = piece[index[3]];
+        if (pending && !lazy && !left_taken && ((ppiece ^ q0) | (q0 ^ q1) | (q1 ^ q2) | (q2 ^ q3)) == 0) {
+          // No pair bends: the pending sample and k..k+2 whole, k+3 pending.
+          if (run.add(pc, ert)) {
+            classified += 1;
+            k = pk;
+            stopped = true;
+            break;
+          }
+          int l = 0;
+          while (l < 3 && !run.add(colour(k + l, index[l]), ert)) ++l;
+          if (l < 3) {
+            classified += std::uint64_t(l + 2);
+            k += l;
+            stopped = true;
+            break;
+          }
+          classified += 4;
+          pc = colour(k + 3, index[3]);
+          pk = k + 3;
+          pv = value[3];
+          ppiece = std::uint16_t(q3);
+          k += 3;
+          continue;
+        }
         int l = 0;
         for (; l < 4; ++l) {
           if (pending && settle(value[l], index[l])) break;
           take(k + l, value[l], index[l]);
         }
+        classified += std::uint64_t(std::min(l + 1, 4));
         if (l < 4) {
           k = pk;
           stopped = true;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -256,6 +257,79 @@ TEST(PreIntegration, SegmentsAlongARayConvergeToTheFineReference) {
   EXPECT_NEAR(pre_a, ref_a, 2e-3);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(pre_c[c], ref_c[c], 4e-3) << c;
 }
+
+// Adaptive classification's refined stretch: four segments of equal length in one call, with one
+// exponential for the four, against the four segment() calls composited front to back; exactly
+// transparent where the table is transparent over every value.
+TEST(PreIntegration, StretchOfFourIsTheFourSegmentsComposited) {
+  const TransferFunction tf = table({{-1000.0, {0.f, 0.f, 0.f, 0.f}}, {90.0, {0.95f, 0.5f, 0.4f, 0.f}},
+                                     {125.0, {1.f, 0.15f, 0.1f, 0.1f}}, {155.0, {1.f, 0.15f, 0.1f, 0.1f}},
+                                     {190.0, {1.f, 0.3f, 0.2f, 0.f}}, {400.0, {0.95f, 0.9f, 0.8f, 0.f}},
+                                     {1000.0, {1.f, 1.f, 0.96f, 0.9f}}});
+  const PreIntegrationTable t(tf);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> value(-1100.f, 1100.f), near(-2.f, 2.f);
+  double worst_a = 0.0, worst_c = 0.0;
+  for (int n = 0; n < 2000; ++n) {
+    // Spread values, values close together (same knot cell), and equal ones.
+    const float front = value(rng);
+    float back[4];
+    for (int j = 0; j < 4; ++j) back[j] = n % 3 == 0 ? value(rng) : n % 3 == 1 ? front + near(rng) : front;
+    const float length = 0.05f + 0.4f * float(n % 7);
+    const glm::vec4 got = t.stretch4(front, back, length);
+    glm::dvec3 rgb(0.0);
+    double a = 0.0;
+    float f = front;
+    for (int j = 0; j < 4; ++j) {
+      const glm::vec4 part = t.segment(f, back[j], length);
+      const double w = (1.0 - a) * part.a;
+      rgb += w * glm::dvec3(glm::vec3(part));
+      a += w;
+      f = back[j];
+    }
+    worst_a = std::max(worst_a, std::abs(double(got.a) - a));
+    if (a > 1e-4)
+      for (int c = 0; c < 3; ++c) worst_c = std::max(worst_c, std::abs(double(got[c]) - rgb[c] / a));
+    EXPECT_GE(got.a, 0.f);
+    EXPECT_LE(got.a, 1.f);
+  }
+  EXPECT_LT(worst_a, 2e-6);
+  EXPECT_LT(worst_c, 2e-4);
+  // Over transparent values only (below 90 and within 190..400): exactly nothing.
+  const float clear[4] = {-500.f, 80.f, -999.f, 89.f};
+  EXPECT_EQ(t.stretch4(-900.f, clear, 1.f), glm::vec4(0.f));
+  const float high[4] = {200.f, 300.f, 350.f, 220.f};
+  EXPECT_EQ(t.stretch4(195.f, high, 1.f), glm::vec4(0.f));
+}
+
+#if defined(__SSE2__)
+// The lane-wise helpers of stretch4 reproduce their scalar forms: locate bit for bit (NaN,
+// infinities and far values included), 1 - exp(-y) to float precision.
+TEST(PreIntegration, FourLaneLocateAndExponentialMatchTheScalarOnes) {
+  const TransferFunction tf = table({{0.0, {1.f, 1.f, 1.f, 0.1f}}, {10.0, {0.f, 1.f, 1.f, 0.9f}}});
+  const PreIntegrationTable t(tf);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const float values[] = {nan, inf, -inf, -1e30f, 1e30f, -1.f, 0.f, 1e-3f, 5.f, 9.9999f, 10.f, 10.001f, 37.f, -0.f};
+  for (float v : values) {
+    TablePoint four[4];
+    t.locate4(_mm_set1_ps(v), four);
+    const TablePoint one = t.locate(v);
+    EXPECT_EQ(four[2].cell, one.cell) << v;
+    EXPECT_EQ(std::memcmp(&four[2].x, &one.x, sizeof(float)), 0) << v;
+  }
+  double worst = 0.0;
+  for (float y = 0.f; y < 90.f; y = y * 1.05f + 1e-4f) {
+    alignas(16) float got[4];
+    _mm_store_ps(got, PreIntegrationTable::one_minus_exp_neg4(_mm_set1_ps(y)));
+    const double want = -std::expm1(-double(y));
+    worst = std::max(worst, std::abs(double(got[1]) - want) / want);
+  }
+  EXPECT_LT(worst, 1e-6);
+  alignas(16) float zero[4];
+  _mm_store_ps(zero, PreIntegrationTable::one_minus_exp_neg4(_mm_setzero_ps()));
+  EXPECT_EQ(zero[0], 0.f);
+}
+#endif
 
 TEST(PreIntegration, BadValuesGiveFiniteResults) {
   const TransferFunction tf = table({{0.0, {1.f, 1.f, 1.f, 0.1f}}, {10.0, {0.f, 1.f, 1.f, 0.9f}}});

@@ -184,5 +184,27 @@ TEST(ClassificationLut, IndexRoundsAndClampsToTheTable) {
   EXPECT_EQ(lut.index(1e30f), 10u);
 }
 
+// The pieces adaptive classification compares: one per control-point interval, consecutive
+// transparent or faint ones (opacity per step below kFaintPieceOpacity) counted as one.
+TEST(ClassificationLut, PiecesMergeTransparentAndFaintIntervals) {
+  TransferFunction tf;
+  tf.points = {{0.0, {0.f, 0.f, 0.f, 0.f}},  {10.0, {1.f, 0.f, 0.f, 0.f}},   {20.0, {1.f, 1.f, 1.f, 0.5f}},
+               {30.0, {0.f, 0.f, 0.f, 0.f}}, {40.0, {0.f, 1.f, 0.f, 0.005f}}, {50.0, {0.f, 0.f, 1.f, 0.f}},
+               {60.0, {1.f, 1.f, 1.f, 0.f}}};
+  const ClassificationLut lut(tf, 1.0, 601);  // entries every 0.1
+  auto piece = [&](float v) { return lut.piece[lut.index(v)]; };
+  EXPECT_EQ(piece(-5.f), piece(5.f));     // below the table and 0..10: transparent
+  EXPECT_NE(piece(5.f), piece(15.f));     // 10..20 rises to 0.5
+  EXPECT_NE(piece(15.f), piece(25.f));    // a bend at 20
+  EXPECT_NE(piece(25.f), piece(35.f));    // 30..40 is faint, 20..30 is not
+  EXPECT_EQ(piece(35.f), piece(45.f));    // 30..60: at most 0.005 per step, faint
+  EXPECT_EQ(piece(45.f), piece(55.f));
+  EXPECT_EQ(piece(55.f), piece(70.f));    // and above the table
+  // At a step of 10 mm the 30..60 stretch carries 1 - 0.995^10 = 4.9 % per step: no longer faint.
+  const ClassificationLut coarse(tf, 10.0, 601);
+  EXPECT_NE(coarse.piece[coarse.index(35.f)], coarse.piece[coarse.index(45.f)]);
+  EXPECT_EQ(coarse.piece[coarse.index(5.f)], coarse.piece[coarse.index(-5.f)]);
+}
+
 }  // namespace
 }  // namespace rvx
