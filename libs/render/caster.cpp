@@ -170,18 +170,19 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
                 method.template collect_row<Test>(x0, y, n, frays, st.row.hits, st.row.counters);
                 st.geometry_ticks += ticks() - g0;
               }
+              VolumeSpan spans[kRowRays];
               for (int i = 0; i < n; ++i) {
-                VolumeSpan span;
-                if (sampler) span = volume_span(frame, rays[i]);
-                else span.dir_world = glm::vec3(rays[i].dir);
-                if (frame.jitter) span.phase = sampling_phase(x0 + i, y);
-                const RayAccumulator acc =
-                    label_model ? composite_volume(label_model.get(), span, st.row.hits[i], frame.params, st.composite)
-                                : composite_volume(table_model.get(), span, st.row.hits[i], frame.params, st.composite);
-                const glm::vec3 bg = frame.scene->background;
-                image.at(x0 + i, y) = glm::vec4(acc.color + (1.f - acc.alpha) * bg, acc.alpha);
-                ++st.rays;
+                if (sampler) spans[i] = volume_span(frame, rays[i]);
+                else spans[i].dir_world = glm::vec3(rays[i].dir);
+                if (frame.jitter) spans[i].phase = sampling_phase(x0 + i, y);
               }
+              RayAccumulator acc[kRowRays];
+              if (label_model) composite_volumes(label_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
+              else composite_volumes(table_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
+              const glm::vec3 bg = frame.scene->background;
+              for (int i = 0; i < n; ++i)
+                image.at(x0 + i, y) = glm::vec4(acc[i].color + (1.f - acc[i].alpha) * bg, acc[i].alpha);
+              st.rays += std::uint64_t(n);
             }
           if (settings.on_tile) settings.on_tile(tile);
         }

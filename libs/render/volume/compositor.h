@@ -221,6 +221,7 @@ struct Segments {
   double inv_s_d;      // 1 / s in double, for the brick exits
   BrickExits exits;    // set when there is empty-space skipping
 
+  Segments() = default;
   Segments(const VolumeSpan& span, float step, const EmptySpaceView* ess)
       : o(span.origin_idx), d(span.dir_idx), t0(span.t0 - span.phase * step), t1(span.t1), entry(span.t0), s(step),
         inv_s(1.f / step), count(int(std::ceil((span.t1 - t0) * inv_s))), first_partial(t0 < entry),
@@ -371,12 +372,6 @@ struct StepEnd {
   bool terminated;
 };
 
-// The common case from segment k: full-length segments holding no surface hit, composited in
-// registers (RunAccumulator), four at a time where FourSamples applies, lit inside the run when
-// Shaded. It computes exactly what composite_segment does for them, without that step's tests
-// for hits and partial length. Stops before the last segment or one holding a hit (`next_hit_t`),
-// or when the ray terminates (`last`: the segment that terminated it). Tinted: every sample
-// inside the beams of `tint` (constant between hits).
 // A classified sample's colour lit by the gradient at `pos` (p.shading), exactly as
 // composite_segment lights it; transparent samples are not lit (they add nothing).
 template <class Sampler>
@@ -390,42 +385,74 @@ template <class Sampler>
   return c;
 }
 
+// The common case from segment k: full-length segments holding no surface hit, composited in
+// registers (RunAccumulator), four at a time where FourSamples applies, lit inside the run when
+// Shaded. It computes exactly what composite_segment does for them, without that step's tests
+// for hits and partial length. Stops before the last segment or one holding a hit (`next_hit_t`),
+// or when the ray terminates (`last`: the segment that terminated it). Tinted: every sample
+// inside the beams of `tint` (constant between hits).
+// Resumable: step() takes one brick skip, one sample or four, so that several rays' runs can be
+// taken in turns (composite_hit_free_rays) and their serial chains of brick visits and voxel
+// loads overlap; composite_hit_free_run takes the steps of one ray in a row.
 template <bool Shaded, bool Tinted, class Model>
-[[gnu::always_inline]] inline StepEnd composite_hit_free_run(const Model& model, const Segments& seg,
-                                                             const CompositeParams& p, const glm::vec3& dir_world,
-                                                             float next_hit_t, int k, RayAccumulator& acc,
-                                                             MarchCounts& counts, const BeamInside& beams) {
-  const auto& sampler = *model.sampler;
-  const CellLocator cells = sampler.cells;
-  const EmptySpaceView* const ess = p.ess;
-  const float ert = p.ert_threshold;
-  const glm::vec3 o = seg.o, d = seg.d;
-  const float t0 = seg.t0, s = seg.s;
-  const int segments = seg.count;
-  constexpr bool table_model = std::is_same_v<Model, TableModel<typename Model::voxel_type>>;
-  const bool four = table_model && FourSamples::available && FourSamples::takes(sampler);
-  RunAccumulator run(acc);
-  std::uint64_t classified = 0;
-  bool stopped = false;
-  // After a sample in an occupied brick the next kUncheckedAfterOccupied samples are classified
-  // without looking at the bricks: a sample in an empty brick has opacity 0 and adds exactly
-  // nothing, so only the skipping is delayed (by at most that many samples where the ray leaves
-  // the tissue), while most samples save the brick lookup.
-  int unchecked = 0;
-  for (; k + 1 < segments; ++k) {
+struct HitFreeRun {
+  // The frame's constants (one HitFreeRun serves every ray of composite_hit_free_rays).
+  const Model& model;
+  const CompositeParams& p;
+  const BeamInside& beams;
+  const CellLocator& cells;
+  const EmptySpaceView* const ess;
+  const float ert;
+  static constexpr bool table_model = std::is_same_v<Model, TableModel<typename Model::voxel_type>>;
+  const bool four;
+
+  // One ray's run.
+  struct Ray {
+    int k;
+    RunAccumulator run;
+    std::uint64_t classified = 0;
+    bool stopped = false;
+    // After a sample in an occupied brick the next kUncheckedAfterOccupied samples are classified
+    // without looking at the bricks: a sample in an empty brick has opacity 0 and adds exactly
+    // nothing, so only the skipping is delayed (by at most that many samples where the ray leaves
+    // the tissue), while most samples save the brick lookup.
+    int unchecked = 0;
+    Ray() : k(0), run(RayAccumulator{}) {}
+    Ray(int k_, const RayAccumulator& acc) : k(k_), run(acc) {}
+    // The run's result into the ray's accumulator and counts.
+    [[gnu::always_inline]] StepEnd finish(RayAccumulator& acc, MarchCounts& counts) const {
+      acc = run.result();
+      counts.samples += classified;
+      return {k, stopped};
+    }
+  };
+
+  [[gnu::always_inline]] HitFreeRun(const Model& model_, const CompositeParams& p_, const BeamInside& beams_)
+      : model(model_), p(p_), beams(beams_), cells(model_.sampler->cells), ess(p_.ess), ert(p_.ert_threshold),
+        four(table_model && FourSamples::available && FourSamples::takes(*model_.sampler)) {}
+
+  // One step of ray r's run; false once it has ended (r.k, r.stopped: where and how).
+  [[gnu::always_inline]] bool step(const Segments& seg, const glm::vec3& dir_world, float next_hit_t,
+                                   MarchCounts& counts, Ray& r) const {
+    const int segments = seg.count;
+    int k = r.k;
+    if (!(k + 1 < segments)) return false;
+    const auto& sampler = *model.sampler;
+    const glm::vec3 o = seg.o, d = seg.d;
+    const float t0 = seg.t0, s = seg.s;
     if constexpr (table_model && FourSamples::available) {
       // Segments k..k+3 full and hit-free, sample k due for its brick test (the next three go
       // unchecked anyway): the four at once, the brick tested on lane 0, then composited one by
       // one, so the result is bitwise the one-at-a-time path's.
-      if (four && unchecked == 0 && k + 4 < segments && next_hit_t >= (t0 + float(k + 3) * s) + s) {
+      if (four && r.unchecked == 0 && k + 4 < segments && next_hit_t >= (t0 + float(k + 3) * s) + s) {
         if (ess) {
           // Lane 0's cell located alone (the same bits as locate4's lane 0): most brick tests
           // find an empty brick where a ray crosses air or transparent tissue, and then the
           // four samples are never needed.
           const SampleCell cell0 = cells.locate(o + ((t0 + float(k) * s) + 0.5f * s) * d);
           if (const std::uint8_t dist = ess->distance_of(cell0)) {
-            k = skip_empty_bricks(seg, cell0, dist, k, double(next_hit_t), counts.skipped);
-            continue;
+            r.k = skip_empty_bricks(seg, cell0, dist, k, double(next_hit_t), counts.skipped) + 1;
+            return true;
           }
         }
         const FourSamples four_samples(cells, o, d, t0, s, k);
@@ -437,49 +464,60 @@ template <bool Shaded, bool Tinted, class Model>
             const float mid = (t0 + float(k + l) * s) + 0.5f * s;  // as locate4 places lane l
             glm::vec4 c = model.lut->rgba_step[index[l]];
             if constexpr (Tinted) c = beams.apply(c);
-            if (run.add(lit(sampler, p, dir_world, o + mid * d, c), ert)) break;
+            if (r.run.add(lit(sampler, p, dir_world, o + mid * d, c), ert)) break;
           }
         } else if constexpr (Tinted) {
-          while (l < 4 && !run.add(beams.apply(model.lut->rgba_step[index[l]]), ert)) ++l;
+          while (l < 4 && !r.run.add(beams.apply(model.lut->rgba_step[index[l]]), ert)) ++l;
         } else {
-          while (l < 4 && !run.add(model.lut->rgba_step[index[l]], ert)) ++l;
+          while (l < 4 && !r.run.add(model.lut->rgba_step[index[l]], ert)) ++l;
         }
-        classified += std::uint64_t(std::min(l + 1, 4));
+        r.classified += std::uint64_t(std::min(l + 1, 4));
         if (l < 4) {
-          k += l;
-          stopped = true;
-          break;
+          r.k = k + l;
+          r.stopped = true;
+          return false;
         }
-        k += 3;
-        continue;
+        r.k = k + 4;
+        return true;
       }
     }
     const float seg_start = t0 + float(k) * s;
-    if (!(next_hit_t >= seg_start + s)) break;  // a hit in this segment (or a NaN t)
+    if (!(next_hit_t >= seg_start + s)) return false;  // a hit in this segment (or a NaN t)
     const float mid = seg_start + 0.5f * s;
     const SampleCell cell = cells.locate(o + mid * d);
     if (ess) {
-      if (unchecked > 0) {
-        --unchecked;
+      if (r.unchecked > 0) {
+        --r.unchecked;
       } else if (const std::uint8_t dist = ess->distance_of(cell)) {
-        k = skip_empty_bricks(seg, cell, dist, k, double(next_hit_t), counts.skipped);
-        continue;
+        r.k = skip_empty_bricks(seg, cell, dist, k, double(next_hit_t), counts.skipped) + 1;
+        return true;
       } else {
-        unchecked = kUncheckedAfterOccupied;
+        r.unchecked = kUncheckedAfterOccupied;
       }
     }
-    ++classified;
+    ++r.classified;
     glm::vec4 c = model.classify(cell);
     if constexpr (Tinted) c = beams.apply(c);
     if constexpr (Shaded) c = lit(sampler, p, dir_world, o + mid * d, c);
-    if (run.add(c, ert)) {
-      stopped = true;
-      break;
+    if (r.run.add(c, ert)) {
+      r.stopped = true;
+      return false;
     }
+    r.k = k + 1;
+    return true;
   }
-  acc = run.result();
-  counts.samples += classified;
-  return {k, stopped};
+};
+
+template <bool Shaded, bool Tinted, class Model>
+[[gnu::always_inline]] inline StepEnd composite_hit_free_run(const Model& model, const Segments& seg,
+                                                             const CompositeParams& p, const glm::vec3& dir_world,
+                                                             float next_hit_t, int k, RayAccumulator& acc,
+                                                             MarchCounts& counts, const BeamInside& beams) {
+  const HitFreeRun<Shaded, Tinted, Model> run(model, p, beams);
+  typename HitFreeRun<Shaded, Tinted, Model>::Ray r(k, acc);
+  while (run.step(seg, dir_world, next_hit_t, counts, r)) {
+  }
+  return r.finish(acc, counts);
 }
 
 // Where the stretch between two neighbouring samples of adaptive classification is refined:
@@ -967,6 +1005,148 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
       hits.more())
     ++counters.rays_terminated_early;
   return acc;
+}
+
+namespace compositing {
+
+// A ray that meets no surface, through the classification table with point samples: its march as
+// composite_volume takes it (the first segment, shortened by the phase, and the last through the
+// general step, the rest in hit-free runs), cut into steps so that composite_hit_free_rays can
+// take several rays in turns. The same arithmetic in the same order: the same bits.
+template <bool Shaded, class Voxel>
+struct HitFreeRay {
+  using Model = TableModel<Voxel>;
+  using Run = HitFreeRun<Shaded, false, Model>;
+  const VolumeSpan* span = nullptr;
+  Segments seg;
+  RayAccumulator acc;
+  MarchCounts counts;
+  typename Run::Ray run;
+  bool done = true;
+  bool terminated_early = false;
+
+  void start(const Run& ctx, const VolumeSpan& sp) {
+    span = &sp;
+    acc = RayAccumulator{};
+    counts = MarchCounts{};
+    terminated_early = false;
+    done = !(sp.t1 > sp.t0);
+    if (done) return;
+    seg = Segments(sp, ctx.p.step_mm, ctx.p.ess);
+    begin_at(ctx, 0);
+  }
+
+  // composite_volume's loop from segment k: a hit-free run, or the general step first.
+  [[gnu::always_inline]] void begin_at(const Run& ctx, int k) {
+    if (k >= seg.count) done = true;
+    else if (!(k == 0 && seg.first_partial)) run = typename Run::Ray(k, acc);
+    else general(ctx, k);
+  }
+
+  // Segment k through the general step (the phase-shortened first one, or the last one). Out of
+  // line: at most twice a ray.
+  [[gnu::noinline]] void general(const Run& ctx, int k) {
+    HitCursor no_hits{nullptr, 0};
+    BeamInside& no_beams = const_cast<BeamInside&>(ctx.beams);  // composite_hit_free_rays' own, not const
+    const StepEnd st = composite_segment(ctx.model, seg, ctx.p, *span, k, no_hits, acc, counts, no_beams);
+    if (st.terminated) {
+      terminated_early = st.last + 1 < seg.count;
+      done = true;
+      return;
+    }
+    begin_at(ctx, st.last + 1);
+  }
+
+  [[gnu::always_inline]] void step(const Run& ctx) {
+    if (ctx.step(seg, span->dir_world, std::numeric_limits<float>::infinity(), counts, run)) return;
+    const StepEnd e = run.finish(acc, counts);
+    if (e.terminated) {
+      terminates(acc, ctx.p);  // closes the ray (mean fill)
+      terminated_early = true;
+      done = true;
+    } else if (e.last == seg.count) {
+      done = true;
+    } else {
+      general(ctx, e.last);
+    }
+  }
+
+  void flush(CompositeCounters& c) const {
+    counts.flush(c);
+    if (terminated_early) ++c.rays_terminated_early;
+  }
+};
+
+// The rays `which[0..n)` of `spans`, none meeting a surface, kInterleavedRays at a time: each
+// ray's march is a serial chain (the brick's distance, then the exit, then the next position and
+// its brick; the voxels of a sample, then its table entry, then the next brick test) that keeps
+// the core waiting on loads; the steps of several rays taken in turn overlap their chains. A ray
+// that finishes hands its place to the next one. Results in out[which[i]].
+// 4: the CT frame's fastest with 2 and 8 about as fast (docs/measurements.md).
+inline constexpr int kInterleavedRays = 4;
+template <bool Shaded, class Voxel>
+[[gnu::noinline]] void composite_hit_free_rays(const TableModel<Voxel>& model, const VolumeSpan* spans, const int* which, int n,
+                             const CompositeParams& p, CompositeCounters& counters, RayAccumulator* out) {
+  BeamInside no_beams;  // no hit, no beam entered: never changed
+  const typename HitFreeRay<Shaded, Voxel>::Run ctx(model, p, no_beams);
+  HitFreeRay<Shaded, Voxel> lane[kInterleavedRays];
+  int ray_of[kInterleavedRays];
+  int next = 0, live = 0;
+  // Starts the next ray that needs steps in lane l (rays done at once are finished here); false
+  // when none is left.
+  auto refill = [&](int l) {
+    while (next < n) {
+      const int r = which[next++];
+      lane[l].start(ctx, spans[r]);
+      if (!lane[l].done) {
+        ray_of[l] = r;
+        return true;
+      }
+      out[r] = lane[l].acc;
+      lane[l].flush(counters);
+    }
+    ray_of[l] = -1;
+    return false;
+  };
+  for (int l = 0; l < kInterleavedRays; ++l) live += refill(l) ? 1 : 0;
+  while (live > 0) {
+    for (int l = 0; l < kInterleavedRays; ++l) {
+      if (ray_of[l] < 0) continue;
+      lane[l].step(ctx);
+      if (!lane[l].done) continue;
+      out[ray_of[l]] = lane[l].acc;
+      lane[l].flush(counters);
+      if (!refill(l)) --live;
+    }
+  }
+}
+
+}  // namespace compositing
+
+// composite_volume of n rays (spans[i], hits[i]) into out[i]: the same pixels. Rays that meet no
+// surface, under point classification through the table, are taken several at a time
+// (composite_hit_free_rays); the others one by one.
+template <class Model>
+void composite_volumes(const Model* model, const VolumeSpan* spans, const HitList* hits, int n,
+                       const CompositeParams& p, CompositeCounters& counters, RayAccumulator* out) {
+  using namespace compositing;
+  constexpr bool table_model = std::is_same_v<Model, TableModel<typename Model::voxel_type>>;
+  if constexpr (table_model) {
+    if (model && !p.preintegrated && !p.adaptive && !p.reference_path) {
+      for (int c0 = 0; c0 < n; c0 += kRowRays) {
+        int which[kRowRays];
+        int m = 0;
+        for (int i = c0; i < std::min(n, c0 + kRowRays); ++i) {
+          if (hits[i].count == 0) which[m++] = i;
+          else out[i] = composite_volume(model, spans[i], hits[i], p, counters);
+        }
+        if (p.shading) composite_hit_free_rays<true>(*model, spans, which, m, p, counters, out);
+        else composite_hit_free_rays<false>(*model, spans, which, m, p, counters, out);
+      }
+      return;
+    }
+  }
+  for (int i = 0; i < n; ++i) out[i] = composite_volume(model, spans[i], hits[i], p, counters);
 }
 
 // The classification-table case (no labels), as the caster and tests call it.

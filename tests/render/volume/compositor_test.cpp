@@ -9,6 +9,8 @@
 
 #include "render/caster.h"
 #include "render/volume/compositor.h"
+#include "render/volume/dispatch.h"
+#include "render/volume/empty_space.h"
 #include "scene/demo_scene.h"
 
 namespace rvx {
@@ -287,6 +289,100 @@ TEST(Compositor, SamplingPhaseIsDeterministicUniformAndVaried) {
   ASSERT_TRUE(render(make_demo_scene(), cam, s, a).ok());
   ASSERT_TRUE(render(make_demo_scene(), cam, s, b).ok());
   EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)), 0);
+}
+
+// Rays taken several at a time (composite_volumes: the hit-free ones interleaved, each a chain of
+// steps) give bitwise the accumulators and exactly the counts of composite_volume ray by ray: for
+// every voxel type (four-lane and scalar), flat and shaded, with and without empty-space
+// skipping, with early termination, phases, empty spans and rays with a surface hit among them.
+TEST(Compositor, InterleavedRaysAreBitwiseOneRayAtATime) {
+  const Scene ct = make_demo_scene();
+  const auto& hu = std::get<std::vector<std::int16_t>>(ct.volume->voxels);
+  std::vector<std::pair<std::string, Volume>> volumes = {{"int16", *ct.volume}};
+  Volume u16 = *ct.volume, u8 = *ct.volume, f32 = *ct.volume;
+  std::vector<std::uint16_t> v16(hu.size());
+  std::vector<std::uint8_t> v8(hu.size());
+  for (std::size_t i = 0; i < hu.size(); ++i) {
+    v16[i] = std::uint16_t(int(hu[i]) + 1024);
+    v8[i] = std::uint8_t(std::clamp((int(hu[i]) + 1024) / 12, 0, 255));
+  }
+  u16.voxels = v16;
+  u8.voxels = v8;
+  f32.voxels = std::vector<float>(hu.begin(), hu.end());
+  volumes.push_back({"uint16", u16});
+  volumes.push_back({"uint8", u8});
+  volumes.push_back({"float", f32});
+  const glm::ivec3 dims = ct.volume->geometry.dims;
+  std::uint32_t state = 777u;
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) / float(1u << 24);
+  };
+  // Through the box between two random points on its faces' planes (some grazing, some short).
+  std::vector<VolumeSpan> spans(150);
+  for (std::size_t r = 0; r < spans.size(); ++r) {
+    const glm::vec3 a(next() * float(dims.x), next() * float(dims.y), -0.5f);
+    const glm::vec3 b(next() * float(dims.x), next() * float(dims.y), float(dims.z) - 0.5f);
+    VolumeSpan& s = spans[r];
+    s.origin_idx = r % 2 ? a : b;
+    s.dir_idx = glm::normalize((r % 2 ? b : a) - s.origin_idx);
+    s.dir_world = glm::normalize(glm::vec3(next() - 0.5f, next() - 0.5f, next() - 0.5f));
+    s.t0 = 0.f;
+    s.t1 = r % 37 == 5 ? -1.f : glm::length(b - a) * (r % 5 == 0 ? 0.3f : 1.f);
+    s.phase = r % 3 ? next() : 0.f;
+  }
+  std::vector<HitList> hits(spans.size());
+  std::vector<glm::vec4> mesh_rgba = {{0.2f, 0.6f, 1.f, 0.4f}};
+  std::vector<std::uint32_t> mesh_of_face = {0};
+  std::vector<glm::vec3> face_normal = {{0.f, 0.f, 1.f}};
+  for (std::size_t r = 7; r < spans.size(); r += 11) hits[r].insert({spans[r].t1 * 0.4f, 0});
+  int compared = 0;
+  for (const auto& entry : volumes) {
+    // Not a structured binding: clang 14 (CI's sanitizer stage) cannot capture one in a lambda.
+    const std::string& what = entry.first;
+    const Volume& volume = entry.second;
+    with_voxel_type(&volume, [&](auto voxel) {
+      using Voxel = typename decltype(voxel)::type;
+      const VolumeSampler<Voxel> sampler(volume);
+      TransferFunction tf = ct.transfer_function;
+      if (what == "uint16") for (auto& pt : tf.points) pt.value += 1024.0;
+      if (what == "uint8") tf.points = {{80.0, {0, 0, 0, 0}}, {95.0, {0.9f, 0.6f, 0.5f, 0.05f}},
+                                        {110.0, {1, 0.8f, 0.7f, 0.3f}}, {200.0, {1, 1, 1, 0.9f}}};
+      const ClassificationLut lut(tf, 0.5);
+      EmptySpaceCache cache;
+      const EmptySpaceView ess = view_of(cache.get(volume, nullptr, lut, nullptr));
+      const TableModel<Voxel> model{&sampler, &lut};
+      for (const bool shading : {false, true})
+        for (const bool skipping : {true, false})
+          for (const float ert : {0.99f, 0.6f}) {
+            CompositeParams p;
+            p.lut = &lut;
+            p.mesh_rgba = mesh_rgba.data();
+            p.mesh_of_face = mesh_of_face.data();
+            p.face_normal = face_normal.data();
+            p.step_mm = 0.7f;
+            p.ert_threshold = ert;
+            p.ess = skipping ? &ess : nullptr;
+            p.shading = shading;
+            CompositeCounters one, many;
+            std::vector<RayAccumulator> want(spans.size()), got(spans.size());
+            for (std::size_t r = 0; r < spans.size(); ++r) want[r] = composite_volume(&model, spans[r], hits[r], p, one);
+            composite_volumes(&model, spans.data(), hits.data(), int(spans.size()), p, many, got.data());
+            EXPECT_EQ(std::memcmp(want.data(), got.data(), want.size() * sizeof(RayAccumulator)), 0)
+                << what << " shading " << shading << " skipping " << skipping << " ert " << ert;
+            EXPECT_EQ(many.samples, one.samples) << what;
+            EXPECT_EQ(many.samples_skipped, one.samples_skipped) << what;
+            EXPECT_EQ(many.rays_terminated_early, one.rays_terminated_early) << what;
+            EXPECT_GT(one.samples, 1000u) << what;
+            if (ert < 0.9f) {
+              EXPECT_GT(one.rays_terminated_early, 10u) << what;
+            }
+            ++compared;
+          }
+      return 0;
+    });
+  }
+  EXPECT_EQ(compared, 32);
 }
 
 }  // namespace
