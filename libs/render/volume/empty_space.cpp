@@ -3,6 +3,7 @@
 #include "render/timing.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <type_traits>
 
@@ -24,82 +25,151 @@ void voxel_range(int b, int n, int& first, int& last) {
   last = std::min(first + kBrickCells, n - 1);
 }
 
-// Element-wise lo = min(lo, row), hi = max(hi, row) over n values, 16 bytes at a time. Each
-// lane keeps the scalar std::min/std::max semantics (for float: a NaN voxel leaves the bound
-// as it was, since _mm_min_ps(v, lo) is v < lo ? v : lo).
+// One lane of T for the folds below: std::min / std::max semantics, the new value second (for
+// float: a NaN voxel leaves the bound as it was).
 template <class T>
-void minmax_rows(T* lo, T* hi, const T* row, std::size_t n) {
-  std::size_t x = 0;
+struct ScalarLanes {
+  using V = T;
+  static constexpr std::size_t n = 1;
+  static V splat(T x) { return x; }
+  static V load(const T* p) { return *p; }
+  static void store(T* p, V v) { *p = v; }
+  static V min(V acc, V v) { return std::min(acc, v); }
+  static V max(V acc, V v) { return std::max(acc, v); }
+};
+
 #if defined(__SSE2__)
-  constexpr std::size_t lanes = 16 / sizeof(T);
-  for (; x + lanes <= n; x += lanes) {
-    if constexpr (std::is_same_v<T, float>) {
-      const __m128 v = _mm_loadu_ps(row + x);
-      _mm_storeu_ps(lo + x, _mm_min_ps(v, _mm_loadu_ps(lo + x)));
-      _mm_storeu_ps(hi + x, _mm_max_ps(v, _mm_loadu_ps(hi + x)));
-    } else {
-      auto load = [](const T* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
-      auto store = [](T* p, __m128i v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); };
-      const __m128i v = load(row + x);
-      if constexpr (std::is_same_v<T, std::uint8_t>) {
-        store(lo + x, _mm_min_epu8(v, load(lo + x)));
-        store(hi + x, _mm_max_epu8(v, load(hi + x)));
-      } else if constexpr (std::is_same_v<T, std::int16_t>) {
-        store(lo + x, _mm_min_epi16(v, load(lo + x)));
-        store(hi + x, _mm_max_epi16(v, load(hi + x)));
-      } else {  // uint16: ordered as int16 after flipping the sign bit (SSE2 has no unsigned 16-bit min)
-        const __m128i flip = _mm_set1_epi16(std::int16_t(0x8000));
-        const __m128i s = _mm_xor_si128(v, flip);
-        store(lo + x, _mm_xor_si128(_mm_min_epi16(s, _mm_xor_si128(load(lo + x), flip)), flip));
-        store(hi + x, _mm_xor_si128(_mm_max_epi16(s, _mm_xor_si128(load(hi + x), flip)), flip));
-      }
-    }
-  }
+// 16 bytes of T. Each lane keeps ScalarLanes' semantics (_mm_min_ps(v, acc) is v < acc ? v : acc).
+template <class T>
+struct Lanes;
+template <>
+struct Lanes<float> {
+  using V = __m128;
+  static constexpr std::size_t n = 4;
+  static V splat(float x) { return _mm_set1_ps(x); }
+  static V load(const float* p) { return _mm_loadu_ps(p); }
+  static void store(float* p, V v) { _mm_storeu_ps(p, v); }
+  static V min(V acc, V v) { return _mm_min_ps(v, acc); }
+  static V max(V acc, V v) { return _mm_max_ps(v, acc); }
+};
+template <class T>
+struct IntLanes {
+  using V = __m128i;
+  static constexpr std::size_t n = 16 / sizeof(T);
+  static V raw(const T* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+  static void raw_store(T* p, V v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+};
+template <>
+struct Lanes<std::uint8_t> : IntLanes<std::uint8_t> {
+  static V splat(std::uint8_t x) { return _mm_set1_epi8(char(x)); }
+  static V load(const std::uint8_t* p) { return raw(p); }
+  static void store(std::uint8_t* p, V v) { raw_store(p, v); }
+  static V min(V acc, V v) { return _mm_min_epu8(acc, v); }
+  static V max(V acc, V v) { return _mm_max_epu8(acc, v); }
+};
+template <>
+struct Lanes<std::int16_t> : IntLanes<std::int16_t> {
+  static V splat(std::int16_t x) { return _mm_set1_epi16(x); }
+  static V load(const std::int16_t* p) { return raw(p); }
+  static void store(std::int16_t* p, V v) { raw_store(p, v); }
+  static V min(V acc, V v) { return _mm_min_epi16(acc, v); }
+  static V max(V acc, V v) { return _mm_max_epi16(acc, v); }
+};
+// uint16 is folded as int16 with the sign bit flipped (SSE2 has no unsigned 16-bit min/max):
+// flipped on loading, flipped back on storing.
+template <>
+struct Lanes<std::uint16_t> : IntLanes<std::uint16_t> {
+  static V flip() { return _mm_set1_epi16(std::int16_t(0x8000)); }
+  static V splat(std::uint16_t x) { return _mm_set1_epi16(std::int16_t(std::uint16_t(x ^ 0x8000u))); }
+  static V load(const std::uint16_t* p) { return _mm_xor_si128(raw(p), flip()); }
+  static void store(std::uint16_t* p, V v) { raw_store(p, _mm_xor_si128(v, flip())); }
+  static V min(V acc, V v) { return _mm_min_epi16(acc, v); }
+  static V max(V acc, V v) { return _mm_max_epi16(acc, v); }
+};
+#else
+template <class T>
+struct Lanes : ScalarLanes<T> {};
 #endif
+
+// lo[x] = the least of rows[r][x] over r (and of numeric_limits::max()), hi[x] the greatest (and
+// of lowest()), for x < n. 64 bytes of each row at a time, held in registers across all rows:
+// one load, min and max per 16 bytes of voxels, and lo/hi written once.
+template <class T>
+void fold_rows(const T* const* rows, int nrows, std::size_t n, T* lo, T* hi) {
+  using L = Lanes<T>;
+  using V = typename L::V;
+  constexpr T top = std::numeric_limits<T>::max(), bottom = std::numeric_limits<T>::lowest();
+  std::size_t x = 0;
+  for (; x + 4 * L::n <= n; x += 4 * L::n) {
+    V l0 = L::splat(top), l1 = l0, l2 = l0, l3 = l0;
+    V h0 = L::splat(bottom), h1 = h0, h2 = h0, h3 = h0;
+    for (int r = 0; r < nrows; ++r) {
+      const T* p = rows[r] + x;
+      const V v0 = L::load(p), v1 = L::load(p + L::n), v2 = L::load(p + 2 * L::n), v3 = L::load(p + 3 * L::n);
+      l0 = L::min(l0, v0), l1 = L::min(l1, v1), l2 = L::min(l2, v2), l3 = L::min(l3, v3);
+      h0 = L::max(h0, v0), h1 = L::max(h1, v1), h2 = L::max(h2, v2), h3 = L::max(h3, v3);
+    }
+    L::store(lo + x, l0), L::store(lo + x + L::n, l1), L::store(lo + x + 2 * L::n, l2), L::store(lo + x + 3 * L::n, l3);
+    L::store(hi + x, h0), L::store(hi + x + L::n, h1), L::store(hi + x + 2 * L::n, h2), L::store(hi + x + 3 * L::n, h3);
+  }
+  for (; x + L::n <= n; x += L::n) {
+    V l = L::splat(top), h = L::splat(bottom);
+    for (int r = 0; r < nrows; ++r) {
+      const V v = L::load(rows[r] + x);
+      l = L::min(l, v), h = L::max(h, v);
+    }
+    L::store(lo + x, l), L::store(hi + x, h);
+  }
+  using S = ScalarLanes<T>;
   for (; x < n; ++x) {
-    lo[x] = std::min(lo[x], row[x]);
-    hi[x] = std::max(hi[x], row[x]);
+    T l = top, h = bottom;
+    for (int r = 0; r < nrows; ++r) l = S::min(l, rows[r][x]), h = S::max(h, rows[r][x]);
+    lo[x] = l, hi[x] = h;
   }
 }
 
-// The intensity range of every brick, one slab of bricks (4 voxel layers plus the shared one) at
-// a time, in parallel over slabs: each voxel row of the slab is folded element-wise into the
-// running range of the one or two brick rows whose cells touch it (SIMD, one pass over the
-// voxels), then each brick takes the range of its 5 columns of those rows.
+// The intensity range of every brick, in parallel over slabs of bricks: for each row of bricks,
+// the voxel rows its cells touch (5 x 5: 4 layers and rows plus the shared one) are folded
+// column by column (fold_rows: one pass over them), then each brick takes the range of its 5
+// columns.
 template <class T>
-void brick_ranges(const std::vector<T>& voxels, const glm::ivec3& n, const glm::ivec3& count, std::vector<float>& lo_out,
-                  std::vector<float>& hi_out) {
+void brick_ranges(const std::vector<T>& voxels, const glm::ivec3& n, const glm::ivec3& count, std::vector<T>& lo_out,
+                  std::vector<T>& hi_out) {
   const std::size_t nx = std::size_t(n.x);
   tbb::parallel_for(tbb::blocked_range<int>(0, count.z, 1), [&](const tbb::blocked_range<int>& slabs) {
-    std::vector<T> lo(std::size_t(count.y) * nx), hi(lo.size());
+    std::vector<T> lo(nx), hi(nx);
+    const T* rows[(kBrickCells + 1) * (kBrickCells + 1)];
     for (int bz = slabs.begin(); bz != slabs.end(); ++bz) {
-      std::fill(lo.begin(), lo.end(), std::numeric_limits<T>::max());
-      std::fill(hi.begin(), hi.end(), std::numeric_limits<T>::lowest());
       int k0, k1;
       voxel_range(bz, n.z, k0, k1);
-      for (int k = k0; k <= k1; ++k)
-        for (int j = 0; j < n.y; ++j) {
-          const T* row = voxels.data() + (std::size_t(k) * std::size_t(n.y) + std::size_t(j)) * nx;
-          const int by = j >> kBrickShift;
-          if (by < count.y) minmax_rows(lo.data() + std::size_t(by) * nx, hi.data() + std::size_t(by) * nx, row, nx);
-          if (by > 0 && (j & (kBrickCells - 1)) == 0)  // also the last voxel row of the brick row before
-            minmax_rows(lo.data() + std::size_t(by - 1) * nx, hi.data() + std::size_t(by - 1) * nx, row, nx);
-        }
       for (int by = 0; by < count.y; ++by) {
-        const T* l = lo.data() + std::size_t(by) * nx;
-        const T* h = hi.data() + std::size_t(by) * nx;
-        for (int bx = 0; bx < count.x; ++bx) {
+        int j0, j1;
+        voxel_range(by, n.y, j0, j1);
+        int nrows = 0;
+        for (int k = k0; k <= k1; ++k)
+          for (int j = j0; j <= j1; ++j)
+            rows[nrows++] = voxels.data() + (std::size_t(k) * std::size_t(n.y) + std::size_t(j)) * nx;
+        fold_rows(rows, nrows, nx, lo.data(), hi.data());
+        const std::size_t out = (std::size_t(bz) * std::size_t(count.y) + std::size_t(by)) * std::size_t(count.x);
+        // Bricks whose 5 columns all lie inside the row, unrolled; then the last, clipped ones.
+        const int whole = std::min(count.x, (n.x - 1) / kBrickCells);
+        for (int bx = 0; bx < whole; ++bx) {
+          const T* l = lo.data() + std::size_t(bx) * kBrickCells;
+          const T* h = hi.data() + std::size_t(bx) * kBrickCells;
+          static_assert(kBrickCells == 4);
+          lo_out[out + std::size_t(bx)] = std::min(std::min(std::min(l[0], l[1]), std::min(l[2], l[3])), l[4]);
+          hi_out[out + std::size_t(bx)] = std::max(std::max(std::max(h[0], h[1]), std::max(h[2], h[3])), h[4]);
+        }
+        for (int bx = whole; bx < count.x; ++bx) {
           int i0, i1;
           voxel_range(bx, n.x, i0, i1);
-          T a = l[i0], b = h[i0];
+          T a = lo[std::size_t(i0)], b = hi[std::size_t(i0)];
           for (int i = i0 + 1; i <= i1; ++i) {
-            a = std::min(a, l[i]);
-            b = std::max(b, h[i]);
+            a = std::min(a, lo[std::size_t(i)]);
+            b = std::max(b, hi[std::size_t(i)]);
           }
-          const std::size_t out = (std::size_t(bz) * std::size_t(count.y) + std::size_t(by)) * std::size_t(count.x) +
-                                  std::size_t(bx);
-          lo_out[out] = float(a);
-          hi_out[out] = float(b);
+          lo_out[out + std::size_t(bx)] = a;
+          hi_out[out + std::size_t(bx)] = b;
         }
       }
     }
@@ -143,68 +213,213 @@ void brick_labels(const LabelVolume& labels, const glm::ivec3& n, const glm::ive
   for (const auto& s : per_brick) out.label_values.insert(out.label_values.end(), s.begin(), s.end());
 }
 
-// Chessboard distance to the nearest occupied brick, capped at 255, by repeated dilation of the
-// occupied set with the 3x3x3 cube: a brick first reached by the r-th dilation lies at distance
-// r. The cube is separable (one brick along x, then y, then z), and the set is kept as bits, 64
-// bricks of a row per word, so one dilation costs a few operations per 64 bricks.
-void fill_distance(EmptySpaceMap& m) {
-  const glm::ivec3 c = m.count;
-  const std::size_t words = (std::size_t(c.x) + 63) / 64, rows = std::size_t(c.y) * std::size_t(c.z);
-  const std::uint64_t last_mask = c.x % 64 ? (std::uint64_t(1) << (c.x % 64)) - 1 : ~std::uint64_t(0);
-  std::vector<std::uint64_t> covered(words * rows, 0), grown(covered.size()), tmp(covered.size());
-  m.distance.assign(m.occupied.size(), 255);
-  std::size_t remaining = m.occupied.size();
-  for (std::size_t r = 0; r < rows; ++r)
-    for (int x = 0; x < c.x; ++x) {
-      const std::size_t b = r * std::size_t(c.x) + std::size_t(x);
-      if (!m.occupied[b]) continue;
-      covered[r * words + std::size_t(x) / 64] |= std::uint64_t(1) << (x % 64);
-      m.distance[b] = 0;
-      --remaining;
+// The in-row steps of the chamfer passes: row[x] = min(row[x], row[x - 1] + 1) from left to
+// right (forward) or min(row[x], row[x + 1] + 1) from right to left, that is row[x] = the least
+// row[x'] + |x - x'| over x' on the side already done. Eight bricks at a time as a running
+// minimum of row[x'] -/+ x' in 16-bit lanes (rows up to 30,000 bricks; longer ones scalar).
+void scan_forward(std::uint8_t* row, std::size_t n) {
+  std::size_t x = 1;
+  int carry = n ? int(row[0]) : 0;  // min over x' < x of row[x'] - x', plus x - 1 ... as row[x-1]
+#if defined(__SSE2__)
+  if (n <= 30000) {
+    // s = row - index, prefix minimum, + index.
+    const __m128i lanes = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7), zero = _mm_setzero_si128();
+    const __m128i inf1 = _mm_setr_epi16(0x7fff, 0, 0, 0, 0, 0, 0, 0), inf2 = _mm_setr_epi16(0x7fff, 0x7fff, 0, 0, 0, 0, 0, 0);
+    const __m128i inf4 = _mm_setr_epi16(0x7fff, 0x7fff, 0x7fff, 0x7fff, 0, 0, 0, 0);
+    __m128i run = _mm_set1_epi16(std::int16_t(row[0]));  // min of row[x'] - x' so far (x' = 0)
+    for (x = 1; x + 8 <= n; x += 8) {
+      const __m128i index = _mm_add_epi16(lanes, _mm_set1_epi16(std::int16_t(x)));
+      __m128i v = _mm_sub_epi16(_mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + x)), zero), index);
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_slli_si128(v, 2), inf1));
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_slli_si128(v, 4), inf2));
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_slli_si128(v, 8), inf4));
+      v = _mm_min_epi16(v, run);
+      run = _mm_unpackhi_epi64(_mm_shufflehi_epi16(v, 0xff), _mm_shufflehi_epi16(v, 0xff));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(row + x), _mm_packus_epi16(_mm_add_epi16(v, index), zero));
     }
-  if (remaining == m.occupied.size()) return;  // nothing occupied: every distance saturates
-  for (int dist = 1; dist < 255 && remaining > 0; ++dist) {
-    // Along x: each bit and its two neighbours in the row (carries across words).
-    for (std::size_t r = 0; r < rows; ++r) {
-      const std::uint64_t* w = covered.data() + r * words;
-      std::uint64_t* o = tmp.data() + r * words;
-      for (std::size_t i = 0; i < words; ++i) {
-        std::uint64_t v = w[i] | (w[i] << 1) | (w[i] >> 1);
-        if (i > 0) v |= w[i - 1] >> 63;
-        if (i + 1 < words) v |= w[i + 1] << 63;
-        o[i] = i + 1 == words ? v & last_mask : v;
-      }
-    }
-    // Along y, then z: each row and its neighbouring rows.
-    auto along = [&](const std::vector<std::uint64_t>& in, std::vector<std::uint64_t>& out, int axis) {
-      for (int z = 0; z < c.z; ++z)
-        for (int y = 0; y < c.y; ++y) {
-          const std::size_t r = std::size_t(z) * std::size_t(c.y) + std::size_t(y);
-          const bool has_lo = axis == 1 ? y > 0 : z > 0;
-          const bool has_hi = axis == 1 ? y + 1 < c.y : z + 1 < c.z;
-          const std::size_t step = axis == 1 ? 1 : std::size_t(c.y);
-          for (std::size_t i = 0; i < words; ++i) {
-            std::uint64_t v = in[r * words + i];
-            if (has_lo) v |= in[(r - step) * words + i];
-            if (has_hi) v |= in[(r + step) * words + i];
-            out[r * words + i] = v;
-          }
-        }
-    };
-    along(tmp, grown, 1);
-    along(grown, tmp, 2);
-    for (std::size_t r = 0; r < rows; ++r)
-      for (std::size_t i = 0; i < words; ++i) {
-        std::uint64_t fresh = tmp[r * words + i] & ~covered[r * words + i];
-        while (fresh) {
-          const int bit = __builtin_ctzll(fresh);
-          fresh &= fresh - 1;
-          m.distance[r * std::size_t(c.x) + i * 64 + std::size_t(bit)] = std::uint8_t(dist);
-          --remaining;
-        }
-      }
-    covered.swap(tmp);
+    if (x > 1) carry = int(row[x - 1]);
   }
+#endif
+  for (; x < n; ++x) carry = row[x] = std::uint8_t(std::min(int(row[x]), carry + 1));
+}
+
+void scan_backward(std::uint8_t* row, std::size_t n) {
+  if (n < 2) return;
+  std::size_t end = n - 1;  // row[end] is done; next: end - 1, down to 0
+  int carry = int(row[end]);
+#if defined(__SSE2__)
+  if (n <= 30000) {
+    // t = row + index, suffix minimum, - index.
+    const __m128i lanes = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7), zero = _mm_setzero_si128();
+    const __m128i inf1 = _mm_setr_epi16(0, 0, 0, 0, 0, 0, 0, 0x7fff), inf2 = _mm_setr_epi16(0, 0, 0, 0, 0, 0, 0x7fff, 0x7fff);
+    const __m128i inf4 = _mm_setr_epi16(0, 0, 0, 0, 0x7fff, 0x7fff, 0x7fff, 0x7fff);
+    __m128i run = _mm_set1_epi16(std::int16_t(int(row[end]) + int(end)));
+    while (end >= 8) {
+      const std::size_t x = end - 8;  // bricks x .. x + 7
+      const __m128i index = _mm_add_epi16(lanes, _mm_set1_epi16(std::int16_t(x)));
+      __m128i v = _mm_add_epi16(_mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + x)), zero), index);
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_srli_si128(v, 2), inf1));
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_srli_si128(v, 4), inf2));
+      v = _mm_min_epi16(v, _mm_or_si128(_mm_srli_si128(v, 8), inf4));
+      v = _mm_min_epi16(v, run);
+      run = _mm_unpacklo_epi64(_mm_shufflelo_epi16(v, 0), _mm_shufflelo_epi16(v, 0));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(row + x), _mm_packus_epi16(_mm_sub_epi16(v, index), zero));
+      end = x;
+    }
+    carry = int(row[end]);
+  }
+#endif
+  while (end-- > 0) carry = row[end] = std::uint8_t(std::min(int(row[end]), carry + 1));
+}
+
+// Chessboard distance to the nearest occupied brick, capped at 255: a two-pass chamfer transform
+// with the 3x3x3 cube of unit steps. The chessboard distance is the length of the shortest path
+// of such steps; a shortest path can take its steps towards earlier bricks (in storage order)
+// first and the others after, so a forward pass (each brick from its 13 neighbours before it)
+// and a backward pass (from the 13 after it) give it exactly. Per row, the neighbours in the
+// rows before (up to 4 rows: 3 columns each) are folded 16 bricks at a time; the one before in
+// the same row is a sequential scan. Distances saturate at 255.
+void fill_distance(EmptySpaceMap& m, const std::vector<std::uint64_t>& covered, std::size_t words, std::size_t occupied) {
+  const glm::ivec3 c = m.count;
+  const std::size_t cx = std::size_t(c.x), rows = std::size_t(c.y) * std::size_t(c.z);
+  m.distance.assign(cx * rows, 255);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t i = 0; i < words; ++i)
+      for (std::uint64_t bits = covered[r * words + i]; bits; bits &= bits - 1)
+        m.distance[r * cx + i * 64 + std::size_t(__builtin_ctzll(bits))] = 0;
+  if (occupied == 0) return;  // nothing occupied: every distance saturates
+  // v: the rows' column minima, with one 255 either side so that x - 1 and x + 1 always exist.
+  std::vector<std::uint8_t> v(cx + 2, 255);
+  auto pass = [&](bool forward) {
+    const int dir = forward ? -1 : 1;  // towards the neighbours already done
+    for (int step = 0; step < c.z * c.y; ++step) {
+      const int row_index = forward ? step : c.z * c.y - 1 - step;
+      const int z = row_index / c.y, y = row_index % c.y;
+      std::uint8_t* row = m.distance.data() + std::size_t(row_index) * cx;
+      const std::uint8_t* before[4];
+      int nb = 0;
+      const int zn = z + dir, yn = y + dir;
+      if (zn >= 0 && zn < c.z)
+        for (int dy = -1; dy <= 1; ++dy)
+          if (y + dy >= 0 && y + dy < c.y)
+            before[nb++] = m.distance.data() + (std::size_t(zn) * std::size_t(c.y) + std::size_t(y + dy)) * cx;
+      if (yn >= 0 && yn < c.y) before[nb++] = m.distance.data() + (std::size_t(z) * std::size_t(c.y) + std::size_t(yn)) * cx;
+      if (nb > 0) {
+        std::uint8_t* vm = v.data() + 1;
+        std::size_t x = 0;
+#if defined(__SSE2__)
+        for (; x + 16 <= cx; x += 16) {
+          __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(before[0] + x));
+          for (int i = 1; i < nb; ++i) a = _mm_min_epu8(a, _mm_loadu_si128(reinterpret_cast<const __m128i*>(before[i] + x)));
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(vm + x), a);
+        }
+#endif
+        for (; x < cx; ++x) {
+          std::uint8_t a = before[0][x];
+          for (int i = 1; i < nb; ++i) a = std::min(a, before[i][x]);
+          vm[x] = a;
+        }
+        x = 0;
+#if defined(__SSE2__)
+        const __m128i one = _mm_set1_epi8(1);
+        for (; x + 16 <= cx; x += 16) {
+          const __m128i h = _mm_min_epu8(_mm_min_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(vm + x - 1)),
+                                                      _mm_loadu_si128(reinterpret_cast<const __m128i*>(vm + x))),
+                                         _mm_loadu_si128(reinterpret_cast<const __m128i*>(vm + x + 1)));
+          __m128i* out = reinterpret_cast<__m128i*>(row + x);
+          _mm_storeu_si128(out, _mm_min_epu8(_mm_loadu_si128(out), _mm_adds_epu8(h, one)));
+        }
+#endif
+        for (; x < cx; ++x) {
+          const int h = std::min({vm[x - 1], vm[x], vm[x + 1]});
+          row[x] = std::uint8_t(std::min(int(row[x]), std::min(h + 1, 255)));
+        }
+      }
+      if (forward) scan_forward(row, cx);
+      else scan_backward(row, cx);
+    }
+  };
+  pass(true);
+  pass(false);
+}
+
+#if defined(__SSE2__)
+// Which of four bricks ClassificationLut::transparent calls not transparent, as the low 4 bits
+// (bit i: brick i), from the same float operations in the same order, lane by lane: std::max(a,
+// 0) and std::min(a, last) keep a NaN as they do (a < 0 ? 0 : a; last < a ? last : a), and a
+// NaN range counts as visible.
+[[gnu::always_inline]] inline int visible4(const ClassificationLut& lut, __m128 vlo, __m128 vhi) {
+  const __m128 sign = _mm_set1_ps(-0.f), k = _mm_set1_ps(4e-6f), tiny = _mm_set1_ps(1e-30f);
+  const __m128 lo = _mm_set1_ps(lut.lo), scale = _mm_set1_ps(lut.scale), last = _mm_set1_ps(lut.last_index);
+  const __m128 zero = _mm_setzero_ps();
+  auto continuous = [&](__m128 v) {
+    const __m128 a = _mm_mul_ps(_mm_sub_ps(v, lo), scale);
+    const __m128 b = _mm_andnot_ps(_mm_cmplt_ps(a, zero), a);
+    const __m128 over = _mm_cmplt_ps(last, b);
+    return _mm_or_ps(_mm_and_ps(over, last), _mm_andnot_ps(over, b));
+  };
+  const __m128 slack_lo = _mm_add_ps(_mm_mul_ps(k, _mm_andnot_ps(sign, vlo)), tiny);
+  const __m128 slack_hi = _mm_add_ps(_mm_mul_ps(k, _mm_andnot_ps(sign, vhi)), tiny);
+  const __m128 flo = continuous(_mm_sub_ps(vlo, slack_lo)), fhi = continuous(_mm_add_ps(vhi, slack_hi));
+  const __m128 ordered = _mm_cmple_ps(flo, fhi);
+  // Lanes that are not ordered hold NaN or garbage: index 0 there (their answer is "visible").
+  const __m128i ia = _mm_and_si128(_mm_cvttps_epi32(flo), _mm_castps_si128(ordered));
+  __m128i ib = _mm_and_si128(_mm_cvttps_epi32(fhi), _mm_castps_si128(ordered));
+  ib = _mm_sub_epi32(ib, _mm_and_si128(_mm_castps_si128(_mm_cmplt_ps(_mm_cvtepi32_ps(ib), fhi)),
+                                       _mm_castps_si128(ordered)));
+  alignas(16) std::uint32_t a[4], b[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(a), ia);
+  _mm_store_si128(reinterpret_cast<__m128i*>(b), ib);
+  const int unordered = ~_mm_movemask_ps(ordered) & 0xf;
+  const std::uint32_t* before = lut.opaque_before.data();
+  int visible = unordered;
+  for (int i = 0; i < 4; ++i) visible |= int(before[b[i] + 1] != before[a[i]]) << i;
+  return visible;
+}
+#endif
+
+#if defined(__SSE2__)
+// Four brick bounds as floats (exact: float(v) of each).
+__m128 four_floats(const float* p) { return _mm_loadu_ps(p); }
+__m128 four_floats(const std::int16_t* p) {
+  const __m128i v = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+  return _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(v, v), 16));
+}
+__m128 four_floats(const std::uint16_t* p) {
+  const __m128i v = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+  return _mm_cvtepi32_ps(_mm_unpacklo_epi16(v, _mm_setzero_si128()));
+}
+__m128 four_floats(const std::uint8_t* p) {
+  std::int32_t bytes;
+  std::memcpy(&bytes, p, 4);
+  const __m128i v = _mm_unpacklo_epi8(_mm_cvtsi32_si128(bytes), _mm_setzero_si128());
+  return _mm_cvtepi32_ps(_mm_unpacklo_epi16(v, _mm_setzero_si128()));
+}
+#endif
+
+// Occupancy bits from a per-brick visibility rule (`row_bits(first brick, bricks, words)`
+// ORs the visible bricks of one row into its words), in parallel over rows; then the distances
+// the ray jumps use.
+template <class RowBits>
+EmptySpaceMap classify_bricks_by(const MinMaxBricks& bricks, RowBits row_bits) {
+  EmptySpaceMap m;
+  m.count = bricks.count;
+  const std::size_t cx = std::size_t(std::max(0, m.count.x));
+  const std::size_t words = (cx + 63) / 64, rows = std::size_t(std::max(0, m.count.y)) * std::size_t(std::max(0, m.count.z));
+  std::vector<std::uint64_t> covered(words * rows, 0);
+  std::atomic<std::size_t> occupied{0};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::size_t n = 0;
+    for (std::size_t row = r.begin(); row != r.end(); ++row) {
+      std::uint64_t* w = covered.data() + row * words;
+      row_bits(row * cx, cx, w);
+      for (std::size_t i = 0; i < words; ++i) n += std::size_t(__builtin_popcountll(w[i]));
+    }
+    occupied += n;
+  });
+  m.empty_bricks = cx * rows - occupied;
+  fill_distance(m, covered, words, occupied);
+  return m;
 }
 
 }  // namespace
@@ -215,43 +430,50 @@ MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels
   out.dims = n;
   out.count = {bricks_along(n.x), bricks_along(n.y), bricks_along(n.z)};
   const std::size_t bricks = std::size_t(out.count.x) * out.count.y * out.count.z;
-  out.lo.resize(bricks);
-  out.hi.resize(bricks);
   out.voxels = std::visit([](const auto& v) -> const void* { return v.data(); }, volume.voxels);
   out.labels = labels ? labels->labels.data() : nullptr;
-  std::visit([&](const auto& voxels) { brick_ranges(voxels, n, out.count, out.lo, out.hi); }, volume.voxels);
+  std::visit(
+      [&](const auto& voxels) {
+        using T = typename std::decay_t<decltype(voxels)>::value_type;
+        std::vector<T> lo(bricks), hi(bricks);
+        brick_ranges(voxels, n, out.count, lo, hi);
+        out.lo = std::move(lo);
+        out.hi = std::move(hi);
+      },
+      volume.voxels);
   if (labels) brick_labels(*labels, n, out.count, out);
   return out;
 }
 
-namespace {
-
-// Occupancy from a per-brick visibility rule, then the distances the ray jumps use.
-template <class Visible>
-EmptySpaceMap classify_bricks_by(const MinMaxBricks& bricks, Visible visible) {
-  EmptySpaceMap m;
-  m.count = bricks.count;
-  m.occupied.resize(bricks.brick_count());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bricks.brick_count(), 16384),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t b = r.begin(); b != r.end(); ++b) m.occupied[b] = visible(b);
-                    });
-  m.empty_bricks = std::size_t(std::count(m.occupied.begin(), m.occupied.end(), 0));
-  fill_distance(m);
-  return m;
-}
-
-}  // namespace
-
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut) {
-  return classify_bricks_by(bricks, [&](std::size_t b) { return !lut.transparent(bricks.lo[b], bricks.hi[b]); });
+  return std::visit(
+      [&](const auto& lo_all) {
+        using T = typename std::decay_t<decltype(lo_all)>::value_type;
+        const auto& hi_all = std::get<std::vector<T>>(bricks.hi);
+        return classify_bricks_by(bricks, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
+          const T* lo = lo_all.data() + first;
+          const T* hi = hi_all.data() + first;
+          std::size_t x = 0;
+#if defined(__SSE2__)
+          // Groups of 4 never straddle a word (64 is a multiple of 4).
+          for (; x + 4 <= n; x += 4)
+            w[x / 64] |= std::uint64_t(visible4(lut, four_floats(lo + x), four_floats(hi + x))) << (x % 64);
+#endif
+          for (; x < n; ++x) w[x / 64] |= std::uint64_t(!lut.transparent(float(lo[x]), float(hi[x]))) << (x % 64);
+        });
+      },
+      bricks.lo);
 }
 
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels) {
-  return classify_bricks_by(bricks, [&](std::size_t b) {
-    for (std::uint32_t i = bricks.label_begin[b]; i < bricks.label_begin[b + 1]; ++i)
-      if (!labels.transparent(bricks.label_values[i], bricks.lo[b], bricks.hi[b])) return true;
-    return false;
+  return classify_bricks_by(bricks, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
+    for (std::size_t x = 0; x < n; ++x) {
+      const std::size_t b = first + x;
+      bool visible = false;
+      for (std::uint32_t i = bricks.label_begin[b]; i < bricks.label_begin[b + 1] && !visible; ++i)
+        visible = !labels.transparent(bricks.label_values[i], bricks.lo_at(b), bricks.hi_at(b));
+      w[x / 64] |= std::uint64_t(visible) << (x % 64);
+    }
   });
 }
 
