@@ -591,7 +591,8 @@ template <bool Shaded, bool Tinted, class Voxel>
   const int segments = seg.count;
   const bool four = FourSamples::available && FourSamples::takes(sampler);
   RunAccumulator run(acc);
-  std::uint64_t classified = 0;
+  // Counted in locals (a store through `counts` would make the compiler reload what it may alias).
+  std::uint64_t classified = 0, skipped = 0;
   bool stopped = false;
   int unchecked = 0;
   // The pending sample: its segment, value, piece, colour (tinted, lit), and whether its left half
@@ -645,7 +646,7 @@ template <bool Shaded, bool Tinted, class Voxel>
   // An empty-space skip from sample k (in an empty brick, `cell`): k settles a pending occupied
   // sample, and the last skipped sample becomes pending, lazily.
   auto skip = [&](const SampleCell& cell, std::uint8_t dist) __attribute__((always_inline)) {
-    const int last = skip_empty_bricks(seg, cell, dist, k, double(next_hit_t), counts.skipped);
+    const int last = skip_empty_bricks(seg, cell, dist, k, double(next_hit_t), skipped);
     if (pending && !lazy) {
       const float v = sampler.interpolate(cell);
       if (settle(v, std::uint32_t(lut.index(v)))) return true;
@@ -749,6 +750,7 @@ template <bool Shaded, bool Tinted, class Voxel>
   }
   acc = run.result();
   counts.samples += classified;
+  counts.skipped += skipped;
   return {k, stopped};
 }
 
