@@ -63,4 +63,30 @@ inline void test_face(const PreparedFaces& faces, std::uint32_t f, const RayTest
   }
 }
 
+// The faces list[0, n), in that order of hits' insertion (the hit list's order does not depend on
+// it): Badouel's test four faces at a time where SSE2 is there, one by one otherwise.
+template <IntersectTest Test>
+inline void test_faces(const PreparedFaces& faces, const std::uint32_t* list, int n, const RayTester<Test>& tester,
+                       HitList& out, GeometryCounters& counters) {
+  int i = 0;
+#if defined(__SSE2__)
+  if constexpr (Test == IntersectTest::badouel) {
+    for (; i + 4 <= n; i += 4) {
+      const BadouelFace* f[4] = {&faces.faces[list[i]], &faces.faces[list[i + 1]], &faces.faces[list[i + 2]],
+                                 &faces.faces[list[i + 3]]};
+      float t[4];
+      const int hits = intersect_badouel4(f, tester.ray, t);
+      counters.ray_face_tests += 4;
+      if (!hits) continue;
+      for (int k = 0; k < 4; ++k)
+        if (hits >> k & 1) {
+          ++counters.intercepted_faces;
+          out.insert({t[k], list[i + k]});
+        }
+    }
+  }
+#endif
+  for (; i < n; ++i) test_face<Test>(faces, list[i], tester, out, counters);
+}
+
 }  // namespace rvx

@@ -57,8 +57,7 @@ class ViewportGrid {
       for (int i = 0; i < m; ++i) RayTester<Test>::prefetch(*faces_, candidates[i]);
       for (int k = r0; k < r; ++k) {
         const RayTester<Test> tester(rays[k]);
-        for (int i = first[k - r0], end = first[k - r0 + 1]; i < end; ++i)
-          test_face<Test>(*faces_, candidates[i], tester, out[k], local);
+        test_faces<Test>(*faces_, candidates + first[k - r0], first[k - r0 + 1] - first[k - r0], tester, out[k], local);
       }
       r0 = r;
     }
@@ -86,7 +85,7 @@ class ViewportGrid {
     int n = 0;
     auto test_batch = [&] {
       for (int i = 0; i < n; ++i) tester.prefetch(*faces_, batch[i]);
-      for (int i = 0; i < n; ++i) test_face<Test>(*faces_, batch[i], tester, out, local);
+      test_faces<Test>(*faces_, batch, n, tester, out, local);
       n = 0;
     };
     const PixelKey key(x, y);

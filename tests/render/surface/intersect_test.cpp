@@ -3,7 +3,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <random>
 
@@ -174,3 +176,63 @@ TEST(Intersect, PreparedFacesFollowTheMortonOrderOfTheirCentroids) {
 
 }  // namespace
 }  // namespace rvx
+
+#if defined(__SSE2__)
+namespace rvx {
+namespace {
+
+// Four faces at a time against the one-face test, bit for bit (hit or not, and t), on random
+// triangles and rays, with degenerate faces, rays in a face's plane, rays through vertices and
+// edges, and t_min in front of, inside and behind the faces.
+TEST(Intersect, FourFaceBadouelIsBitwiseTheOneFaceTest) {
+  std::uint32_t x = 2024;
+  auto next = [&] {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    return x;
+  };
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * double(next() % 1000001) / 1e6; };
+  std::vector<BadouelFace> faces;
+  std::vector<std::array<glm::dvec3, 3>> corners;
+  for (int i = 0; i < 400; ++i) {
+    std::array<glm::dvec3, 3> v;
+    for (auto& p : v) p = {uniform(-10, 10), uniform(-10, 10), uniform(-10, 10)};
+    if (i % 37 == 0) v[2] = v[1];                          // degenerate
+    if (i % 41 == 0) v[2] = 0.5 * (v[0] + v[1]);           // collinear
+    if (i % 43 == 0) v[1].z = v[2].z = v[0].z;             // axis-aligned
+    faces.push_back(prepare_badouel(v[0], v[1], v[2]));
+    corners.push_back(v);
+  }
+  std::size_t hits = 0, tests = 0;
+  for (int r = 0; r < 3000; ++r) {
+    FloatRay ray;
+    ray.origin = glm::vec3(uniform(-20, 20), uniform(-20, 20), uniform(-20, 20));
+    const std::size_t aim = next() % faces.size();
+    const auto& c = corners[aim];
+    // At a random point of one face, at a vertex, or at an edge's midpoint.
+    const int kind = int(next() % 4);
+    const glm::dvec3 target = kind == 0 ? c[0] : kind == 1 ? 0.5 * (c[0] + c[1]) : (c[0] + c[1] + c[2]) / 3.0 + glm::dvec3(uniform(-2, 2), uniform(-2, 2), uniform(-2, 2));
+    ray.dir = glm::vec3(glm::normalize(target - glm::dvec3(ray.origin)));
+    if (r % 29 == 0) ray.dir.z = 0.f;  // parallel to the axis-aligned faces
+    ray.t_min = r % 3 == 0 ? 0.f : float(uniform(-5, 30));
+    for (std::size_t f0 = 0; f0 + 4 <= faces.size(); f0 += 4) {
+      const BadouelFace* four[4] = {&faces[f0], &faces[f0 + 1], &faces[f0 + 2], &faces[f0 + 3]};
+      float t4[4];
+      const int bits = intersect_badouel4(four, ray, t4);
+      for (int k = 0; k < 4; ++k) {
+        float t = 0.f;
+        const bool hit = intersect_badouel(faces[f0 + std::size_t(k)], ray, t);
+        ASSERT_EQ(bool(bits >> k & 1), hit) << "ray " << r << " face " << f0 + std::size_t(k);
+        if (hit) ASSERT_EQ(std::memcmp(&t, &t4[k], sizeof t), 0) << t << " " << t4[k];
+        hits += hit;
+        ++tests;
+      }
+    }
+  }
+  EXPECT_GT(hits, tests / 200);  // the case is not all misses
+}
+
+}  // namespace
+}  // namespace rvx
+#endif
