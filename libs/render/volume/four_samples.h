@@ -17,7 +17,8 @@ struct FourSamples {
 
   template <class Voxel>
   static bool takes(const VolumeSampler<Voxel>& sampler) {
-    return kFourLaneVoxel<Voxel> && sampler.cells.di == 1;  // the pair loads of interpolate4
+    // The pair loads of interpolate4, and locate4_at's 32-bit cell offsets.
+    return kFourLaneVoxel<Voxel> && sampler.cells.di == 1 && sampler.cells.offsets32;
   }
 
   // Samples k..k+3 of segments of length s from t0: mid_l = t0 + float(k + l) s + 0.5 s.

@@ -35,6 +35,9 @@ struct CellLocator {
   // deriving them would make conversions and selects a good part of its instructions.
   float x_max = 0.f, y_max = 0.f, z_max = 0.f;  // n - 1: the last voxel's index
   int i_max = 0, j_max = 0, k_max = 0;          // max(n - 2, 0): the last cell's lowest voxel
+  // Every voxel index fits 32 bits (fewer than 2^32 voxels): the four-lane path computes cell
+  // offsets in 32-bit lanes (locate4_at) and keeps to volumes where it may.
+  bool offsets32 = false;
 
   CellLocator() = default;
   explicit CellLocator(const glm::ivec3& dims)
@@ -42,7 +45,8 @@ struct CellLocator {
         stride_z(std::size_t(nx) * std::size_t(ny)), di(nx > 1 ? 1 : 0),
         dj(ny > 1 ? stride_y : 0), dk(nz > 1 ? stride_z : 0), x_max(float(nx - 1)),
         y_max(float(ny - 1)), z_max(float(nz - 1)), i_max(std::max(nx - 2, 0)),
-        j_max(std::max(ny - 2, 0)), k_max(std::max(nz - 2, 0)) {}
+        j_max(std::max(ny - 2, 0)), k_max(std::max(nz - 2, 0)),
+        offsets32(std::uint64_t(nx) * std::uint64_t(ny) * std::uint64_t(nz) <= std::uint64_t(UINT32_MAX)) {}
 
   // min(max(.)) is std::clamp for every non-NaN value and compiles to two select instructions.
   [[gnu::always_inline]] SampleCell locate(const glm::vec3& p) const {
@@ -63,11 +67,27 @@ struct CellLocator {
 // sample position and CellLocator::locate (same bits); the scalar loop spent a third of its
 // instructions there.
 struct Cells4 {
-  std::size_t base[4];
+  std::uint32_t base[4];  // CellLocator::offsets32: every voxel index fits
   __m128 fx, fy, fz;
 };
 
-// Four positions, one per lane, located each exactly as CellLocator::locate does (same bits).
+// a * b in 32-bit lanes (the low 32 bits; b the same in every lane). SSE2 has no 32-bit lane
+// multiply (pmulld is SSE4.1): two 32x32 -> 64-bit multiplies of the even and the odd lanes.
+[[gnu::always_inline]] inline __m128i mul_u32(__m128i a, __m128i b) {
+#if defined(__SSE4_1__)
+  return _mm_mullo_epi32(a, b);
+#else
+  const __m128i even = _mm_mul_epu32(a, b);
+  const __m128i odd = _mm_mul_epu32(_mm_srli_epi64(a, 32), b);
+  return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)),
+                            _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
+#endif
+}
+
+// Four positions, one per lane, located each exactly as CellLocator::locate does (same bits;
+// the cells' offsets as 32-bit integers, needs CellLocator::offsets32). The offsets stay in
+// 32-bit lanes: as 64-bit products, vectorised, they took about a fifth of a gradient's
+// instructions (docs/measurements.md).
 [[gnu::always_inline]] inline Cells4 locate4_at(const CellLocator& c, __m128 px, __m128 py, __m128 pz) {
   const __m128 zero = _mm_setzero_ps();
   auto axis = [&](__m128 p, float max_index, int max_cell, __m128& frac) {
@@ -82,12 +102,11 @@ struct Cells4 {
   const __m128i i = axis(px, c.x_max, c.i_max, r.fx);
   const __m128i j = axis(py, c.y_max, c.j_max, r.fy);
   const __m128i kk = axis(pz, c.z_max, c.k_max, r.fz);
-  alignas(16) int iv[4], jv[4], kv[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(iv), i);
-  _mm_store_si128(reinterpret_cast<__m128i*>(jv), j);
-  _mm_store_si128(reinterpret_cast<__m128i*>(kv), kk);
-  for (int l = 0; l < 4; ++l)
-    r.base[l] = std::size_t(kv[l]) * c.stride_z + std::size_t(jv[l]) * c.stride_y + std::size_t(iv[l]);
+  // k stride_z + j stride_y + i < 2^32 (offsets32), so the 32-bit lanes hold it whole.
+  const __m128i base = _mm_add_epi32(_mm_add_epi32(mul_u32(kk, _mm_set1_epi32(int(std::uint32_t(c.stride_z)))),
+                                                   mul_u32(j, _mm_set1_epi32(int(std::uint32_t(c.stride_y))))),
+                                     i);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(r.base), base);
   return r;
 }
 
@@ -172,7 +191,7 @@ struct VolumeSampler {
     using Pair = std::conditional_t<sizeof(Voxel) == 1, std::uint16_t, std::uint32_t>;
     auto pair = [&](int l, std::size_t offset) __attribute__((always_inline)) {
       Pair v;
-      std::memcpy(&v, data + c.base[l] + offset, sizeof(Pair));
+      std::memcpy(&v, data + std::size_t(c.base[l]) + offset, sizeof(Pair));
       return int(v);
     };
     auto lerp_x = [&](std::size_t offset) __attribute__((always_inline)) {
@@ -227,7 +246,7 @@ struct VolumeSampler {
   glm::vec3 gradient(const glm::vec3& p) const {
 #if defined(__SSE2__)
     if constexpr (kFourLaneVoxel<Voxel>)
-      if (cells.di == 1) return gradient4(p);
+      if (cells.di == 1 && cells.offsets32) return gradient4(p);
 #endif
     return gradient_scalar(p);
   }
