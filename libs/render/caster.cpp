@@ -9,6 +9,7 @@
 #if defined(__x86_64__) || defined(__i386__)
 #include <x86intrin.h>
 #endif
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -290,7 +291,13 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
   // From the prepared mesh boxes: a million-vertex mesh is not walked again for its bounds.
   const BoundingSphere bounds = scene_bounds(scene, frame.faces);
   frame.view = make_view(camera, bounds.center, bounds.radius_mm);
-  image = Image(camera.width, camera.height, glm::vec4(scene.background, 0.f));
+  // The caller's pixels refilled when the size is the same: a fresh 4-8 MB buffer each frame
+  // cost ~1,000 page faults (~3 ms) in warm frames until glibc's mmap threshold adapted.
+  if (image.width == camera.width && image.height == camera.height &&
+      image.pixels.size() == std::size_t(camera.width) * std::size_t(camera.height))
+    std::fill(image.pixels.begin(), image.pixels.end(), glm::vec4(scene.background, 0.f));
+  else
+    image = Image(camera.width, camera.height, glm::vec4(scene.background, 0.f));
   for (const auto& m : scene.meshes) frame.mesh_rgba.push_back(m.rgba);
   const double step = effective_step_mm(scene, settings);
   stats.step_mm = step;

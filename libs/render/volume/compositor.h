@@ -374,14 +374,18 @@ struct StepEnd {
 
 // A classified sample's colour lit by the gradient at `pos` (p.shading), exactly as
 // composite_segment lights it; transparent samples are not lit (they add nothing).
+// lit_by: the same for a gradient already taken (index space).
+[[gnu::always_inline]] inline glm::vec4 lit_by(const CompositeParams& p, const glm::vec3& dir_world,
+                                               const glm::vec3& gradient, glm::vec4 c) {
+  const glm::vec3 g = p.gradient_to_world * gradient;
+  const float g_len = glm::length(g);
+  if (g_len > 1e-6f) c = glm::vec4(p.phong.shade(glm::vec3(c), glm::dot(g, dir_world) / g_len), c.a);
+  return c;
+}
 template <class Sampler>
 [[gnu::always_inline]] inline glm::vec4 lit(const Sampler& sampler, const CompositeParams& p, const glm::vec3& dir_world,
                                             const glm::vec3& pos, glm::vec4 c) {
-  if (c.a > 0.f) {
-    const glm::vec3 g = p.gradient_to_world * sampler.gradient(pos);
-    const float g_len = glm::length(g);
-    if (g_len > 1e-6f) c = glm::vec4(p.phong.shade(glm::vec3(c), glm::dot(g, dir_world) / g_len), c.a);
-  }
+  if (c.a > 0.f) c = lit_by(p, dir_world, sampler.gradient(pos), c);
   return c;
 }
 
@@ -460,11 +464,25 @@ struct HitFreeRun {
         four_samples.lookup(sampler, *model.lut, index);
         int l = 0;
         if constexpr (Shaded) {
-          for (; l < 4; ++l) {
-            const float mid = (t0 + float(k + l) * s) + 0.5f * s;  // as locate4 places lane l
-            glm::vec4 c = model.lut->rgba_step[index[l]];
-            if constexpr (Tinted) c = beams.apply(c);
-            if (r.run.add(lit(sampler, p, dir_world, o + mid * d, c), ert)) break;
+          glm::vec4 c[4];
+          int opaque = 0;
+          for (int j = 0; j < 4; ++j) {
+            c[j] = model.lut->rgba_step[index[j]];
+            if constexpr (Tinted) c[j] = beams.apply(c[j]);
+            opaque += c[j].a > 0.f ? 1 : 0;
+          }
+          if (opaque >= 3) {
+            // Most of the four are lit: their gradients in six four-lane runs (gradients4, the
+            // same bits) rather than two runs each.
+            glm::vec3 g[4];
+            four_samples.gradients(sampler, g);
+            for (; l < 4; ++l)
+              if (r.run.add(c[l].a > 0.f ? lit_by(p, dir_world, g[l], c[l]) : c[l], ert)) break;
+          } else {
+            for (; l < 4; ++l) {
+              const float mid = (t0 + float(k + l) * s) + 0.5f * s;  // as locate4 places lane l
+              if (r.run.add(lit(sampler, p, dir_world, o + mid * d, c[l]), ert)) break;
+            }
           }
         } else if constexpr (Tinted) {
           while (l < 4 && !r.run.add(beams.apply(model.lut->rgba_step[index[l]]), ert)) ++l;
@@ -568,9 +586,10 @@ template <bool Shaded, bool Tinted, class Voxel>
   bool interpolated = false;
 #if defined(__SSE2__)
   if constexpr (kFourLaneVoxel<Voxel>) {
-    if (cells.di == 1) {
-      // The three in the lanes of interpolate4 (the same bits as interpolate; lane 3 unused).
-      const Cells4 q{{c1.base, c2.base, c3.base, c3.base},
+    if (cells.di == 1 && cells.offsets32) {
+      // The three in the lanes of interpolate4 (the same bits as interpolate; lane 3 unused);
+      // Cells4 holds 32-bit offsets (CellLocator::offsets32).
+      const Cells4 q{{std::uint32_t(c1.base), std::uint32_t(c2.base), std::uint32_t(c3.base), std::uint32_t(c3.base)},
                      _mm_setr_ps(c1.fx, c2.fx, c3.fx, c3.fx),
                      _mm_setr_ps(c1.fy, c2.fy, c3.fy, c3.fy),
                      _mm_setr_ps(c1.fz, c2.fz, c3.fz, c3.fz)};

@@ -23,8 +23,10 @@ struct FourSamples {
 
   // Samples k..k+3 of segments of length s from t0: mid_l = t0 + float(k + l) s + 0.5 s.
   [[gnu::always_inline]] FourSamples(const CellLocator& c, const glm::vec3& o, const glm::vec3& d, float t0,
-                                     float s, int k)
-      : cells(locate4(c, o, d, t0, s, k)) {}
+                                     float s, int k) {
+    positions4(o, d, t0, s, k, px, py, pz);
+    cells = locate4_at(c, px, py, pz);
+  }
 
   // The four samples' entries in the classification table.
   template <class Voxel>
@@ -43,7 +45,14 @@ struct FourSamples {
     }
   }
 
+  // The four samples' gradients (VolumeSampler::gradients4 at the positions locate4 took).
+  template <class Voxel>
+  [[gnu::always_inline]] void gradients(const VolumeSampler<Voxel>& sampler, glm::vec3 out[4]) const {
+    if constexpr (kFourLaneVoxel<Voxel>) sampler.gradients4(px, py, pz, out);
+  }
+
   Cells4 cells;
+  __m128 px, py, pz;  // the positions
 };
 #else
 struct FourSamples {
@@ -55,6 +64,8 @@ struct FourSamples {
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4]) const {}
   template <class Voxel>
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4], float[4]) const {}
+  template <class Voxel>
+  void gradients(const VolumeSampler<Voxel>&, glm::vec3[4]) const {}
 };
 #endif
 

@@ -110,12 +110,22 @@ struct Cells4 {
   return r;
 }
 
-[[gnu::always_inline]] inline Cells4 locate4(const CellLocator& c, const glm::vec3& o, const glm::vec3& d,
-                                             float t0, float s, int k) {
+// The positions o + mid_l d, mid_l = t0 + float(k + l) s + 0.5 s, of four consecutive samples.
+[[gnu::always_inline]] inline void positions4(const glm::vec3& o, const glm::vec3& d, float t0, float s, int k,
+                                              __m128& px, __m128& py, __m128& pz) {
   const __m128 kf = _mm_cvtepi32_ps(_mm_setr_epi32(k, k + 1, k + 2, k + 3));
   const __m128 mid = _mm_add_ps(_mm_add_ps(_mm_set1_ps(t0), _mm_mul_ps(kf, _mm_set1_ps(s))), _mm_set1_ps(0.5f * s));
   auto at = [&](float oa, float da) { return _mm_add_ps(_mm_set1_ps(oa), _mm_mul_ps(mid, _mm_set1_ps(da))); };
-  return locate4_at(c, at(o.x, d.x), at(o.y, d.y), at(o.z, d.z));
+  px = at(o.x, d.x);
+  py = at(o.y, d.y);
+  pz = at(o.z, d.z);
+}
+
+[[gnu::always_inline]] inline Cells4 locate4(const CellLocator& c, const glm::vec3& o, const glm::vec3& d,
+                                             float t0, float s, int k) {
+  __m128 px, py, pz;
+  positions4(o, d, t0, s, k, px, py, pz);
+  return locate4_at(c, px, py, pz);
 }
 #endif
 
@@ -236,6 +246,26 @@ struct VolumeSampler {
     _mm_store_ps(va, a);
     _mm_store_ps(vb, b);
     return 0.5f * glm::vec3(va[0] - va[1], va[2] - va[3], vb[0] - vb[1]);
+  }
+#endif
+
+#if defined(__SSE2__)
+  // gradient4 of four positions at once (lane l: the position (px, py, pz)[l]), in six four-lane
+  // runs, one per neighbour (p + x, p - x, p + y, ...), instead of two runs a gradient: each
+  // lane adds the same +-1 and +-0 as gradient4's lanes, so every gradient has gradient4's bits.
+  [[gnu::always_inline]] void gradients4(__m128 px, __m128 py, __m128 pz, glm::vec3 out[4]) const
+    requires kFourLaneVoxel<Voxel>
+  {
+    const __m128 one = _mm_set1_ps(1.f), minus = _mm_set1_ps(-1.f), zero = _mm_setzero_ps(),
+                 nzero = _mm_set1_ps(-0.f), half = _mm_set1_ps(0.5f);
+    auto at = [&](__m128 ax, __m128 ay, __m128 az) __attribute__((always_inline)) {
+      return interpolate4(locate4_at(cells, _mm_add_ps(px, ax), _mm_add_ps(py, ay), _mm_add_ps(pz, az)));
+    };
+    alignas(16) float gx[4], gy[4], gz[4];
+    _mm_store_ps(gx, _mm_mul_ps(half, _mm_sub_ps(at(one, zero, zero), at(minus, nzero, nzero))));
+    _mm_store_ps(gy, _mm_mul_ps(half, _mm_sub_ps(at(zero, one, zero), at(nzero, minus, nzero))));
+    _mm_store_ps(gz, _mm_mul_ps(half, _mm_sub_ps(at(zero, zero, one), at(nzero, nzero, minus))));
+    for (int l = 0; l < 4; ++l) out[l] = glm::vec3(gx[l], gy[l], gz[l]);
   }
 #endif
 

@@ -155,11 +155,22 @@ TEST(VolumeSampler, FourLaneGradientAgreesBitwiseWithScalar) {
       auto check = [&](const auto& sampler) {
         std::uniform_real_distribution<float> u(-0.3f, 1.3f);
         const float corner[] = {-0.f, 0.f, 1.f};
+        glm::vec3 group[4];
         for (int i = 0; i < 3000; ++i) {
           glm::vec3 p(u(rng) * float(dims.x), u(rng) * float(dims.y), u(rng) * float(dims.z));
           if (i < 27) p = glm::vec3(corner[i % 3], corner[(i / 3) % 3], corner[i / 9]);
           ASSERT_EQ(bits(sampler.gradient4(p)), bits(sampler.gradient_scalar(p)))
               << "type " << type << " at " << p.x << "," << p.y << "," << p.z;
+          // Four at once (the shaded four-sample step): each lane the scalar gradient's bits.
+          group[i % 4] = p;
+          if (i % 4 == 3) {
+            glm::vec3 g[4];
+            sampler.gradients4(_mm_setr_ps(group[0].x, group[1].x, group[2].x, group[3].x),
+                               _mm_setr_ps(group[0].y, group[1].y, group[2].y, group[3].y),
+                               _mm_setr_ps(group[0].z, group[1].z, group[2].z, group[3].z), g);
+            for (int l = 0; l < 4; ++l)
+              ASSERT_EQ(bits(g[l]), bits(sampler.gradient_scalar(group[l]))) << "type " << type << " lane " << l;
+          }
         }
       };
       if (type == 0) check(VolumeSampler<std::uint8_t>(volume));
