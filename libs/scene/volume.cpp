@@ -83,8 +83,12 @@ std::pair<double, double> Volume::value_range() const {
           if (lo > hi) return {0.0, 0.0};
           return {double(lo), double(hi)};
         } else {
-          auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-          return {double(*lo), double(*hi)};
+          // By value, not std::minmax_element: an iterator-tracking scan does not vectorise, and
+          // this runs over every voxel at load (a CT's 80M voxels).
+          using T = typename std::decay_t<decltype(v)>::value_type;
+          T lo = std::numeric_limits<T>::max(), hi = std::numeric_limits<T>::lowest();
+          for (const T x : v) lo = std::min(lo, x), hi = std::max(hi, x);
+          return {double(lo), double(hi)};
         }
       },
       voxels);
