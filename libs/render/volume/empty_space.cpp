@@ -334,15 +334,16 @@ void fill_distance(EmptySpaceMap& m, const std::vector<std::uint64_t>& covered, 
 #if defined(__SSE2__)
         const __m128i one = _mm_set1_epi8(1);
         for (; x + 16 <= cx; x += 16) {
-          const __m128i h = _mm_min_epu8(_mm_min_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(vm + x - 1)),
-                                                      _mm_loadu_si128(reinterpret_cast<const __m128i*>(vm + x))),
-                                         _mm_loadu_si128(reinterpret_cast<const __m128i*>(vm + x + 1)));
+          const std::uint8_t* w = v.data() + x;  // vm[x - 1], indexed from v (no pointer below vm's base index)
+          const __m128i h = _mm_min_epu8(_mm_min_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(w)),
+                                                      _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + 1))),
+                                         _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + 2)));
           __m128i* out = reinterpret_cast<__m128i*>(row + x);
           _mm_storeu_si128(out, _mm_min_epu8(_mm_loadu_si128(out), _mm_adds_epu8(h, one)));
         }
 #endif
         for (; x < cx; ++x) {
-          const int h = std::min({vm[x - 1], vm[x], vm[x + 1]});
+          const int h = std::min({v[x], v[x + 1], v[x + 2]});  // vm[x - 1], vm[x], vm[x + 1]: x - 1 wraps at 0
           row[x] = std::uint8_t(std::min(int(row[x]), std::min(h + 1, 255)));
         }
       }
