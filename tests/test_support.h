@@ -2,6 +2,7 @@
 // Shared by the tests: golden-image comparison with a tolerance, and a scratch folder per test.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -16,6 +17,17 @@ namespace rvx {
 void expect_matches_golden(const Image& image, const std::string& name);
 
 namespace test {
+
+// xorshift32: random test inputs that are the same on every run and platform.
+struct XorShift32 {
+  std::uint32_t state;
+  std::uint32_t operator()() {
+    state ^= state << 13;
+    state ^= state >> 17;
+    state ^= state << 5;
+    return state;
+  }
+};
 
 // The whole file as it is (binary); empty when it cannot be read.
 std::string read_file(const std::string& path);

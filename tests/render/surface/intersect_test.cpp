@@ -11,6 +11,7 @@
 
 #include "bench/closed_mesh_rays.h"
 #include "render/surface/ray_tester.h"
+#include "test_support.h"
 
 namespace rvx {
 namespace {
@@ -185,13 +186,7 @@ namespace {
 // triangles and rays, with degenerate faces, rays in a face's plane, rays through vertices and
 // edges, and t_min in front of, inside and behind the faces.
 TEST(Intersect, FourFaceBadouelIsBitwiseTheOneFaceTest) {
-  std::uint32_t x = 2024;
-  auto next = [&] {
-    x ^= x << 13;
-    x ^= x >> 17;
-    x ^= x << 5;
-    return x;
-  };
+  test::XorShift32 next{2024};
   auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * double(next() % 1000001) / 1e6; };
   std::vector<BadouelFace> faces;
   std::vector<std::array<glm::dvec3, 3>> corners;

@@ -15,6 +15,7 @@
 #include "render/volume/empty_space.h"
 #include "scene/demo_scene.h"
 #include "render/test_scenes.h"
+#include "test_support.h"
 
 namespace rvx {
 namespace {
@@ -285,13 +286,7 @@ namespace {
 // partial bricks and partial vector widths.
 template <class T>
 std::vector<T> random_voxels(std::size_t n, std::uint32_t seed) {
-  std::uint32_t x = seed;
-  auto next = [&] {
-    x ^= x << 13;
-    x ^= x >> 17;
-    x ^= x << 5;
-    return x;
-  };
+  test::XorShift32 next{seed};
   std::vector<T> v(n);
   for (auto& e : v) {
     const std::uint32_t r = next();
@@ -387,7 +382,7 @@ TEST(EmptySpace, DistanceEqualsTheChessboardDistanceToTheNearestOccupiedBrick) {
     glm::ivec3 count;
     int one_in;  // occupied bricks: about one in this many
   };
-  std::uint32_t x = 12345;
+  test::XorShift32 next{12345};
   for (const Case c : {Case{{70, 9, 13}, 150}, Case{{5, 5, 5}, 40}, Case{{130, 3, 4}, 400}, Case{{300, 1, 1}, 0},
                        Case{{64, 64, 1}, 900}}) {
     MinMaxBricks b;
@@ -396,9 +391,7 @@ TEST(EmptySpace, DistanceEqualsTheChessboardDistanceToTheNearestOccupiedBrick) {
     std::vector<float> range(n, 0.f);
     std::vector<glm::ivec3> occupied;
     for (std::size_t i = 0; i < n; ++i) {
-      x ^= x << 13;
-      x ^= x >> 17;
-      x ^= x << 5;
+      const std::uint32_t x = next();
       const bool on = c.one_in == 0 ? i == 0 : x % std::uint32_t(c.one_in) == 0;
       if (!on) continue;
       range[i] = 1.f;
@@ -435,13 +428,7 @@ namespace {
 // ranges.
 template <class T>
 void expect_occupancy_matches_transparent(const ClassificationLut& lut, std::uint32_t seed) {
-  std::uint32_t x = seed;
-  auto next = [&] {
-    x ^= x << 13;
-    x ^= x >> 17;
-    x ^= x << 5;
-    return x;
-  };
+  test::XorShift32 next{seed};
   constexpr std::size_t n = 1003;  // not a multiple of 4: the scalar tail too
   std::vector<T> lo(n), hi(n);
   for (std::size_t i = 0; i < n; ++i) {
