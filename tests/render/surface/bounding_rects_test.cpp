@@ -69,7 +69,9 @@ TEST(BoundingRects, FastRectanglesEqualExactOnes) {
       ++compared;
     }
     EXPECT_GT(compared, 500);  // non-empty rectangles compared
-    if (projection == Projection::perspective) EXPECT_GT(clipped, 10);
+    if (projection == Projection::perspective) {
+      EXPECT_GT(clipped, 10);
+    }
   }
 }
 
