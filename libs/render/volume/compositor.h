@@ -583,26 +583,7 @@ template <bool Shaded, bool Tinted, class Voxel>
   float back[4];
   const SampleCell c1 = cells.locate(mid_k + (1.f * l) * step_dir), c2 = cells.locate(mid_k + (2.f * l) * step_dir),
                    c3 = cells.locate(mid_k + (3.f * l) * step_dir);
-  bool interpolated = false;
-#if defined(__SSE2__)
-  if constexpr (kFourLaneVoxel<Voxel>) {
-    if (cells.di == 1 && cells.offsets32) {
-      // The three in the lanes of interpolate4 (the same bits as interpolate; lane 3 unused);
-      // Cells4 holds 32-bit offsets (CellLocator::offsets32).
-      const Cells4 q{{std::uint32_t(c1.base), std::uint32_t(c2.base), std::uint32_t(c3.base), std::uint32_t(c3.base)},
-                     _mm_setr_ps(c1.fx, c2.fx, c3.fx, c3.fx),
-                     _mm_setr_ps(c1.fy, c2.fy, c3.fy, c3.fy),
-                     _mm_setr_ps(c1.fz, c2.fz, c3.fz, c3.fz)};
-      _mm_storeu_ps(back, sampler.interpolate4(q));
-      interpolated = true;
-    }
-  }
-#endif
-  if (!interpolated) {
-    back[0] = sampler.interpolate(c1);
-    back[1] = sampler.interpolate(c2);
-    back[2] = sampler.interpolate(c3);
-  }
+  sampler.interpolate3(c1, c2, c3, back);
   back[3] = v;
   glm::vec4 c = pre.stretch4(pv, back, l);
   if constexpr (Tinted) c = beams.apply(c);

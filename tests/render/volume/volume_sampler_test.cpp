@@ -140,6 +140,38 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
     }
 }
 
+// interpolate3 (the adaptive march's refined values) against interpolate(), bit for bit, for the
+// four-lane voxel types and for float (the scalar branch).
+TEST(VolumeSampler, ThreeSamplesAgreeBitwiseWithScalar) {
+  std::mt19937 rng(11);
+  for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(30, 20, 25)})
+    for (int type = 0; type < 4; ++type) {
+      const Volume base = u8_volume(dims, rng);
+      const Volume volume = type < 3 ? four_lane_type(base, type) : as_float(base);
+      auto check = [&](const auto& sampler) {
+        std::uniform_real_distribution<float> u(-0.5f, 1.5f);
+        for (int i = 0; i < 1000; ++i) {
+          SampleCell c[3];
+          for (auto& cell : c)
+            cell = sampler.cells.locate(glm::vec3(u(rng) * float(dims.x), u(rng) * float(dims.y), u(rng) * float(dims.z)));
+          float three[3];
+          sampler.interpolate3(c[0], c[1], c[2], three);
+          for (int l = 0; l < 3; ++l) {
+            const float v = sampler.interpolate(c[l]);
+            std::uint32_t a, b;
+            std::memcpy(&a, &three[l], 4);
+            std::memcpy(&b, &v, 4);
+            ASSERT_EQ(a, b) << "type " << type << " lane " << l;
+          }
+        }
+      };
+      if (type == 0) check(VolumeSampler<std::uint8_t>(volume));
+      if (type == 1) check(VolumeSampler<std::int16_t>(volume));
+      if (type == 2) check(VolumeSampler<std::uint16_t>(volume));
+      if (type == 3) check(VolumeSampler<float>(volume));
+    }
+}
+
 // The four-lane gradient (shading) against the six scalar samples, bit for bit, for every
 // four-lane voxel type, at positions inside, on the faces (signed zeros) and outside (clamped).
 TEST(VolumeSampler, FourLaneGradientAgreesBitwiseWithScalar) {
