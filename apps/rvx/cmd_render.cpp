@@ -3,6 +3,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <vector>
@@ -93,11 +94,12 @@ int render(const Args& args) {
   Camera camera = job->camera;
   Image image, first_image;
   RenderStats first;
-  std::vector<double> frame_ms;
+  std::vector<double> frame_ms, frame_cpu_ms;  // wall; process CPU time (all threads)
   PreparedFaces faces;
   double faces_prepare_ms = 0.0;
   for (int n = 0; n < job->repeat; ++n) {
     const auto frame_start = Clock::now();
+    const std::clock_t cpu_start = std::clock();
     if (n == 0 && !scene->meshes.empty()) {
       if (auto why = scene->validate(); !why.empty()) return fail(why);
       faces = prepare_faces(scene->meshes);
@@ -108,6 +110,7 @@ int render(const Args& args) {
     auto stats = rvx::render(*scene, camera, settings, image);
     if (!stats) return fail(stats.error_value());
     frame_ms.push_back(ms_since(frame_start));
+    frame_cpu_ms.push_back(1000.0 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC);
     if (n == 0) {
       first = *stats;
       first.faces_prepare_ms = faces_prepare_ms;
@@ -132,11 +135,14 @@ int render(const Args& args) {
       const std::vector<double> warm(frame_ms.begin() + 1, frame_ms.end());
       add("warm_median_ms", median(warm));
       add("warm_min_ms", *std::min_element(warm.begin(), warm.end()));
+      add("warm_median_cpu_ms", median(std::vector<double>(frame_cpu_ms.begin() + 1, frame_cpu_ms.end())));
     } else {
       add("warm_median_ms", nullptr);
       add("warm_min_ms", nullptr);
+      add("warm_median_cpu_ms", nullptr);
     }
     add("frame_ms", frame_ms);
+    add("frame_cpu_ms", frame_cpu_ms);
     text += "\n}\n";
   }
   // The image (PNG or Secondary Capture) and the stats appear together or not at all.

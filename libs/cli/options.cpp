@@ -327,7 +327,7 @@ std::vector<OptionSpec> make_specs() {
                }});
   s.push_back({"--repeat", "repeat", "N",
                "render the frame N times in one process (default 1); --stats then adds first_frame_ms, "
-               "warm_median_ms, warm_min_ms; the image is the first frame's",
+               "warm_median_ms, warm_min_ms, warm_median_cpu_ms (process CPU time); the image is the first frame's",
                [](RenderJob& j, const std::string& v) {
                  return set_count(j.repeat, v, 1, 100000, "a frame count 1..100000");
                }});

@@ -154,6 +154,10 @@ TEST(RvxRender, RepeatReportsFirstAndWarmFrames) {
   std::sort(warm.begin(), warm.end());
   EXPECT_EQ(j["warm_min_ms"].get<double>(), warm[0]);
   EXPECT_EQ(j["warm_median_ms"].get<double>(), warm[1]);
+  ASSERT_EQ(j["frame_cpu_ms"].size(), 4u);
+  std::vector<double> cpu = j["frame_cpu_ms"].get<std::vector<double>>();
+  std::sort(cpu.begin() + 1, cpu.end());
+  EXPECT_EQ(j["warm_median_cpu_ms"].get<double>(), cpu[2]);
   // The demo's bricks and tables are built in the first frame; the faces are prepared before it.
   EXPECT_GT(j["bricks_ms"].get<double>(), 0.0);
   EXPECT_GT(j["occupancy_ms"].get<double>(), 0.0);
@@ -167,6 +171,7 @@ TEST(RvxRender, RepeatReportsFirstAndWarmFrames) {
   const nlohmann::json single = nlohmann::json::parse(rvx::test::read_file(json_path));
   EXPECT_EQ(single["frames"], 1);
   EXPECT_TRUE(single["warm_median_ms"].is_null());
+  EXPECT_TRUE(single["warm_median_cpu_ms"].is_null());
   fs::remove_all(dir);
 }
 

@@ -581,9 +581,7 @@ template <bool Shaded, bool Tinted, class Voxel>
   // The values at the pieces' ends: mid_k + j l d for j = 1, 2, 3, and the right sample's.
   const float l = s / float(kAdaptiveRefine);
   float back[4];
-  const SampleCell c1 = cells.locate(mid_k + (1.f * l) * step_dir), c2 = cells.locate(mid_k + (2.f * l) * step_dir),
-                   c3 = cells.locate(mid_k + (3.f * l) * step_dir);
-  sampler.interpolate3(c1, c2, c3, back);
+  sampler.sample3_along(mid_k, step_dir, l, back);
   back[3] = v;
   glm::vec4 c = pre.stretch4(pv, back, l);
   if constexpr (Tinted) c = beams.apply(c);

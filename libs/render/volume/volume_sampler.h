@@ -280,27 +280,23 @@ struct VolumeSampler {
 #endif
     return gradient_scalar(p);
   }
-  // interpolate() of three located samples, in the lanes of interpolate4 where it applies (the
-  // same bits; lane 3 repeats lane 2), else one at a time.
-  [[gnu::always_inline]] void interpolate3(const SampleCell& c1, const SampleCell& c2, const SampleCell& c3,
-                                           float out[3]) const {
+  // sample() at p + (j l) d for j = 1, 2, 3 (the adaptive march's refined values), located and
+  // interpolated in the lanes of locate4_at and interpolate4 where they apply (the same bits;
+  // lane 3 repeats lane 2), else one at a time.
+  [[gnu::always_inline]] void sample3_along(const glm::vec3& p, const glm::vec3& d, float l, float out[3]) const {
 #if defined(__SSE2__)
     if constexpr (kFourLaneVoxel<Voxel>) {
       if (cells.di == 1 && cells.offsets32) {
-        const Cells4 q{{std::uint32_t(c1.base), std::uint32_t(c2.base), std::uint32_t(c3.base), std::uint32_t(c3.base)},
-                       _mm_setr_ps(c1.fx, c2.fx, c3.fx, c3.fx),
-                       _mm_setr_ps(c1.fy, c2.fy, c3.fy, c3.fy),
-                       _mm_setr_ps(c1.fz, c2.fz, c3.fz, c3.fz)};
+        const __m128 jl = _mm_setr_ps(1.f * l, 2.f * l, 3.f * l, 3.f * l);
+        auto axis = [&](float pa, float da) { return _mm_add_ps(_mm_set1_ps(pa), _mm_mul_ps(jl, _mm_set1_ps(da))); };
         float lanes[4];
-        _mm_storeu_ps(lanes, interpolate4(q));
+        _mm_storeu_ps(lanes, interpolate4(locate4_at(cells, axis(p.x, d.x), axis(p.y, d.y), axis(p.z, d.z))));
         out[0] = lanes[0], out[1] = lanes[1], out[2] = lanes[2];
         return;
       }
     }
 #endif
-    out[0] = interpolate(c1);
-    out[1] = interpolate(c2);
-    out[2] = interpolate(c3);
+    for (int j = 0; j < 3; ++j) out[j] = interpolate(cells.locate(p + (float(j + 1) * l) * d));
   }
   // The six samples one at a time: the reference gradient4 is tested against.
   glm::vec3 gradient_scalar(const glm::vec3& p) const {

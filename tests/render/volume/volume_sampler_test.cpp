@@ -140,28 +140,29 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
     }
 }
 
-// interpolate3 (the adaptive march's refined values) against interpolate(), bit for bit, for the
-// four-lane voxel types and for float (the scalar branch).
-TEST(VolumeSampler, ThreeSamplesAgreeBitwiseWithScalar) {
+// sample3_along (the adaptive march's refined values) against locate() and interpolate() one
+// at a time, bit for bit, for the four-lane voxel types and for float (the scalar branch), also
+// for positions outside the volume (clamped).
+TEST(VolumeSampler, ThreeSamplesAlongAgreeBitwiseWithScalar) {
   std::mt19937 rng(11);
   for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(30, 20, 25)})
     for (int type = 0; type < 4; ++type) {
       const Volume base = u8_volume(dims, rng);
       const Volume volume = type < 3 ? four_lane_type(base, type) : as_float(base);
       auto check = [&](const auto& sampler) {
-        std::uniform_real_distribution<float> u(-0.5f, 1.5f);
+        std::uniform_real_distribution<float> u(-0.5f, 1.5f), w(-1.f, 1.f), len(0.f, 0.6f);
         for (int i = 0; i < 1000; ++i) {
-          SampleCell c[3];
-          for (auto& cell : c)
-            cell = sampler.cells.locate(glm::vec3(u(rng) * float(dims.x), u(rng) * float(dims.y), u(rng) * float(dims.z)));
+          const glm::vec3 p(u(rng) * float(dims.x), u(rng) * float(dims.y), u(rng) * float(dims.z));
+          const glm::vec3 d(w(rng), w(rng), w(rng));
+          const float l = len(rng);
           float three[3];
-          sampler.interpolate3(c[0], c[1], c[2], three);
-          for (int l = 0; l < 3; ++l) {
-            const float v = sampler.interpolate(c[l]);
+          sampler.sample3_along(p, d, l, three);
+          for (int j = 0; j < 3; ++j) {
+            const float v = sampler.interpolate(sampler.cells.locate(p + (float(j + 1) * l) * d));
             std::uint32_t a, b;
-            std::memcpy(&a, &three[l], 4);
+            std::memcpy(&a, &three[j], 4);
             std::memcpy(&b, &v, 4);
-            ASSERT_EQ(a, b) << "type " << type << " lane " << l;
+            ASSERT_EQ(a, b) << "type " << type << " lane " << j;
           }
         }
       };
