@@ -377,10 +377,7 @@ struct StepEnd {
 // lit_by: the same for a gradient already taken (index space).
 [[gnu::always_inline]] inline glm::vec4 lit_by(const CompositeParams& p, const glm::vec3& dir_world,
                                                const glm::vec3& gradient, glm::vec4 c) {
-  const glm::vec3 g = p.gradient_to_world * gradient;
-  const float g_len = glm::length(g);
-  if (g_len > 1e-6f) c = glm::vec4(p.phong.shade(glm::vec3(c), glm::dot(g, dir_world) / g_len), c.a);
-  return c;
+  return lit_by_gradient(p.phong, p.gradient_to_world, dir_world, gradient, c);
 }
 template <class Sampler>
 [[gnu::always_inline]] inline glm::vec4 lit(const Sampler& sampler, const CompositeParams& p, const glm::vec3& dir_world,
@@ -409,6 +406,11 @@ struct HitFreeRun {
   const float ert;
   static constexpr bool table_model = std::is_same_v<Model, TableModel<typename Model::voxel_type>>;
   const bool four;
+  // Shaded: the lighting's constants in lanes, for the four-sample steps.
+  struct NoLanes {
+    NoLanes(const PhongParams&, const glm::mat3&) {}
+  };
+  const std::conditional_t<Shaded, PhongLanes, NoLanes> phong4;
 
   // One ray's run.
   struct Ray {
@@ -433,7 +435,8 @@ struct HitFreeRun {
 
   [[gnu::always_inline]] HitFreeRun(const Model& model_, const CompositeParams& p_, const BeamInside& beams_)
       : model(model_), p(p_), beams(beams_), cells(model_.sampler->cells), ess(p_.ess), ert(p_.ert_threshold),
-        four(table_model && FourSamples::available && FourSamples::takes(*model_.sampler)) {}
+        four(table_model && FourSamples::available && FourSamples::takes(*model_.sampler)),
+        phong4(p_.phong, p_.gradient_to_world) {}
 
   // One step of ray r's run; false once it has ended (r.k, r.stopped: where and how).
   [[gnu::always_inline]] bool step(const Segments& seg, const glm::vec3& dir_world, float next_hit_t,
@@ -471,19 +474,20 @@ struct HitFreeRun {
             if constexpr (Tinted) c[j] = beams.apply(c[j]);
             opaque += c[j].a > 0.f ? 1 : 0;
           }
+          // The lit ones lit in four lanes (PhongLanes: lit_by's bits in each).
           if (opaque >= 3) {
             // Most of the four are lit: their gradients in six four-lane runs (gradients4, the
             // same bits) rather than two runs each.
-            glm::vec3 g[4];
-            four_samples.gradients(sampler, g);
-            for (; l < 4; ++l)
-              if (r.run.add(c[l].a > 0.f ? lit_by(p, dir_world, g[l], c[l]) : c[l], ert)) break;
-          } else {
-            for (; l < 4; ++l) {
-              const float mid = (t0 + float(k + l) * s) + 0.5f * s;  // as locate4 places lane l
-              if (r.run.add(lit(sampler, p, dir_world, o + mid * d, c[l]), ert)) break;
+            four_samples.light(sampler, phong4, dir_world, c);
+          } else if (opaque > 0) {
+            glm::vec3 g[4]{};
+            for (int j = 0; j < 4; ++j) {
+              const float mid = (t0 + float(k + j) * s) + 0.5f * s;  // as locate4 places lane j
+              if (c[j].a > 0.f) g[j] = sampler.gradient(o + mid * d);
             }
+            phong4.light(g, dir_world, c);
           }
+          while (l < 4 && !r.run.add(c[l], ert)) ++l;
         } else if constexpr (Tinted) {
           while (l < 4 && !r.run.add(beams.apply(model.lut->rgba_step[index[l]]), ert)) ++l;
         } else {

@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "render/volume/classification_lut.h"
+#include "render/volume/shading.h"
 #include "render/volume/volume_sampler.h"
 
 namespace rvx {
@@ -51,6 +52,18 @@ struct FourSamples {
     if constexpr (kFourLaneVoxel<Voxel>) sampler.gradients4(px, py, pz, out);
   }
 
+  // The four samples' colours c lit by their gradients (lanes with opacity 0 left unlit): the
+  // gradients in the lanes of gradients4 and the lighting in those of PhongLanes.
+  template <class Voxel>
+  [[gnu::always_inline]] void light(const VolumeSampler<Voxel>& sampler, const PhongLanes& phong,
+                                    const glm::vec3& dir_world, glm::vec4 c[4]) const {
+    if constexpr (kFourLaneVoxel<Voxel>) {
+      __m128 gx, gy, gz;
+      sampler.gradients4(px, py, pz, gx, gy, gz);
+      phong.light(gx, gy, gz, dir_world, c);
+    }
+  }
+
   Cells4 cells;
   __m128 px, py, pz;  // the positions
 };
@@ -66,6 +79,8 @@ struct FourSamples {
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4], float[4]) const {}
   template <class Voxel>
   void gradients(const VolumeSampler<Voxel>&, glm::vec3[4]) const {}
+  template <class Voxel>
+  void light(const VolumeSampler<Voxel>&, const PhongLanes&, const glm::vec3&, glm::vec4[4]) const {}
 };
 #endif
 

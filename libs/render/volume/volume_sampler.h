@@ -253,7 +253,8 @@ struct VolumeSampler {
   // gradient4 of four positions at once (lane l: the position (px, py, pz)[l]), in six four-lane
   // runs, one per neighbour (p + x, p - x, p + y, ...), instead of two runs a gradient: each
   // lane adds the same +-1 and +-0 as gradient4's lanes, so every gradient has gradient4's bits.
-  [[gnu::always_inline]] void gradients4(__m128 px, __m128 py, __m128 pz, glm::vec3 out[4]) const
+  // The gradients' x, y and z components in lanes (gx, gy, gz).
+  [[gnu::always_inline]] void gradients4(__m128 px, __m128 py, __m128 pz, __m128& gx, __m128& gy, __m128& gz) const
     requires kFourLaneVoxel<Voxel>
   {
     const __m128 one = _mm_set1_ps(1.f), minus = _mm_set1_ps(-1.f), zero = _mm_setzero_ps(),
@@ -261,10 +262,20 @@ struct VolumeSampler {
     auto at = [&](__m128 ax, __m128 ay, __m128 az) __attribute__((always_inline)) {
       return interpolate4(locate4_at(cells, _mm_add_ps(px, ax), _mm_add_ps(py, ay), _mm_add_ps(pz, az)));
     };
+    gx = _mm_mul_ps(half, _mm_sub_ps(at(one, zero, zero), at(minus, nzero, nzero)));
+    gy = _mm_mul_ps(half, _mm_sub_ps(at(zero, one, zero), at(nzero, minus, nzero)));
+    gz = _mm_mul_ps(half, _mm_sub_ps(at(zero, zero, one), at(nzero, nzero, minus)));
+  }
+  // The same, one gradient per sample.
+  [[gnu::always_inline]] void gradients4(__m128 px, __m128 py, __m128 pz, glm::vec3 out[4]) const
+    requires kFourLaneVoxel<Voxel>
+  {
+    __m128 x, y, z;
+    gradients4(px, py, pz, x, y, z);
     alignas(16) float gx[4], gy[4], gz[4];
-    _mm_store_ps(gx, _mm_mul_ps(half, _mm_sub_ps(at(one, zero, zero), at(minus, nzero, nzero))));
-    _mm_store_ps(gy, _mm_mul_ps(half, _mm_sub_ps(at(zero, one, zero), at(nzero, minus, nzero))));
-    _mm_store_ps(gz, _mm_mul_ps(half, _mm_sub_ps(at(zero, zero, one), at(nzero, nzero, minus))));
+    _mm_store_ps(gx, x);
+    _mm_store_ps(gy, y);
+    _mm_store_ps(gz, z);
     for (int l = 0; l < 4; ++l) out[l] = glm::vec3(gx[l], gy[l], gz[l]);
   }
 #endif

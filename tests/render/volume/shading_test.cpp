@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include "render/volume/compositor.h"
+#include "test_support.h"
 
 namespace rvx {
 namespace {
@@ -72,6 +75,59 @@ TEST(Shading, MeshUsesFaceNormalTwoSided) {
   EXPECT_NEAR(acc.color.b, 0.5f * (0.2f * (0.3f + 0.7f * d) + 0.25f * std::pow(d, 24.f)), 1e-6);
   EXPECT_NEAR(acc.alpha, 0.5f, 1e-7);
 }
+
+TEST(Shading, WholePowerIsCloseToPow) {
+  EXPECT_EQ(whole_power(0.37f, 0), 1.f);
+  EXPECT_EQ(whole_power(0.37f, 1), 0.37f);
+  EXPECT_EQ(whole_power(0.5f, 24), std::ldexp(1.f, -24));  // powers of two are exact
+  EXPECT_EQ(whole_power(1.f, 24), 1.f);
+  EXPECT_EQ(whole_power(0.f, 24), 0.f);
+  double worst = 0.0;
+  for (int i = 300; i <= 10000; ++i) {  // x^24 a normal float from x = 0.03
+    const float x = float(i) / 10000.f;
+    const double exact = std::pow(double(x), 24.0);
+    worst = std::max(worst, std::abs(double(whole_power(x, 24)) - exact) / exact);
+  }
+  EXPECT_LT(worst, 2e-6);  // a few float ulps: 24 rounded multiplies at most
+}
+
+#if defined(__SSE2__)
+// The four lanes light each sample with lit_by_gradient's bits: random gradients (some zero, tiny
+// or huge, some NaN), colours (some transparent), directions and matrices.
+TEST(Shading, PhongLanesAreBitwiseTheScalarLighting) {
+  test::XorShift32 rng{0x5eed1234u};
+  auto uniform = [&](float lo, float hi) { return lo + (hi - lo) * float(rng() >> 8) / float(1 << 24); };
+  auto bits = [](const glm::vec4& c) {
+    std::uint32_t b[4];
+    std::memcpy(b, &c, sizeof b);
+    return std::vector<std::uint32_t>(b, b + 4);
+  };
+  const PhongParams phong;
+  int lit = 0, unlit = 0;
+  for (int round = 0; round < 2000; ++round) {
+    glm::mat3 m;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) m[c][r] = uniform(-2.f, 2.f);
+    const glm::vec3 dir = glm::normalize(glm::vec3(uniform(-1.f, 1.f), uniform(-1.f, 1.f), uniform(-1.f, 1.f)));
+    const PhongLanes lanes(phong, m);
+    glm::vec3 g[4];
+    glm::vec4 c[4], expected[4];
+    for (int l = 0; l < 4; ++l) {
+      const int kind = int(rng() % 8);
+      const float scale = kind == 0 ? 0.f : kind == 1 ? 1e-7f : kind == 2 ? 1e30f : uniform(0.f, 400.f);
+      g[l] = scale * glm::vec3(uniform(-1.f, 1.f), uniform(-1.f, 1.f), uniform(-1.f, 1.f));
+      if (kind == 3) g[l].y = std::numeric_limits<float>::quiet_NaN();
+      c[l] = glm::vec4(uniform(0.f, 1.f), uniform(0.f, 1.f), uniform(0.f, 1.f), rng() % 4 == 0 ? 0.f : uniform(0.f, 1.f));
+      expected[l] = c[l].a > 0.f ? lit_by_gradient(phong, m, dir, g[l], c[l]) : c[l];
+      (bits(expected[l]) == bits(c[l]) ? unlit : lit) += 1;
+    }
+    lanes.light(g, dir, c);
+    for (int l = 0; l < 4; ++l) ASSERT_EQ(bits(c[l]), bits(expected[l])) << "round " << round << " lane " << l;
+  }
+  EXPECT_GT(lit, 3000);
+  EXPECT_GT(unlit, 1000);
+}
+#endif
 
 }  // namespace
 }  // namespace rvx
