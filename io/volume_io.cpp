@@ -18,7 +18,9 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "io/atomic_file.h"
@@ -27,6 +29,7 @@
 #include "io/input_file.h"
 #include "io/metaimage_header.h"
 #include "io/nifti_header.h"
+#include "scene/volume_bricks.h"
 
 namespace rvx {
 namespace {
@@ -198,6 +201,7 @@ struct RawLayout {
   Elem elem = Elem::u8;
   bool swap = false;
   std::uint64_t count = 0;
+  glm::ivec3 dims{0};  // the grid, when count is its voxels: the bricks are built while reading
   double slope = 1.0, inter = 0.0;
   bool scaled = false;
 };
@@ -205,14 +209,25 @@ struct RawLayout {
 // What a short read says: the bytes the file holds and the bytes the header needs.
 using ShortMessage = std::function<std::string(std::uint64_t got_bytes)>;
 
+// The voxels as read, and their brick ranges (null when the grid is not known).
+struct ReadVoxels {
+  VoxelStorage voxels;
+  std::shared_ptr<const VolumeBricks> bricks;
+};
+
 // Reads the voxels chunk by chunk into their final buffer. The buffer is reserved, not filled,
 // so a file shorter than its header claims touches only the memory its data fill. Non-finite
 // values stay as they are (the renderer treats them as transparent; convert keeps them).
+// Each slab of bricks is ranged as soon as its slices are in (VolumeBricksBuilder): they are
+// still in cache, so the renderer's first frame need not stream the voxels from memory again.
 template <class T>
-Result<VoxelStorage> read_elements(ByteSource& src, const RawLayout& l, const ShortMessage& short_read) {
+Result<ReadVoxels> read_elements(ByteSource& src, const RawLayout& l, const ShortMessage& short_read) {
   const int eb = elem_bytes(l.elem);
   std::vector<T> out;
   out.reserve(l.count);
+  const bool grid = l.count > 0 && std::uint64_t(l.dims.x) * std::uint64_t(l.dims.y) * std::uint64_t(l.dims.z) == l.count;
+  std::optional<VolumeBricksBuilder<T>> bricks;
+  if (grid) bricks.emplace(l.dims);
   std::vector<char> chunk(std::size_t(1 << 20) / std::size_t(eb) * std::size_t(eb));
   std::vector<T> converted;
   const bool same = !l.scaled && sizeof(T) == std::size_t(eb) &&
@@ -223,31 +238,45 @@ Result<VoxelStorage> read_elements(ByteSource& src, const RawLayout& l, const Sh
   std::uint64_t left = l.count;
   while (left > 0) {
     const std::size_t want = std::size_t(std::min<std::uint64_t>(left, chunk.size() / std::size_t(eb)));
+    if (same && !l.swap) {
+      // Read straight into the voxels' buffer: no staging copies (one chunk past the data at most
+      // is touched).
+      const std::size_t old = out.size();
+      out.resize(old + want);
+      const long long got = src.read(reinterpret_cast<char*>(out.data() + old), want * sizeof(T));
+      if (got < 0) return Error{src.error()};
+      const std::size_t n = std::size_t(got) / sizeof(T);
+      out.resize(old + n);
+      if (bricks) bricks->read_up_to(out.data(), out.size());
+      left -= n;
+      if (want != n || std::size_t(got) % sizeof(T)) return Error{short_read((l.count - left) * std::uint64_t(eb) + std::uint64_t(got) % std::uint64_t(eb))};
+      continue;
+    }
     const long long got = src.read(chunk.data(), want * std::size_t(eb));
     if (got < 0) return Error{src.error()};
     const std::size_t n = std::size_t(got) / std::size_t(eb);
     converted.resize(n);
-    if (same && !l.swap) {
-      if (n > 0) std::memcpy(converted.data(), chunk.data(), n * sizeof(T));  // data() is null when empty
-    } else {
-      for (std::size_t i = 0; i < n; ++i) {
-        double v = decode(l.elem, chunk.data() + i * std::size_t(eb), l.swap);
-        if (l.scaled) v = v * l.slope + l.inter;
-        if constexpr (std::is_floating_point_v<T>) {
-          if (std::isfinite(v) && std::abs(v) > double(std::numeric_limits<float>::max()))
-            return Error{"voxel value " + std::to_string(v) + " exceeds the float range"};
-        }
-        converted[i] = T(v);
+    for (std::size_t i = 0; i < n; ++i) {
+      double v = decode(l.elem, chunk.data() + i * std::size_t(eb), l.swap);
+      if (l.scaled) v = v * l.slope + l.inter;
+      if constexpr (std::is_floating_point_v<T>) {
+        if (std::isfinite(v) && std::abs(v) > double(std::numeric_limits<float>::max()))
+          return Error{"voxel value " + std::to_string(v) + " exceeds the float range"};
       }
+      converted[i] = T(v);
     }
     out.insert(out.end(), converted.begin(), converted.end());
+    if (bricks) bricks->read_up_to(out.data(), out.size());
     left -= n;
     if (want != n || std::size_t(got) % std::size_t(eb)) return Error{short_read((l.count - left) * std::uint64_t(eb) + std::uint64_t(got) % std::uint64_t(eb))};
   }
-  return VoxelStorage(std::move(out));
+  ReadVoxels r;
+  if (bricks) r.bricks = std::make_shared<const VolumeBricks>(bricks->finish(out));
+  r.voxels = std::move(out);  // the same buffer the bricks name
+  return r;
 }
 
-Result<VoxelStorage> read_voxels(ByteSource& src, const RawLayout& l, const ShortMessage& short_read) {
+Result<ReadVoxels> read_voxels(ByteSource& src, const RawLayout& l, const ShortMessage& short_read) {
   if (l.scaled) return read_elements<float>(src, l, short_read);
   switch (l.elem) {
     case Elem::u8: return read_elements<std::uint8_t>(src, l, short_read);
@@ -344,6 +373,7 @@ Result<Volume> read_nifti(const std::string& path, bool gz) {
   if (auto why = check_memory(peak_bytes(l), "the voxels"); !why.empty()) return Error{why};
   auto geometry = itk_geometry(path);
   if (!geometry) return Error{geometry.error()};
+  l.dims = geometry->dims;
   GzSource src(path);
   if (!src.ok()) return Error{"cannot open file"};
   if (!src.skip(h->vox_offset)) {
@@ -360,7 +390,8 @@ Result<Volume> read_nifti(const std::string& path, bool gz) {
     if (auto why = src.check_end(); !why.empty()) return Error{why};
   Volume vol;
   vol.geometry = *geometry;
-  vol.voxels = std::move(*voxels);
+  vol.voxels = std::move(voxels->voxels);
+  vol.bricks = std::move(voxels->bricks);
   return vol;
 }
 
@@ -420,6 +451,7 @@ Result<Volume> read_metaimage(const std::string& path) {
   }
   auto geometry = itk_geometry(path);
   if (!geometry) return Error{geometry.error()};
+  l.dims = geometry->dims;
   auto voxels = read_voxels(*src, l, [&](std::uint64_t got) {
     return where + " holds " + bytes_text(got) + " bytes of voxels after decompression but the header needs " +
            bytes_text(h->data_bytes) + " (truncated or wrong DimSize)";
@@ -427,7 +459,8 @@ Result<Volume> read_metaimage(const std::string& path) {
   if (!voxels) return Error{voxels.error()};
   Volume vol;
   vol.geometry = *geometry;
-  vol.voxels = std::move(*voxels);
+  vol.voxels = std::move(voxels->voxels);
+  vol.bricks = std::move(voxels->bricks);
   return vol;
 }
 

@@ -21,6 +21,7 @@
 #include "render/frame_cache.h"
 #include "render/surface/prepared_faces.h"
 #include "render/timing.h"
+#include "scene/volume_bricks.h"
 
 namespace rvx::cmd {
 namespace {
@@ -124,6 +125,9 @@ int render(const Args& args) {
     text.erase(text.find_last_not_of(" \n}") + 1);
     auto add = [&](const char* key, const nlohmann::json& value) { text += ",\n  \"" + std::string(key) + "\": " + value.dump(); };
     add("load_ms", load_ms);
+    // Of load_ms: the volume's brick ranges, built by the reader while it read the voxels.
+    const Volume* volume = scene->volume ? &*scene->volume : nullptr;
+    add("load_bricks_ms", volume && volume->bricks ? volume->bricks->build_ms : 0.0);
     add("frames", job->repeat);
     add("turn_deg", job->turn_deg);
     add("first_frame_ms", frame_ms.front());

@@ -1,5 +1,7 @@
 #include "scene/volume.h"
 
+#include "scene/volume_bricks.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -71,6 +73,22 @@ double Volume::value(int i, int j, int k) const {
 }
 
 std::pair<double, double> Volume::value_range() const {
+  // Every voxel lies in some brick, so for integer voxels the least brick minimum and the
+  // greatest brick maximum are the range (float bricks also hold NaN and infinities, which the
+  // range leaves out).
+  if (bricks && voxels.index() != 3 && bricks->describe(*this))
+    return std::visit(
+        [](const auto& lo, const auto& hi) -> std::pair<double, double> {
+          if (lo.empty()) return {0.0, 0.0};
+          using T = typename std::decay_t<decltype(lo)>::value_type;
+          T a = std::numeric_limits<T>::max();
+          for (const T x : lo) a = std::min(a, x);
+          using U = typename std::decay_t<decltype(hi)>::value_type;
+          U b = std::numeric_limits<U>::lowest();
+          for (const U x : hi) b = std::max(b, x);
+          return {double(a), double(b)};
+        },
+        bricks->lo, bricks->hi);
   return std::visit(
       [](const auto& v) -> std::pair<double, double> {
         if (v.empty()) return {0.0, 0.0};
@@ -124,7 +142,27 @@ bool store_in_smallest_exact_type(Volume& volume) {
     using T = decltype(type);
     std::vector<T> out(f->size());
     for (std::size_t i = 0; i < out.size(); ++i) out[i] = T(std::int32_t((*f)[i]));
+    // The float voxels' bricks, converted as the voxels are (exact and monotone: the ranges of
+    // the new voxels, bit for bit what building them again would give).
+    std::shared_ptr<VolumeBricks> converted;
+    if (volume.bricks && volume.bricks->describe(volume)) {
+      converted = std::make_shared<VolumeBricks>();
+      converted->dims = volume.bricks->dims;
+      converted->count = volume.bricks->count;
+      converted->build_ms = volume.bricks->build_ms;
+      auto to_t = [](const VoxelStorage& s) {
+        const auto& v = std::get<std::vector<float>>(s);
+        std::vector<T> t(v.size());
+        for (std::size_t i = 0; i < v.size(); ++i) t[i] = T(std::int32_t(v[i]));
+        return t;
+      };
+      converted->lo = to_t(volume.bricks->lo);
+      converted->hi = to_t(volume.bricks->hi);
+      converted->voxels = out.data();
+    }
     volume.voxels = std::move(out);
+    if (converted) converted->fingerprint = voxel_fingerprint(volume.voxels);
+    volume.bricks = std::move(converted);
   };
   if (lo >= 0.f && hi <= 255.f) move_to(std::uint8_t{});
   else if (lo >= -32768.f && hi <= 32767.f) move_to(std::int16_t{});

@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <cstdint>
 #include <string>
@@ -47,6 +48,8 @@ struct VolumeGeometry {
 using VoxelStorage = std::variant<std::vector<std::uint8_t>, std::vector<std::int16_t>,
                                   std::vector<std::uint16_t>, std::vector<float>>;
 
+struct VolumeBricks;  // scene/volume_bricks.h
+
 struct Volume {
   VolumeGeometry geometry;
   VoxelStorage voxels = std::vector<float>{};
@@ -56,9 +59,14 @@ struct Volume {
   // PatientPosition code (HFS, ...) the images were taken in; empty when unknown.
   std::string frame_of_reference_uid;
   std::string patient_position;
+  // The voxels' brick ranges when a reader built them while reading (scene/volume_bricks.h);
+  // null otherwise. They name the buffer and a fingerprint of the voxels they were built from,
+  // so a copy or a conversion of the voxels ignores them; whoever edits voxels in place resets it.
+  std::shared_ptr<const VolumeBricks> bricks;
 
   double value(int i, int j, int k) const;
   // Minimum and maximum finite voxel value; {0, 0} for an empty volume or one without any.
+  // Integer voxels with their bricks (`bricks`) take it from the bricks' ranges.
   std::pair<double, double> value_range() const;
   // NaN and infinite voxels (float volumes only; readers keep them as the file has them).
   std::size_t non_finite_count() const;

@@ -86,7 +86,7 @@ def project_name(p: Path) -> str:
 
 # Per room: project rooms it may include, libraries it may include (None: any).
 RULES = {
-    "scene": ({"scene"}, {"glm"}),
+    "scene": ({"scene"}, {"glm", "simd"}),
     "render": ({"scene", "render", "render/surface", "render/volume"}, {"glm", "tbb", "simd"}),
     "render/surface": ({"scene", "render", "render/surface"}, {"glm", "tbb", "simd"}),
     "render/volume": ({"scene", "render", "render/surface", "render/volume"}, {"glm", "tbb", "simd"}),

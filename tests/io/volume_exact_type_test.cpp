@@ -11,6 +11,8 @@
 #include <limits>
 
 #include "io/volume_io.h"
+#include "scene/volume_bricks.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 
@@ -54,6 +56,34 @@ std::vector<T> ramp(double first, double step) {
   return v;
 }
 
+// The reader's bricks (built while reading, converted with the voxels where the type changed):
+// bit for bit those built from the volume's voxels, and the value range they give that of a
+// scan of the voxels.
+void expect_reader_bricks(const Volume& v) {
+  ASSERT_TRUE(v.bricks);
+  ASSERT_TRUE(v.bricks->describe(v));
+  const VolumeBricks again = build_volume_bricks(v);
+  ASSERT_EQ(v.bricks->count, again.count);
+  std::visit(
+      [&](const auto& lo) {
+        using T = typename std::decay_t<decltype(lo)>::value_type;
+        const auto& hi = std::get<std::vector<T>>(v.bricks->hi);
+        const auto& lo2 = std::get<std::vector<T>>(again.lo);
+        const auto& hi2 = std::get<std::vector<T>>(again.hi);
+        ASSERT_EQ(lo.size(), lo2.size());
+        EXPECT_EQ(std::memcmp(lo.data(), lo2.data(), lo.size() * sizeof(T)), 0);
+        EXPECT_EQ(std::memcmp(hi.data(), hi2.data(), hi.size() * sizeof(T)), 0);
+      },
+      v.bricks->lo);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  const glm::ivec3 d = v.geometry.dims;
+  for (int k = 0; k < d.z; ++k)
+    for (int j = 0; j < d.y; ++j)
+      for (int i = 0; i < d.x; ++i)
+        if (std::isfinite(v.value(i, j, k))) lo = std::min(lo, v.value(i, j, k)), hi = std::max(hi, v.value(i, j, k));
+  EXPECT_EQ(v.value_range(), std::make_pair(lo, hi));
+}
+
 // Reads the file, removes it, checks the type and that voxel i holds expected(i).
 template <class F>
 void expect_volume(const std::string& path, const char* type, F expected) {
@@ -61,6 +91,7 @@ void expect_volume(const std::string& path, const char* type, F expected) {
   fs::remove(path);
   ASSERT_TRUE(v.ok()) << v.error();
   EXPECT_STREQ(v->datatype_name(), type);
+  expect_reader_bricks(*v);
   for (int k = 0; k < 3; ++k)
     for (int j = 0; j < 4; ++j)
       for (int i = 0; i < 5; ++i) {
@@ -103,6 +134,28 @@ TEST(NiftiExactType, FloatFilesOfWholeNumbersTakeTheSmallestIntegerType) {
 TEST(NiftiExactType, GenuinelyFloatVolumesStayFloat) {
   auto v = ramp<float>(-3.0, 0.5);
   expect_volume(write_nifti("half.nii", 16, v, 0.f, 0.f), "float32", [&](std::size_t i) { return double(v[i]); });
+}
+
+TEST(NiftiExactType, ReaderBuildsTheBricksOverManyChunks) {
+  // 301x203x37 int16, 4.5 MB: the reader's 1 MB chunks end inside slices and inside slabs.
+  Volume v;
+  v.geometry.dims = {301, 203, 37};
+  std::vector<std::int16_t> voxels(v.geometry.voxel_count());
+  test::XorShift32 rng{77};
+  for (auto& x : voxels) x = std::int16_t(std::int32_t(rng() % 4001) - 1024);
+  v.voxels = voxels;
+  const std::string path = (fs::temp_directory_path() / ("rvx_bricks_" + std::to_string(getpid()) + ".nii")).string();
+  ASSERT_TRUE(write_volume_file(path, v).ok());
+  auto r = read_volume(path);
+  fs::remove(path);
+  ASSERT_TRUE(r.ok()) << r.error();
+  ASSERT_TRUE(std::get<std::vector<std::int16_t>>(r->voxels) == voxels);
+  expect_reader_bricks(*r);
+  // A copy has other voxels (another buffer): its bricks are not taken for them, and its range
+  // is scanned (the same range).
+  const Volume copy = *r;
+  EXPECT_FALSE(copy.bricks->describe(copy));
+  EXPECT_EQ(copy.value_range(), r->value_range());
 }
 
 }  // namespace

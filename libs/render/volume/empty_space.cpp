@@ -16,129 +16,8 @@
 namespace rvx {
 namespace {
 
-int bricks_along(int voxels) { return std::max(1, (voxels - 1 + kBrickCells - 1) / kBrickCells); }
-
-// Voxels touched by the cells of brick b along an axis of n voxels: cells [b*4, b*4+3] use
-// voxels up to one past the last cell.
-void voxel_range(int b, int n, int& first, int& last) {
-  first = b * kBrickCells;
-  last = std::min(first + kBrickCells, n - 1);
-}
-
-// One lane of T for the folds below: std::min / std::max semantics, the new value second (for
-// float: a NaN voxel leaves the bound as it was).
-template <class T>
-struct ScalarLanes {
-  using V = T;
-  static constexpr std::size_t n = 1;
-  static V splat(T x) { return x; }
-  static V load(const T* p) { return *p; }
-  static void store(T* p, V v) { *p = v; }
-  static V min(V acc, V v) { return std::min(acc, v); }
-  static V max(V acc, V v) { return std::max(acc, v); }
-};
-
-#if defined(__SSE2__)
-// 16 bytes of T. Each lane keeps ScalarLanes' semantics (_mm_min_ps(v, acc) is v < acc ? v : acc).
-template <class T>
-struct Lanes;
-template <>
-struct Lanes<float> {
-  using V = __m128;
-  static constexpr std::size_t n = 4;
-  static V splat(float x) { return _mm_set1_ps(x); }
-  static V load(const float* p) { return _mm_loadu_ps(p); }
-  static void store(float* p, V v) { _mm_storeu_ps(p, v); }
-  static V min(V acc, V v) { return _mm_min_ps(v, acc); }
-  static V max(V acc, V v) { return _mm_max_ps(v, acc); }
-};
-template <class T>
-struct IntLanes {
-  using V = __m128i;
-  static constexpr std::size_t n = 16 / sizeof(T);
-  static V raw(const T* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
-  static void raw_store(T* p, V v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
-};
-template <>
-struct Lanes<std::uint8_t> : IntLanes<std::uint8_t> {
-  static V splat(std::uint8_t x) { return _mm_set1_epi8(char(x)); }
-  static V load(const std::uint8_t* p) { return raw(p); }
-  static void store(std::uint8_t* p, V v) { raw_store(p, v); }
-  static V min(V acc, V v) { return _mm_min_epu8(acc, v); }
-  static V max(V acc, V v) { return _mm_max_epu8(acc, v); }
-};
-template <>
-struct Lanes<std::int16_t> : IntLanes<std::int16_t> {
-  static V splat(std::int16_t x) { return _mm_set1_epi16(x); }
-  static V load(const std::int16_t* p) { return raw(p); }
-  static void store(std::int16_t* p, V v) { raw_store(p, v); }
-  static V min(V acc, V v) { return _mm_min_epi16(acc, v); }
-  static V max(V acc, V v) { return _mm_max_epi16(acc, v); }
-};
-// uint16 is folded as int16 with the sign bit flipped (SSE2 has no unsigned 16-bit min/max):
-// flipped on loading, flipped back on storing.
-template <>
-struct Lanes<std::uint16_t> : IntLanes<std::uint16_t> {
-  static V flip() { return _mm_set1_epi16(std::int16_t(0x8000)); }
-  static V splat(std::uint16_t x) { return _mm_set1_epi16(std::int16_t(std::uint16_t(x ^ 0x8000u))); }
-  static V load(const std::uint16_t* p) { return _mm_xor_si128(raw(p), flip()); }
-  static void store(std::uint16_t* p, V v) { raw_store(p, _mm_xor_si128(v, flip())); }
-  static V min(V acc, V v) { return _mm_min_epi16(acc, v); }
-  static V max(V acc, V v) { return _mm_max_epi16(acc, v); }
-};
-#else
-template <class T>
-struct Lanes : ScalarLanes<T> {};
-#endif
-
-// lo[x] = the least of rows[r][x] over r (and of numeric_limits::max()), hi[x] the greatest (and
-// of lowest()), for x < n. 64 bytes of each row at a time, held in registers across all rows:
-// one load, min and max per 16 bytes of voxels, and lo/hi written once.
-// The fold reads 25 rows side by side, more streams than the hardware prefetcher follows: each
-// row's line 256 bytes ahead is asked for explicitly (one core, 512x512x140 int16 CT: 10.5 ->
-// 8.8 ms; 128 bytes: 9.6, 1,024: 11.5; docs/measurements.md).
-constexpr std::size_t kPrefetchBytes = 256;
-
-template <class T>
-void fold_rows(const T* const* rows, int nrows, std::size_t n, T* lo, T* hi) {
-  using L = Lanes<T>;
-  using V = typename L::V;
-  constexpr T top = std::numeric_limits<T>::max(), bottom = std::numeric_limits<T>::lowest();
-  std::size_t x = 0;
-  for (; x + 4 * L::n <= n; x += 4 * L::n) {
-    V l0 = L::splat(top), l1 = l0, l2 = l0, l3 = l0;
-    V h0 = L::splat(bottom), h1 = h0, h2 = h0, h3 = h0;
-    for (int r = 0; r < nrows; ++r) {
-      const T* p = rows[r] + x;
-      // (an address, not a pointer into the row: past the last voxel it points nowhere)
-      __builtin_prefetch(reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(p) + kPrefetchBytes));
-      const V v0 = L::load(p), v1 = L::load(p + L::n), v2 = L::load(p + 2 * L::n), v3 = L::load(p + 3 * L::n);
-      l0 = L::min(l0, v0), l1 = L::min(l1, v1), l2 = L::min(l2, v2), l3 = L::min(l3, v3);
-      h0 = L::max(h0, v0), h1 = L::max(h1, v1), h2 = L::max(h2, v2), h3 = L::max(h3, v3);
-    }
-    L::store(lo + x, l0), L::store(lo + x + L::n, l1), L::store(lo + x + 2 * L::n, l2), L::store(lo + x + 3 * L::n, l3);
-    L::store(hi + x, h0), L::store(hi + x + L::n, h1), L::store(hi + x + 2 * L::n, h2), L::store(hi + x + 3 * L::n, h3);
-  }
-  for (; x + L::n <= n; x += L::n) {
-    V l = L::splat(top), h = L::splat(bottom);
-    for (int r = 0; r < nrows; ++r) {
-      const V v = L::load(rows[r] + x);
-      l = L::min(l, v), h = L::max(h, v);
-    }
-    L::store(lo + x, l), L::store(hi + x, h);
-  }
-  using S = ScalarLanes<T>;
-  for (; x < n; ++x) {
-    T l = top, h = bottom;
-    for (int r = 0; r < nrows; ++r) l = S::min(l, rows[r][x]), h = S::max(h, rows[r][x]);
-    lo[x] = l, hi[x] = h;
-  }
-}
-
-// The intensity range of every brick, in parallel over slabs of bricks: for each row of bricks,
-// the voxel rows its cells touch (5 x 5: 4 layers and rows plus the shared one) are folded
-// column by column (fold_rows: one pass over them), then each brick takes the range of its 5
-// columns.
+// The intensity range of every brick, in parallel over slabs of bricks (brick_row_ranges: one
+// pass over the voxel rows a row of bricks touches).
 //
 // row_done(brick row index bz * count.y + by, its first brick) runs after each row of bricks,
 // while its ranges are in cache (see build_bricks_and_classify).
@@ -148,42 +27,12 @@ void brick_ranges(const std::vector<T>& voxels, const glm::ivec3& n, const glm::
   const std::size_t nx = std::size_t(n.x);
   tbb::parallel_for(tbb::blocked_range<int>(0, count.z, 1), [&](const tbb::blocked_range<int>& slabs) {
     std::vector<T> lo(nx), hi(nx);
-    const T* rows[(kBrickCells + 1) * (kBrickCells + 1)];
-    for (int bz = slabs.begin(); bz != slabs.end(); ++bz) {
-      int k0, k1;
-      voxel_range(bz, n.z, k0, k1);
+    for (int bz = slabs.begin(); bz != slabs.end(); ++bz)
       for (int by = 0; by < count.y; ++by) {
-        int j0, j1;
-        voxel_range(by, n.y, j0, j1);
-        int nrows = 0;
-        for (int k = k0; k <= k1; ++k)
-          for (int j = j0; j <= j1; ++j)
-            rows[nrows++] = voxels.data() + (std::size_t(k) * std::size_t(n.y) + std::size_t(j)) * nx;
-        fold_rows(rows, nrows, nx, lo.data(), hi.data());
         const std::size_t out = (std::size_t(bz) * std::size_t(count.y) + std::size_t(by)) * std::size_t(count.x);
-        // Bricks whose 5 columns all lie inside the row, unrolled; then the last, clipped ones.
-        const int whole = std::min(count.x, (n.x - 1) / kBrickCells);
-        for (int bx = 0; bx < whole; ++bx) {
-          const T* l = lo.data() + std::size_t(bx) * kBrickCells;
-          const T* h = hi.data() + std::size_t(bx) * kBrickCells;
-          static_assert(kBrickCells == 4);
-          lo_out[out + std::size_t(bx)] = std::min(std::min(std::min(l[0], l[1]), std::min(l[2], l[3])), l[4]);
-          hi_out[out + std::size_t(bx)] = std::max(std::max(std::max(h[0], h[1]), std::max(h[2], h[3])), h[4]);
-        }
-        for (int bx = whole; bx < count.x; ++bx) {
-          int i0, i1;
-          voxel_range(bx, n.x, i0, i1);
-          T a = lo[std::size_t(i0)], b = hi[std::size_t(i0)];
-          for (int i = i0 + 1; i <= i1; ++i) {
-            a = std::min(a, lo[std::size_t(i)]);
-            b = std::max(b, hi[std::size_t(i)]);
-          }
-          lo_out[out + std::size_t(bx)] = a;
-          hi_out[out + std::size_t(bx)] = b;
-        }
+        brick_row_ranges(voxels.data(), n, count, bz, by, lo.data(), hi.data(), lo_out.data() + out, hi_out.data() + out);
         row_done(std::size_t(bz) * std::size_t(count.y) + std::size_t(by), out);
       }
-    }
   });
 }
 
@@ -197,9 +46,9 @@ void brick_labels(const LabelVolume& labels, const glm::ivec3& n, const glm::ive
     for (int by = 0; by < count.y; ++by)
       for (int bx = 0; bx < count.x; ++bx) {
         int i0, i1, j0, j1, k0, k1;
-        voxel_range(bx, n.x, i0, i1);
-        voxel_range(by, n.y, j0, j1);
-        voxel_range(bz, n.z, k0, k1);
+        brick_voxel_range(bx, n.x, i0, i1);
+        brick_voxel_range(by, n.y, j0, j1);
+        brick_voxel_range(bz, n.z, k0, k1);
         seen.clear();
         Label last = 0;
         bool any = false;
@@ -432,8 +281,7 @@ std::size_t popcount(const std::uint64_t* w, std::size_t words) {
 // ORs the visible bricks of one row into its words), in parallel over rows; then the distances
 // the ray jumps use.
 template <class RowBits>
-EmptySpaceMap classify_bricks_by(const MinMaxBricks& bricks, RowBits row_bits) {
-  const glm::ivec3 count = bricks.count;
+EmptySpaceMap classify_bricks_by(const glm::ivec3& count, RowBits row_bits) {
   const std::size_t cx = std::size_t(count.x);
   const std::size_t words = (cx + 63) / 64, rows = std::size_t(count.y) * std::size_t(count.z);
   std::vector<std::uint64_t> covered(words * rows, 0);
@@ -467,7 +315,7 @@ MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels
   MinMaxBricks out;
   const glm::ivec3 n = volume.geometry.dims;
   out.dims = n;
-  out.count = {bricks_along(n.x), bricks_along(n.y), bricks_along(n.z)};
+  out.count = brick_count(n);
   const std::size_t bricks = std::size_t(out.count.x) * out.count.y * out.count.z;
   out.voxels = std::visit([](const auto& v) -> const void* { return v.data(); }, volume.voxels);
   out.labels = labels ? labels->labels.data() : nullptr;
@@ -484,16 +332,29 @@ MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels
   return out;
 }
 
-EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut) {
+namespace {
+
+EmptySpaceMap classify_ranges(const glm::ivec3& count, const VoxelStorage& lo_storage, const VoxelStorage& hi_storage,
+                              const ClassificationLut& lut) {
   return std::visit(
       [&](const auto& lo) {
         using T = typename std::decay_t<decltype(lo)>::value_type;
-        const auto& hi = std::get<std::vector<T>>(bricks.hi);
-        return classify_bricks_by(bricks, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
+        const auto& hi = std::get<std::vector<T>>(hi_storage);
+        return classify_bricks_by(count, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
           lut_row_bits(lut, lo.data() + first, hi.data() + first, n, w);
         });
       },
-      bricks.lo);
+      lo_storage);
+}
+
+}  // namespace
+
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut) {
+  return classify_ranges(bricks.count, bricks.lo, bricks.hi, lut);
+}
+
+EmptySpaceMap classify_bricks(const VolumeBricks& bricks, const ClassificationLut& lut) {
+  return classify_ranges(bricks.count, bricks.lo, bricks.hi, lut);
 }
 
 namespace {
@@ -511,7 +372,7 @@ BricksAndBits bricks_and_bits(const Volume& volume, const ClassificationLut& lut
   MinMaxBricks& out = r.bricks;
   const glm::ivec3 n = volume.geometry.dims;
   out.dims = n;
-  out.count = {bricks_along(n.x), bricks_along(n.y), bricks_along(n.z)};
+  out.count = brick_count(n);
   const std::size_t cx = std::size_t(out.count.x), words = (cx + 63) / 64;
   const std::size_t bricks = cx * std::size_t(out.count.y) * std::size_t(out.count.z);
   out.voxels = std::visit([](const auto& v) -> const void* { return v.data(); }, volume.voxels);
@@ -543,7 +404,7 @@ std::pair<MinMaxBricks, EmptySpaceMap> build_bricks_and_classify(const Volume& v
 }
 
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels) {
-  return classify_bricks_by(bricks, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
+  return classify_bricks_by(bricks.count, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
     for (std::size_t x = 0; x < n; ++x) {
       const std::size_t b = first + x;
       bool visible = false;
@@ -555,24 +416,13 @@ EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassificat
 }
 
 std::uint64_t volume_fingerprint(const Volume& volume, const LabelVolume* labels) {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = voxel_fingerprint(volume.voxels);
+  if (!labels) return h;
   auto mix = [&](std::uint64_t x) { h = (h ^ x) * 1099511628211ull; };
-  auto sample = [&](const auto& values) {
-    using T = typename std::decay_t<decltype(values)>::value_type;
-    const std::size_t n = values.size();
-    mix(n);
-    mix(sizeof(T));
-    const std::size_t count = std::min<std::size_t>(n, 4096);
-    for (std::size_t i = 0; i < count; ++i) {
-      const T v = values[i * n / count];
-      std::uint64_t bits = 0;
-      std::memcpy(&bits, &v, sizeof(T));
-      mix(bits);
-    }
-  };
-  mix(volume.voxels.index());
-  std::visit(sample, volume.voxels);
-  if (labels) sample(labels->labels);
+  const std::size_t n = labels->labels.size();
+  mix(n);
+  const std::size_t count = std::min<std::size_t>(n, 4096);
+  for (std::size_t i = 0; i < count; ++i) mix(std::uint64_t(labels->labels[i * n / count]));
   return h;
 }
 
@@ -585,6 +435,25 @@ const EmptySpaceMap& EmptySpaceCache::get(const Volume& volume, const LabelVolum
   last_bricks_ms = last_map_ms = 0.0;
   const std::uint64_t key = label_classes ? label_classes->transparency_key() ^ 0x9e3779b97f4a7c15ull
                                           : lut.transparency_key();
+  if (!labels && !label_classes && volume.bricks && volume.bricks->describe(volume, fingerprint)) {
+    // The reader built the ranges while it read the voxels (in load_ms): only the table's
+    // occupancy and the distances are left, the same map as from bricks built here.
+    if (volume_bricks_ != volume.bricks || !have_map_ || key != key_) {
+      const auto start = Clock::now();
+      map_ = classify_bricks(*volume.bricks, lut);
+      last_map_ms = ms_since(start);
+      volume_bricks_ = volume.bricks;
+      bricks_ = {};
+      key_ = key;
+      have_map_ = true;
+      ++map_builds;
+    }
+    return map_;
+  }
+  if (volume_bricks_) {  // the map was from another volume's own bricks
+    volume_bricks_.reset();
+    have_map_ = false;
+  }
   if (bricks_.voxels != voxels || bricks_.labels != label_data || bricks_.dims != volume.geometry.dims ||
       bricks_.fingerprint != fingerprint || bricks_.brick_count() == 0) {
     const auto start = Clock::now();

@@ -11,6 +11,7 @@
 //                 and rebuilds the map when the tables' transparency key changes.
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -18,14 +19,12 @@
 #include "render/volume/volume_sampler.h"
 #include "scene/label_volume.h"
 #include "scene/volume.h"
+#include "scene/volume_bricks.h"
 
 namespace rvx {
 
-// 4 cells per brick side: larger bricks leave many samples of opacity 0 classified (brain edge,
-// sulci), smaller ones classify fewer samples but pay it back in more brick visits
-// (docs/measurements.md).
-constexpr int kBrickShift = 2;
-constexpr int kBrickCells = 1 << kBrickShift;
+// The bricks (kBrickCells per side) and their ranges are the volume's (scene/volume_bricks.h): a
+// reader may have built them already (Volume::bricks), and EmptySpaceCache then takes them.
 
 struct MinMaxBricks {
   glm::ivec3 dims{0};   // voxels
@@ -48,8 +47,8 @@ struct MinMaxBricks {
 
 MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels);
 
-// A hash of the voxel type, count and 4,096 evenly spread voxels (and labels): cheap enough for
-// every frame, and different for a different volume at the same address.
+// voxel_fingerprint of the voxels, and with labels 4,096 evenly spread labels mixed in: cheap
+// enough for every frame, and different for a different volume at the same address.
 std::uint64_t volume_fingerprint(const Volume& volume, const LabelVolume* labels);
 
 struct EmptySpaceMap {
@@ -67,6 +66,8 @@ EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLu
 // spends waiting for the voxels from memory. The same bricks and map as the two calls.
 std::pair<MinMaxBricks, EmptySpaceMap> build_bricks_and_classify(const Volume& volume, const ClassificationLut& lut);
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels);
+// The map from a volume's own bricks (Volume::bricks, the same ranges as build_minmax_bricks).
+EmptySpaceMap classify_bricks(const VolumeBricks& bricks, const ClassificationLut& lut);
 
 // One per render loop (e.g. the application's view): get() is called by render() before the
 // tiles start and is not safe against a second render() using the same cache at the same time.
@@ -78,13 +79,14 @@ class EmptySpaceCache {
   // Forgets the bricks: for voxels edited in place (the fingerprint samples 4,096 voxels, so a
   // small edit may go unnoticed).
   void invalidate() { bricks_ = {}; have_map_ = false; }
-  int brick_builds = 0;  // how often the min/max bricks were (re)built
+  int brick_builds = 0;  // how often the min/max bricks were (re)built (not when the volume's were taken)
   int map_builds = 0;    // how often the occupancy was (re)computed
   // What the last get() spent on each (0 when it reused them).
   double last_bricks_ms = 0.0, last_map_ms = 0.0;
 
  private:
   MinMaxBricks bricks_;
+  std::shared_ptr<const VolumeBricks> volume_bricks_;  // the volume's own bricks the map is from, if so
   EmptySpaceMap map_;
   std::uint64_t key_ = 0;
   bool have_map_ = false;

@@ -371,6 +371,77 @@ TEST(EmptySpace, BrickRangesEqualAPlainFoldForEveryVoxelType) {
   }
 }
 
+// Bricks built while a reader fills the voxels (VolumeBricksBuilder, fed in uneven pieces) are
+// bitwise the renderer's (build_minmax_bricks), for every voxel type and odd sizes; the cache
+// takes them instead of building its own and makes the same map; a copy of the voxels (another
+// buffer) or edited voxels (another fingerprint) are not taken for them.
+template <class T>
+void expect_reader_bricks_equal_renderers(const glm::ivec3& dims, std::uint32_t seed, const ClassificationLut& lut) {
+  Volume v;
+  v.geometry.dims = dims;
+  std::vector<T> voxels = random_voxels<T>(v.geometry.voxel_count(), seed);
+  std::vector<T> filled;
+  filled.reserve(voxels.size());
+  VolumeBricksBuilder<T> builder(dims);
+  test::XorShift32 rng{seed + 100};
+  while (filled.size() < voxels.size()) {
+    const std::size_t n = std::min<std::size_t>(voxels.size() - filled.size(), 1 + rng() % 700);
+    filled.insert(filled.end(), voxels.begin() + std::ptrdiff_t(filled.size()), voxels.begin() + std::ptrdiff_t(filled.size() + n));
+    builder.read_up_to(filled.data(), filled.size());
+  }
+  auto bricks = std::make_shared<const VolumeBricks>(builder.finish(filled));
+  v.voxels = std::move(filled);
+  v.bricks = bricks;
+  ASSERT_TRUE(bricks->describe(v));
+  const MinMaxBricks b = build_minmax_bricks(v, nullptr);
+  ASSERT_EQ(bricks->count, b.count);
+  ASSERT_TRUE(std::get<std::vector<T>>(bricks->lo) == std::get<std::vector<T>>(b.lo));
+  ASSERT_TRUE(std::get<std::vector<T>>(bricks->hi) == std::get<std::vector<T>>(b.hi));
+  // Bit for bit (operator== on float would let -0 pass for +0).
+  ASSERT_EQ(std::memcmp(std::get<std::vector<T>>(bricks->lo).data(), std::get<std::vector<T>>(b.lo).data(), b.brick_count() * sizeof(T)), 0);
+  ASSERT_EQ(std::memcmp(std::get<std::vector<T>>(bricks->hi).data(), std::get<std::vector<T>>(b.hi).data(), b.brick_count() * sizeof(T)), 0);
+  // The whole-volume builder too.
+  const VolumeBricks whole = build_volume_bricks(v);
+  ASSERT_TRUE(std::get<std::vector<T>>(whole.lo) == std::get<std::vector<T>>(b.lo));
+  EXPECT_TRUE(whole.describe(v));
+
+  EmptySpaceCache with, without;
+  const EmptySpaceMap m = with.get(v, nullptr, lut, nullptr);
+  EXPECT_EQ(with.brick_builds, 0);  // the volume's bricks taken
+  EXPECT_EQ(with.map_builds, 1);
+  Volume plain = v;  // copies the voxels: another buffer, so the bricks do not describe it
+  EXPECT_FALSE(bricks->describe(plain));
+  const EmptySpaceMap ref = without.get(plain, nullptr, lut, nullptr);
+  EXPECT_EQ(without.brick_builds, 1);
+  EXPECT_EQ(m.count, ref.count);
+  EXPECT_EQ(m.distance, ref.distance);
+  EXPECT_EQ(m.empty_bricks, ref.empty_bricks);
+  with.get(v, nullptr, lut, nullptr);
+  EXPECT_EQ(with.map_builds, 1);  // kept
+  // Edited in place (every voxel, so the fingerprint sees it): the cache builds its own.
+  if (v.geometry.voxel_count() > 1) {
+    for (auto& x : std::get<std::vector<T>>(v.voxels)) x = T(x / 2);
+    EXPECT_FALSE(bricks->describe(v));
+    with.get(v, nullptr, lut, nullptr);
+    EXPECT_EQ(with.brick_builds, 1);
+  }
+}
+
+TEST(EmptySpace, ReaderBricksAreTheRenderersBitForBit) {
+  TransferFunction tf;
+  tf.points = {{0.0, {1.f, 1.f, 1.f, 0.f}}, {200.0, {1.f, 1.f, 1.f, 0.f}}, {201.0, {1.f, 1.f, 1.f, 0.4f}},
+               {203.0, {1.f, 1.f, 1.f, 0.f}}, {3000.0, {1.f, 1.f, 1.f, 0.f}}};
+  const ClassificationLut lut(tf, 0.5);
+  for (const glm::ivec3 dims : {glm::ivec3(1, 1, 1), glm::ivec3(2, 1, 3), glm::ivec3(17, 33, 13), glm::ivec3(70, 21, 5),
+                                glm::ivec3(261, 9, 6)}) {
+    SCOPED_TRACE(std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z));
+    expect_reader_bricks_equal_renderers<std::uint8_t>(dims, 21, lut);
+    expect_reader_bricks_equal_renderers<std::int16_t>(dims, 22, lut);
+    expect_reader_bricks_equal_renderers<std::uint16_t>(dims, 23, lut);
+    expect_reader_bricks_equal_renderers<float>(dims, 24, lut);
+  }
+}
+
 // The distances against the definition: the chessboard distance to the nearest occupied brick,
 // capped at 255, on random occupancies (rows wider than 64 bricks included) and on a long row
 // whose far end saturates.
