@@ -319,7 +319,6 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
       frame.params.preintegrated = true;
     } else if (settings.classify == SegmentClassification::adaptive && !scene.labels) {
       // Segmented volumes keep to point samples (the labels' masks are blended per sample).
-      frame.pre = &frame.cache->parts().preintegration.table(scene.transfer_function);
       frame.params.adaptive = true;
     }
     stats.lut_ms = ms_since(lut_start);

@@ -18,10 +18,15 @@ namespace rvx {
 // Adaptive classification leaves to point samples the bends of table intervals whose opacity
 // stays below this per step: a stretch between two samples there adds at most that opacity, and
 // the point samples' error on it is a small part of it. On the demo (256x256) it halves the
-// pairs pre-integrated at 1/2 voxel (318k -> 194k; the scalp's faint 0-0.01/mm ramps) for an RMSE
-// of 0.179 % instead of 0.172 % (docs/classification.md). Transparent intervals are faint at
-// every step.
+// pairs refined at 1/2 voxel (the scalp's faint 0-0.01/mm ramps). Transparent intervals are
+// faint at every step.
 inline constexpr double kFaintPieceOpacity = 0.02;
+// Adaptive classification also refines between two samples on one linear interval of the table
+// whose opacities per step lie in different multiples of this: where the opacity changes fast
+// along the ray (a bone shell's ramp crossed in one step) the point samples' midpoint rule is
+// furthest off (docs/classification.md: on the demo at 1.5 voxels 0.34 % RMSE with it, 0.80 %
+// without).
+inline constexpr double kAdaptiveOpacityStep = 0.04;
 
 // Transfer function sampled at `size` values over its control-point range; alpha already
 // converted from "per unit distance" to "per sample step".
@@ -34,13 +39,14 @@ struct ClassificationLut {
   // in O(1) for empty-space skipping.
   std::vector<std::uint32_t> opaque_before;
   float last_index = 0.f;  // size - 1, the clamp bound of index()
-  // piece[i]: the control-point interval of the table entry i lies in (by the count of control
-  // points at or below its value), consecutive faint intervals (kFaintPieceOpacity) counted as
-  // one. The table is linear between control points, so two samples whose entries have the same
-  // piece see no bend of it between them, or only bends of a faint one (adaptive classification
-  // pre-integrates only between samples with different pieces).
+  // interval[i]: the control-point interval entry i lies in (by the count of control points at
+  // or below its value), consecutive faint intervals (kFaintPieceOpacity) counted as one.
+  // piece[i]: where adaptive classification refines. The same interval, and the same multiple
+  // of kAdaptiveOpacityStep for the opacity per step; numbered along the entries. Two samples
+  // whose entries have the same piece see the table linear between them (or only the bends of
+  // faint intervals) and opacities within kAdaptiveOpacityStep of each other.
+  std::vector<std::uint16_t> interval;
   std::vector<std::uint16_t> piece;
-
   ClassificationLut() = default;
   ClassificationLut(const TransferFunction& tf, double step_mm, int size = 4096);
 
@@ -67,6 +73,61 @@ struct ClassificationLut {
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_cvttps_epi32(g));
   }
 #endif
+
+  // index() of four values in an array (index4 where SSE2 is compiled in).
+  [[gnu::always_inline]] void index4(const float value[4], std::uint32_t out[4]) const {
+#if defined(__SSE2__)
+    index4(_mm_loadu_ps(value), out);
+#else
+    for (int l = 0; l < 4; ++l) out[l] = std::uint32_t(index(value[l]));
+#endif
+  }
+
+  // Adaptive classification's sub-samples: the entries index[0..3] as four consecutive samples of
+  // 1/n of the step (n = 8 when `eighth`, else 4; opacity 1 - (1 - a)^(1/n) from the step's a),
+  // composited front to back behind (rgb, transmittance), which they update. One code path for
+  // every voxel type (four lanes where SSE2 is compiled in), so every volume type gets the same
+  // bits.
+  [[gnu::always_inline]] void composite_sub4(const std::uint32_t index[4], bool eighth, glm::vec3& rgb,
+                                             float& transmittance) const {
+#if defined(__SSE2__)
+    const __m128 c0 = _mm_loadu_ps(&rgba_step[index[0]].r), c1 = _mm_loadu_ps(&rgba_step[index[1]].r),
+                 c2 = _mm_loadu_ps(&rgba_step[index[2]].r), c3 = _mm_loadu_ps(&rgba_step[index[3]].r);
+    const __m128 one = _mm_set1_ps(1.f);
+    // The four opacities in one vector, and each sub-sample's transmittance (1 - a)^(1/n).
+    const __m128 a = _mm_movehl_ps(_mm_unpackhi_ps(c2, c3), _mm_unpackhi_ps(c0, c1));
+    __m128 t = _mm_sqrt_ps(_mm_sqrt_ps(_mm_sub_ps(one, a)));
+    if (eighth) t = _mm_sqrt_ps(t);
+    // Transmittance in front of each (exclusive prefix products: 1, t0, t0 t1, t0 t1 t2), times
+    // the ray's so far.
+    auto shift = [&](__m128 x, int lanes) {  // x moved up by `lanes`, ones shifted in
+      const __m128 ones_low = lanes == 1 ? _mm_castsi128_ps(_mm_slli_si128(_mm_castps_si128(x), 4))
+                                         : _mm_castsi128_ps(_mm_slli_si128(_mm_castps_si128(x), 8));
+      const __m128 mask = lanes == 1 ? _mm_castsi128_ps(_mm_setr_epi32(-1, 0, 0, 0)) : _mm_castsi128_ps(_mm_setr_epi32(-1, -1, 0, 0));
+      return _mm_or_ps(ones_low, _mm_and_ps(mask, one));
+    };
+    const __m128 s1 = shift(t, 1);
+    const __m128 s2 = _mm_mul_ps(s1, shift(s1, 1));
+    const __m128 before = _mm_mul_ps(_mm_mul_ps(s2, shift(s1, 2)), _mm_set1_ps(transmittance));
+    const __m128 w = _mm_mul_ps(before, _mm_sub_ps(one, t));
+    const __m128 sum = _mm_add_ps(
+        _mm_add_ps(_mm_mul_ps(_mm_shuffle_ps(w, w, _MM_SHUFFLE(0, 0, 0, 0)), c0), _mm_mul_ps(_mm_shuffle_ps(w, w, _MM_SHUFFLE(1, 1, 1, 1)), c1)),
+        _mm_add_ps(_mm_mul_ps(_mm_shuffle_ps(w, w, _MM_SHUFFLE(2, 2, 2, 2)), c2), _mm_mul_ps(_mm_shuffle_ps(w, w, _MM_SHUFFLE(3, 3, 3, 3)), c3)));
+    alignas(16) float out[4], last[4];
+    _mm_store_ps(out, sum);
+    _mm_store_ps(last, _mm_mul_ps(before, t));
+    rgb += glm::vec3(out[0], out[1], out[2]);
+    transmittance = last[3];
+#else
+    for (int j = 0; j < 4; ++j) {
+      const glm::vec4& c = rgba_step[index[j]];
+      float t = std::sqrt(std::sqrt(1.f - c.a));
+      if (eighth) t = std::sqrt(t);
+      rgb += (transmittance * (1.f - t)) * glm::vec3(c);
+      transmittance *= t;
+    }
+#endif
+  }
 
   // True when every value in [vlo, vhi] classifies to opacity 0, both point-sampled (the
   // nearest entry) and pre-integrated (the two entries around a value, see preintegration.h):

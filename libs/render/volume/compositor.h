@@ -542,17 +542,18 @@ template <bool Shaded, bool Tinted, class Model>
   return r.finish(acc, counts);
 }
 
-// Where the stretch between two neighbouring samples of adaptive classification is refined:
-// sampled at kAdaptiveRefine - 1 more points, each piece pre-integrated (the four pieces in the
-// lanes of PreIntegrationTable::stretch4, one exponential for all). The value is linear between
-// samples only approximately (trilinear interpolation bends at every voxel face), and a band's
-// ramp crossed inside one step is where that matters (docs/classification.md: the demo's RMSE at
-// 1/2 voxel is 0.46 % unrefined, 0.21 % with 2 pieces, 0.17 % with 4).
-inline constexpr int kAdaptiveRefine = 4;
+// How the stretch between two neighbouring samples of adaptive classification is refined: point
+// sub-samples at 1/kAdaptiveSubSamples of the step, twice as many where the stretch crosses more
+// than one control point of the table (a band crossed whole). Measured on the demo
+// (docs/classification.md): as accurate as pre-integrating the stretch in four refined pieces
+// (1 voxel: 0.464 % against 0.480 % RMSE; 1/2 voxel: 0.179 % both) at a quarter of its
+// instructions, and 4 rather than 2 sub-samples where one control point is crossed (0.464 %
+// against 0.516 %).
+inline constexpr int kAdaptiveSubSamples = 4;
 
-// The pending sample's part and the pre-integrated stretch to its right neighbour, for two
-// samples on different pieces of the table. pair.a < 0: no stretch after all (a NaN or infinite
-// value in the pair; or both samples in empty bricks, whose stretch adds nothing with or without
+// The pending sample's part and the refined stretch to its right neighbour, for two samples on
+// different pieces of the table. pair.a < 0: no stretch after all (a NaN or infinite value in
+// the pair; or both samples in empty bricks, whose stretch adds nothing with or without
 // skipping).
 struct AdaptiveParts {
   glm::vec4 sample;  // opacity 0: nothing to add
@@ -561,13 +562,14 @@ struct AdaptiveParts {
 [[gnu::always_inline]] inline glm::vec4 adaptive_half(const glm::vec4& c) {
   return glm::vec4(glm::vec3(c), 1.f - std::sqrt(1.f - c.a));
 }
+// i: the right sample's table entry (value v); the pending sample's value pv, colour pc.
 template <bool Shaded, bool Tinted, class Voxel>
-[[gnu::noinline]] AdaptiveParts adaptive_parts(const VolumeSampler<Voxel>& sampler, const PreIntegrationTable& pre,
+[[gnu::noinline]] AdaptiveParts adaptive_parts(const VolumeSampler<Voxel>& sampler, const ClassificationLut& lut,
                                                const CompositeParams& p, const glm::vec3& dir_world,
                                                const glm::vec3& mid_k, const glm::vec3& step_dir, float s, float pv,
-                                               float v, bool both_clear, bool left_taken, const glm::vec4& pc,
-                                               const BeamInside& beams) {
-  static_assert(kAdaptiveRefine == 4, "stretch4 takes the refined pieces in four lanes");
+                                               float v, std::uint32_t i, bool both_clear, bool left_taken,
+                                               const glm::vec4& pc, const BeamInside& beams) {
+  static_assert(kAdaptiveSubSamples == 4, "the sub-samples come in the four lanes of sample4_along");
   const CellLocator& cells = sampler.cells;
   bool bend = std::isfinite(v - pv);
   // Samples in empty bricks are transparent, so only a transparent pair (`both_clear`) needs the
@@ -582,12 +584,21 @@ template <bool Shaded, bool Tinted, class Voxel>
     return parts;
   }
   if (!left_taken) parts.sample = adaptive_half(pc);
-  // The values at the pieces' ends: mid_k + j l d for j = 1, 2, 3, and the right sample's.
-  const float l = s / float(kAdaptiveRefine);
-  float back[4];
-  sampler.sample3_along(mid_k, step_dir, l, back);
-  back[3] = v;
-  glm::vec4 c = pre.stretch4(pv, back, l);
+  const int crossed = std::abs(int(lut.interval[i]) - int(lut.interval[lut.index(pv)]));
+  const int n = crossed > 1 ? 2 * kAdaptiveSubSamples : kAdaptiveSubSamples;
+  const float l = s / float(n);
+  // The sub-samples at mid_k + (j + 1/2) l d, composited front to back into one colour.
+  glm::vec3 rgb(0.f);
+  float transmittance = 1.f;
+  for (int first = 0; first < n; first += 4) {
+    float value[4];
+    std::uint32_t index[4];
+    sampler.sample4_along(mid_k, step_dir, first, l, value);
+    lut.index4(value, index);
+    lut.composite_sub4(index, n == 8, rgb, transmittance);
+  }
+  const float alpha = 1.f - transmittance;
+  glm::vec4 c = alpha > 0.f ? glm::vec4(rgb / alpha, alpha) : glm::vec4(0.f);
   if constexpr (Tinted) c = beams.apply(c);
   if constexpr (Shaded) c = lit(sampler, p, dir_world, mid_k + (0.5f * s) * step_dir, c);
   parts.pair = c;
@@ -596,14 +607,15 @@ template <bool Shaded, bool Tinted, class Voxel>
 
 // Adaptive classification of a hit-free run (the table model; otherwise as
 // composite_hit_free_run). Each sample k at its segment's midpoint m_k stands for that segment,
-// as in the point path, except where it and its right neighbour lie on different linear pieces of
-// the table (ClassificationLut::piece: a control point with opacity on either side, i.e. a band
-// edge or a shell's ramp, lies between their values). There the stretch [m_k, m_k+1] is
-// pre-integrated, refined (kAdaptiveRefine), and the two samples keep only their outer halves
-// (opacity 1 - sqrt(1 - a)). Where the table is linear between neighbours the point sample is
-// already second-order accurate (midpoint rule; pre-integrating would only trade it for the
-// trapezoid rule's twice larger error); where it bends, a narrow band or a thin shell's ramp
-// between the samples is integrated.
+// as in the point path, except where it and its right neighbour lie on different pieces of the
+// table (ClassificationLut::piece: a control point with opacity on either side, i.e. a band edge
+// or a shell's ramp, lies between their values, or their opacities per step differ by about
+// kAdaptiveOpacityStep or more). There the stretch [m_k, m_k+1] is sampled finer
+// (adaptive_parts: 4 or 8 point sub-samples), and the two samples keep only their outer halves
+// (opacity 1 - sqrt(1 - a)). Where the table is linear between neighbours and the opacity
+// changes little, the point sample is already second-order accurate (midpoint rule); where it
+// bends or the opacity changes fast, a narrow band or a thin shell's ramp between the samples is
+// sampled at a fraction of the step.
 // A sample is composited once its right neighbour is known (the pending sample). The run's ends
 // (a surface hit, the last segment, the span's start) pair with nothing: the point sample there.
 // Four samples at a time where FourSamples applies, as the point run takes them; where none of
@@ -622,7 +634,6 @@ template <bool Shaded, bool Tinted, class Voxel>
   const ClassificationLut& lut = *model.lut;
   const std::uint16_t* const piece = lut.piece.data();
   const glm::vec4* const rgba = lut.rgba_step.data();
-  const PreIntegrationTable& pre = *model.pre;
   const CellLocator cells = sampler.cells;
   const EmptySpaceView* const ess = p.ess;
   const float ert = p.ert_threshold;
@@ -670,7 +681,7 @@ template <bool Shaded, bool Tinted, class Voxel>
       return right.a > 0.f && run.add(right, ert);
     }
     const bool both_clear = !(pc.a > 0.f) && !(rgba[i].a > 0.f);
-    const AdaptiveParts parts = adaptive_parts<Shaded, Tinted>(sampler, pre, p, dir_world, mid_of(pk), d, s, pv, v,
+    const AdaptiveParts parts = adaptive_parts<Shaded, Tinted>(sampler, lut, p, dir_world, mid_of(pk), d, s, pv, v, i,
                                                                both_clear, left_taken, pc, beams);
     left_taken = parts.pair.a >= 0.f;
     if (parts.sample.a > 0.f && run.add(parts.sample, ert)) return true;

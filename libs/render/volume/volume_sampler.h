@@ -291,23 +291,23 @@ struct VolumeSampler {
 #endif
     return gradient_scalar(p);
   }
-  // sample() at p + (j l) d for j = 1, 2, 3 (the adaptive march's refined values), located and
-  // interpolated in the lanes of locate4_at and interpolate4 where they apply (the same bits;
-  // lane 3 repeats lane 2), else one at a time.
-  [[gnu::always_inline]] void sample3_along(const glm::vec3& p, const glm::vec3& d, float l, float out[3]) const {
+  // sample() at p + ((first + j + 1/2) l) d for j = 0..3 (the adaptive march's sub-samples),
+  // located and interpolated in the lanes of locate4_at and interpolate4 where they apply (the
+  // same bits), else one at a time.
+  [[gnu::always_inline]] void sample4_along(const glm::vec3& p, const glm::vec3& d, int first, float l,
+                                            float out[4]) const {
 #if defined(__SSE2__)
     if constexpr (kFourLaneVoxel<Voxel>) {
       if (cells.di == 1 && cells.offsets32) {
-        const __m128 jl = _mm_setr_ps(1.f * l, 2.f * l, 3.f * l, 3.f * l);
-        auto axis = [&](float pa, float da) { return _mm_add_ps(_mm_set1_ps(pa), _mm_mul_ps(jl, _mm_set1_ps(da))); };
-        float lanes[4];
-        _mm_storeu_ps(lanes, interpolate4(locate4_at(cells, axis(p.x, d.x), axis(p.y, d.y), axis(p.z, d.z))));
-        out[0] = lanes[0], out[1] = lanes[1], out[2] = lanes[2];
+        const __m128 t = _mm_setr_ps((float(first) + 0.5f) * l, (float(first + 1) + 0.5f) * l,
+                                     (float(first + 2) + 0.5f) * l, (float(first + 3) + 0.5f) * l);
+        auto axis = [&](float pa, float da) { return _mm_add_ps(_mm_set1_ps(pa), _mm_mul_ps(t, _mm_set1_ps(da))); };
+        _mm_storeu_ps(out, interpolate4(locate4_at(cells, axis(p.x, d.x), axis(p.y, d.y), axis(p.z, d.z))));
         return;
       }
     }
 #endif
-    for (int j = 0; j < 3; ++j) out[j] = interpolate(cells.locate(p + (float(j + 1) * l) * d));
+    for (int j = 0; j < 4; ++j) out[j] = interpolate(cells.locate(p + ((float(first + j) + 0.5f) * l) * d));
   }
   // The six samples one at a time: the reference gradient4 is tested against.
   glm::vec3 gradient_scalar(const glm::vec3& p) const {

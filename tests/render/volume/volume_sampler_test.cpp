@@ -140,10 +140,10 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
     }
 }
 
-// sample3_along (the adaptive march's refined values) against locate() and interpolate() one
+// sample4_along (the adaptive march's sub-samples) against locate() and interpolate() one
 // at a time, bit for bit, for the four-lane voxel types and for float (the scalar branch), also
 // for positions outside the volume (clamped).
-TEST(VolumeSampler, ThreeSamplesAlongAgreeBitwiseWithScalar) {
+TEST(VolumeSampler, FourSamplesAlongAgreeBitwiseWithScalar) {
   std::mt19937 rng(11);
   for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(30, 20, 25)})
     for (int type = 0; type < 4; ++type) {
@@ -155,12 +155,13 @@ TEST(VolumeSampler, ThreeSamplesAlongAgreeBitwiseWithScalar) {
           const glm::vec3 p(u(rng) * float(dims.x), u(rng) * float(dims.y), u(rng) * float(dims.z));
           const glm::vec3 d(w(rng), w(rng), w(rng));
           const float l = len(rng);
-          float three[3];
-          sampler.sample3_along(p, d, l, three);
-          for (int j = 0; j < 3; ++j) {
-            const float v = sampler.interpolate(sampler.cells.locate(p + (float(j + 1) * l) * d));
+          const int first = 4 * (i % 3);
+          float four[4];
+          sampler.sample4_along(p, d, first, l, four);
+          for (int j = 0; j < 4; ++j) {
+            const float v = sampler.interpolate(sampler.cells.locate(p + ((float(first + j) + 0.5f) * l) * d));
             std::uint32_t a, b;
-            std::memcpy(&a, &three[j], 4);
+            std::memcpy(&a, &four[j], 4);
             std::memcpy(&b, &v, 4);
             ASSERT_EQ(a, b) << "type " << type << " lane " << j;
           }
