@@ -291,7 +291,7 @@ std::vector<OptionSpec> make_specs() {
   s.push_back({"--classify", "classify", "point|preintegrated|adaptive",
                "segment classification: one sample at the midpoint, pre-integrated between the "
                "samples at both ends (catches thin shells and narrow table bands), or adaptive: point "
-               "samples, pre-integrated between neighbours on different pieces of the table",
+               "samples, sampled finer between neighbours on different pieces of the table or whose opacities differ",
                [](RenderJob& j, const std::string& v) {
                  return set_choice(j.settings.classify, v,
                                    {{"point", SegmentClassification::point},

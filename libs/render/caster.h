@@ -21,8 +21,9 @@ struct PreparedFaces;
 // samples at its two ends, integrating the table between them (`preintegrated`, Engel, Kraus and
 // Ertl 2001; catches thin shells and narrow table bands that point samples step over), or
 // `adaptive`: point samples, and between two neighbouring samples whose values lie on different
-// linear pieces of the table (a band, a shell's edge) the table pre-integrated from one to the
-// other instead (compositor.h, composite_adaptive_run).
+// linear pieces of the table (a band, a shell's edge) or whose opacities differ by more than
+// kAdaptiveOpacityChange, point sub-samples at a quarter or an eighth of the step
+// (compositor.h, composite_adaptive_run).
 enum class SegmentClassification { point, preintegrated, adaptive };
 const char* to_string(SegmentClassification c);
 

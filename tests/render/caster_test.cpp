@@ -311,6 +311,33 @@ TEST(Caster, AdaptiveIsPointWhereTheTableIsLinearAndCatchesBands) {
   EXPECT_LT(rmse(a_img, reference), 0.5 * rmse(p_img, reference));
 }
 
+// One linear piece, but an opacity that changes by far more than kAdaptiveOpacityChange per step
+// between neighbouring samples at the skull: adaptive refines there (not the point image) and
+// lands closer to the fine reference than point samples (which are already second-order
+// accurate on a linear table).
+TEST(Caster, AdaptiveRefinesWhereTheOpacityChangesFast) {
+  Scene scene = make_demo_scene();
+  scene.meshes.clear();
+  scene.transfer_function.points = {{0.0, {0.9f, 0.8f, 0.7f, 0.f}}, {1000.0, {1.f, 1.f, 1.f, 0.6f}}};
+  auto rmse = [](const Image& a, const Image& b) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i)
+      for (int c = 0; c < 3; ++c) sum += std::pow(double(a.pixels[i][c]) - double(b.pixels[i][c]), 2.0);
+    return std::sqrt(sum / double(3 * a.pixels.size()));
+  };
+  RenderSettings r;
+  r.step_mm = 0.1;
+  r.ert_threshold = 1.0;
+  RenderSettings s;
+  s.step_mm = 2.4;
+  Image reference, point, adaptive;
+  ASSERT_TRUE(render(scene, demo_camera(48), r, reference).ok());
+  ASSERT_TRUE(render(scene, demo_camera(48), s, point).ok());
+  s.classify = SegmentClassification::adaptive;
+  ASSERT_TRUE(render(scene, demo_camera(48), s, adaptive).ok());
+  EXPECT_LT(rmse(adaptive, reference), 0.75 * rmse(point, reference));  // measured 0.60
+}
+
 // The default step: half a voxel, a quarter for a table with a band narrower than a tenth of its
 // span (the demo's 90-190 HU band in a -1000..1000 table), and the bands measured exactly.
 TEST(Caster, DefaultStepFollowsTheNarrowestBand) {

@@ -25,8 +25,8 @@ ClassificationLut::ClassificationLut(const TransferFunction& tf, double step_mm,
     if (a > 0.0 && !(c.a > 0.f)) c.a = std::numeric_limits<float>::denorm_min();
     rgba_step[std::size_t(i)] = c;
   }
-  // Intervals by control point, consecutive faint ones merged into one (kFaintPieceOpacity);
-  // pieces: intervals cut where the opacity per step crosses a multiple of kAdaptiveOpacityStep.
+  // Pieces by control-point interval (the count of control points at or below the value),
+  // consecutive faint intervals merged into one (kFaintPieceOpacity).
   const std::size_t n = tf.points.size();
   auto step_opacity = [&](std::size_t i) { return 1.0 - std::pow(1.0 - double(tf.points[i].rgba.a), exponent); };
   auto faint = [&](std::size_t interval) {  // interval i: between points i - 1 and i (0, n: the ends)
@@ -39,20 +39,12 @@ ClassificationLut::ClassificationLut(const TransferFunction& tf, double step_mm,
   std::vector<std::uint16_t> merged(n + 1, 0);
   for (std::size_t i = 1; i <= n; ++i)
     merged[i] = std::uint16_t(std::min<std::size_t>(faint(i) && faint(i - 1) ? merged[i - 1] : merged[i - 1] + 1u, 0xffff));
-  interval.assign(std::size_t(size) + 1, 0);
   piece.assign(std::size_t(size) + 1, 0);
   std::size_t below = 0;
-  std::uint32_t id = 0;
-  long long last_bucket = -1;
   for (int i = 0; i < size; ++i) {
     const double v = first + span * i / (size - 1);
     while (below < n && tf.points[below].value <= v) ++below;
-    const std::size_t e = std::size_t(i);
-    interval[e] = merged[below];
-    const long long bucket = (long long)(double(rgba_step[e].a) / kAdaptiveOpacityStep);
-    if (i > 0 && (interval[e] != interval[e - 1] || bucket != last_bucket)) id = std::min<std::uint32_t>(id + 1, 0xffff);
-    last_bucket = bucket;
-    piece[e] = std::uint16_t(id);
+    piece[std::size_t(i)] = merged[below];
   }
   opaque_before.assign(std::size_t(size) + 2, 0);
   for (int i = 0; i <= size; ++i)

@@ -21,12 +21,11 @@ namespace rvx {
 // pairs refined at 1/2 voxel (the scalp's faint 0-0.01/mm ramps). Transparent intervals are
 // faint at every step.
 inline constexpr double kFaintPieceOpacity = 0.02;
-// Adaptive classification also refines between two samples on one linear interval of the table
-// whose opacities per step lie in different multiples of this: where the opacity changes fast
-// along the ray (a bone shell's ramp crossed in one step) the point samples' midpoint rule is
-// furthest off (docs/classification.md: on the demo at 1.5 voxels 0.34 % RMSE with it, 0.80 %
-// without).
-inline constexpr double kAdaptiveOpacityStep = 0.04;
+// Adaptive classification also refines between two samples on one piece of the table whose
+// opacities per step differ by more than this: where the opacity changes fast along the ray (a
+// bone shell's ramp crossed in one step) the point samples' midpoint rule is furthest off
+// (docs/classification.md).
+inline constexpr float kAdaptiveOpacityChange = 0.02f;
 
 // Transfer function sampled at `size` values over its control-point range; alpha already
 // converted from "per unit distance" to "per sample step".
@@ -39,13 +38,11 @@ struct ClassificationLut {
   // in O(1) for empty-space skipping.
   std::vector<std::uint32_t> opaque_before;
   float last_index = 0.f;  // size - 1, the clamp bound of index()
-  // interval[i]: the control-point interval entry i lies in (by the count of control points at
-  // or below its value), consecutive faint intervals (kFaintPieceOpacity) counted as one.
-  // piece[i]: where adaptive classification refines. The same interval, and the same multiple
-  // of kAdaptiveOpacityStep for the opacity per step; numbered along the entries. Two samples
-  // whose entries have the same piece see the table linear between them (or only the bends of
-  // faint intervals) and opacities within kAdaptiveOpacityStep of each other.
-  std::vector<std::uint16_t> interval;
+  // piece[i]: the control-point interval of the table entry i lies in (by the count of control
+  // points at or below its value), consecutive faint intervals (kFaintPieceOpacity) counted as
+  // one. The table is linear between control points, so two samples whose entries have the same
+  // piece see no bend of it between them, or only bends of a faint one (adaptive classification
+  // refines between samples with different pieces).
   std::vector<std::uint16_t> piece;
   ClassificationLut() = default;
   ClassificationLut(const TransferFunction& tf, double step_mm, int size = 4096);

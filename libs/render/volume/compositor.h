@@ -584,7 +584,7 @@ template <bool Shaded, bool Tinted, class Voxel>
     return parts;
   }
   if (!left_taken) parts.sample = adaptive_half(pc);
-  const int crossed = std::abs(int(lut.interval[i]) - int(lut.interval[lut.index(pv)]));
+  const int crossed = std::abs(int(lut.piece[i]) - int(lut.piece[lut.index(pv)]));
   const int n = crossed > 1 ? 2 * kAdaptiveSubSamples : kAdaptiveSubSamples;
   const float l = s / float(n);
   // The sub-samples at mid_k + (j + 1/2) l d, composited front to back into one colour.
@@ -673,7 +673,7 @@ template <bool Shaded, bool Tinted, class Voxel>
       pc = rgba[pi];  // transparent (an empty brick): not tinted or lit
       left_taken = false;
     }
-    if (piece[i] == ppiece) [[likely]] {
+    if (piece[i] == ppiece && !(std::abs(rgba[i].a - pc.a) > kAdaptiveOpacityChange)) [[likely]] {
       if (!left_taken) [[likely]]
         return run.add(pc, ert);
       left_taken = false;
@@ -728,7 +728,10 @@ template <bool Shaded, bool Tinted, class Voxel>
         // Counted as the one-at-a-time path counts them: where the ray terminates, the samples
         // up to the one whose value settled the terminating sample.
         const std::uint32_t q0 = piece[index[0]], q1 = piece[index[1]], q2 = piece[index[2]], q3 = piece[index[3]];
-        if (pending && !lazy && !left_taken && ((ppiece ^ q0) | (q0 ^ q1) | (q1 ^ q2) | (q2 ^ q3)) == 0) {
+        const float a0 = rgba[index[0]].a, a1 = rgba[index[1]].a, a2 = rgba[index[2]].a, a3 = rgba[index[3]].a;
+        const bool steady = !(std::abs(a0 - pc.a) > kAdaptiveOpacityChange) & !(std::abs(a1 - a0) > kAdaptiveOpacityChange) &
+                            !(std::abs(a2 - a1) > kAdaptiveOpacityChange) & !(std::abs(a3 - a2) > kAdaptiveOpacityChange);
+        if (pending && !lazy && !left_taken && ((ppiece ^ q0) | (q0 ^ q1) | (q1 ^ q2) | (q2 ^ q3)) == 0 && steady) {
           // No pair bends: the pending sample and k..k+2 whole, k+3 pending.
           if (run.add(pc, ert)) {
             classified += 1;

@@ -117,42 +117,6 @@ class PreIntegrationTable {
     return _mm_mul_ps(_mm_add_ps(dp, _mm_sub_ps(inside(cb, xb), inside(cf, xf))), _mm_set1_ps(inv));
   }
 
-  // locate() of four values, lane by lane with the same arithmetic (the same bits): maxps and
-  // minps are the scalar selects, NaN included (maxps returns its second operand).
-  [[gnu::always_inline]] void locate4(__m128 value, TablePoint out[4]) const {
-    __m128 f = _mm_mul_ps(_mm_sub_ps(value, _mm_set1_ps(lo_)), _mm_set1_ps(scale_));
-    f = _mm_min_ps(_mm_max_ps(f, _mm_set1_ps(-kFar)), _mm_set1_ps(kFar));
-    const __m128i cell = _mm_cvttps_epi32(
-        _mm_min_ps(_mm_max_ps(_mm_add_ps(f, _mm_set1_ps(1.f)), _mm_setzero_ps()), _mm_set1_ps(last_cell_)));
-    const __m128 x = _mm_sub_ps(f, _mm_cvtepi32_ps(_mm_sub_epi32(cell, _mm_set1_epi32(1))));
-    alignas(16) std::uint32_t c[4];
-    alignas(16) float xs[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(c), cell);
-    _mm_store_ps(xs, x);
-    for (int l = 0; l < 4; ++l) out[l] = {c[l], xs[l]};
-  }
-
-  // one_minus_exp_neg of four values (y >= 0): the same series below 1/8, above it 1 - exp(-y)
-  // with exp from its Cephes polynomial (relative error ~1e-7).
-  [[gnu::always_inline]] static __m128 one_minus_exp_neg4(__m128 y) {
-    auto c = [](float v) { return _mm_set1_ps(v); };
-    const __m128 series = _mm_mul_ps(
-        y, _mm_sub_ps(c(1.f), _mm_mul_ps(y, _mm_sub_ps(c(0.5f), _mm_mul_ps(y, _mm_sub_ps(c(1.f / 6.f), _mm_mul_ps(y, _mm_sub_ps(c(1.f / 24.f), _mm_mul_ps(y, _mm_sub_ps(c(1.f / 120.f), _mm_mul_ps(y, c(1.f / 720.f))))))))))));
-    // exp(x), x = -y clamped at -87 (2^n stays a normal float): x = n ln2 + r, |r| <= ln2 / 2.
-    const __m128 x = _mm_max_ps(_mm_sub_ps(_mm_setzero_ps(), y), c(-87.f));
-    const __m128i n = _mm_cvtps_epi32(_mm_mul_ps(x, c(1.44269504088896341f)));
-    const __m128 nf = _mm_cvtepi32_ps(n);
-    const __m128 r = _mm_sub_ps(_mm_sub_ps(x, _mm_mul_ps(nf, c(0.693359375f))), _mm_mul_ps(nf, c(-2.12194440e-4f)));
-    __m128 q = _mm_add_ps(_mm_mul_ps(c(1.9875691500e-4f), r), c(1.3981999507e-3f));
-    q = _mm_add_ps(_mm_mul_ps(q, r), c(8.3334519073e-3f));
-    q = _mm_add_ps(_mm_mul_ps(q, r), c(4.1665795894e-2f));
-    q = _mm_add_ps(_mm_mul_ps(q, r), c(1.6666665459e-1f));
-    q = _mm_add_ps(_mm_mul_ps(q, r), c(5.0000001201e-1f));
-    q = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_mul_ps(q, r), r), r), c(1.f));
-    const __m128 e = _mm_mul_ps(q, _mm_castsi128_ps(_mm_slli_epi32(_mm_add_epi32(n, _mm_set1_epi32(127)), 23)));
-    const __m128 small = _mm_cmplt_ps(y, c(0.125f));
-    return _mm_or_ps(_mm_and_ps(small, series), _mm_andnot_ps(small, _mm_sub_ps(c(1.f), e)));
-  }
 #else
   void segment_mean(TablePoint front, TablePoint back, float mean[4]) const {
     const Cell& cf = cells_[front.cell];
@@ -172,15 +136,6 @@ class PreIntegrationTable {
   }
 #endif
 
-  // Four consecutive segments, each of length `length_mm`, the value running linearly from
-  // front to back[0], then back[0] to back[1], ... back[3], composited front to back into one:
-  // colour (not premultiplied) and opacity, as four segment() calls composited would give. One
-  // exponential for the four: with Y_j = length * (tau_0 + ... + tau_j) (tau_j the segments'
-  // mean extinctions), the transmittance through segment j is exp(-Y_j), so the opacity is
-  // F(Y_3) = 1 - exp(-Y_3) and segment j's weight F(Y_j) - F(Y_j-1), its colour the mean of its
-  // colour times extinction over tau_j. Opacity exactly 0 when the table is transparent over
-  // every segment.
-  [[gnu::always_inline]] glm::vec4 stretch4(float front, const float back[4], float length_mm) const;
   glm::vec4 segment(float front, float back, float length_mm) const {
     return segment(locate(front), locate(back), length_mm);
   }
@@ -218,58 +173,6 @@ class PreIntegrationTable {
   std::vector<Cell> cells_;              // size + 1
   std::vector<std::uint32_t> opaque_before_;  // knots before i with extinction > 0
 };
-
-inline glm::vec4 PreIntegrationTable::stretch4(float front, const float back[4], float length_mm) const {
-#if defined(__SSE2__)
-  TablePoint b[4];
-  locate4(_mm_loadu_ps(back), b);
-  const __m128 m0 = segment_mean(locate(front), b[0]), m1 = segment_mean(b[0], b[1]);
-  const __m128 m2 = segment_mean(b[1], b[2]), m3 = segment_mean(b[2], b[3]);
-  // The four extinctions in one vector (lane j: segment j); a mean that is not > 0 (0, or a
-  // rounding below it) adds nothing.
-  const __m128 tau_raw = _mm_movelh_ps(_mm_unpacklo_ps(m0, m1), _mm_unpacklo_ps(m2, m3));
-  const __m128 opaque = _mm_cmpgt_ps(tau_raw, _mm_setzero_ps());
-  const __m128 tau = _mm_and_ps(opaque, tau_raw);
-  // Inclusive prefix sums of tau_j * length across the lanes.
-  __m128 y = _mm_mul_ps(tau, _mm_set1_ps(length_mm));
-  y = _mm_add_ps(y, _mm_castsi128_ps(_mm_slli_si128(_mm_castps_si128(y), 4)));
-  y = _mm_add_ps(y, _mm_castsi128_ps(_mm_slli_si128(_mm_castps_si128(y), 8)));
-  const __m128 f = one_minus_exp_neg4(y);
-  const __m128 w = _mm_max_ps(_mm_sub_ps(f, _mm_castsi128_ps(_mm_slli_si128(_mm_castps_si128(f), 4))), _mm_setzero_ps());
-  // Weight over extinction per segment (0 where transparent), applied to its colour-times-extinction lanes.
-  const __m128 wi = _mm_and_ps(opaque, _mm_div_ps(w, _mm_or_ps(tau, _mm_andnot_ps(opaque, _mm_set1_ps(1.f)))));
-  const __m128 sum = _mm_add_ps(
-      _mm_add_ps(_mm_mul_ps(_mm_shuffle_ps(wi, wi, _MM_SHUFFLE(0, 0, 0, 0)), m0), _mm_mul_ps(_mm_shuffle_ps(wi, wi, _MM_SHUFFLE(1, 1, 1, 1)), m1)),
-      _mm_add_ps(_mm_mul_ps(_mm_shuffle_ps(wi, wi, _MM_SHUFFLE(2, 2, 2, 2)), m2), _mm_mul_ps(_mm_shuffle_ps(wi, wi, _MM_SHUFFLE(3, 3, 3, 3)), m3)));
-  alignas(16) float fl[4], rgb[4];
-  _mm_store_ps(fl, f);
-  const float a = fl[3];
-  if (!(a > 0.f)) return glm::vec4(0.f);
-  _mm_store_ps(rgb, _mm_mul_ps(sum, _mm_set1_ps(1.f / a)));
-  return {rgb[1], rgb[2], rgb[3], a};
-#else
-  float m[4][4];
-  TablePoint f = locate(front);
-  for (int j = 0; j < 4; ++j) {
-    const TablePoint b = locate(back[j]);
-    segment_mean(f, b, m[j]);
-    f = b;
-  }
-  float y = 0.f, before = 0.f, rgb[3] = {0.f, 0.f, 0.f};
-  for (int j = 0; j < 4; ++j) {
-    const float tau = m[j][0] > 0.f ? m[j][0] : 0.f;
-    y += tau * length_mm;
-    const float now = one_minus_exp_neg(y);
-    if (tau > 0.f) {
-      const float wi = std::max(now - before, 0.f) / tau;
-      for (int c = 0; c < 3; ++c) rgb[c] += wi * m[j][c + 1];
-    }
-    before = now;
-  }
-  if (!(before > 0.f)) return glm::vec4(0.f);
-  return {rgb[0] / before, rgb[1] / before, rgb[2] / before, before};
-#endif
-}
 
 // Extinction per mm of an opacity `a` per `unit_mm`; opacities near 1 are capped at a
 // transmittance of 1e-6 per unit (invisible behind it), keeping the integrals finite.

@@ -251,5 +251,52 @@ TEST(ClassificationLut, PiecesMergeTransparentAndFaintIntervals) {
   EXPECT_EQ(coarse.piece[coarse.index(5.f)], coarse.piece[coarse.index(-5.f)]);
 }
 
+// Adaptive classification's sub-samples: four entries composited front to back as samples of a
+// quarter (or an eighth) of the step, against the definition in double: each sub-sample's
+// opacity 1 - (1 - a)^(1/n), colour weighted by the transmittance in front of it. Transparent
+// entries leave everything as it was; eight sub-samples of one entry give the step's opacity.
+TEST(ClassificationLut, SubSamplesCompositeAsTheirDefinition) {
+  TransferFunction tf;
+  tf.points = {{0.0, {0.f, 0.f, 0.f, 0.f}}, {10.0, {1.f, 0.2f, 0.1f, 0.3f}}, {20.0, {0.1f, 1.f, 0.5f, 0.9f}},
+               {30.0, {0.f, 0.f, 1.f, 0.f}}};
+  const ClassificationLut lut(tf, 1.5, 301);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<std::uint32_t> entry(0, 301);  // 301: the NaN entry
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  double worst = 0.0;
+  for (int n = 0; n < 2000; ++n) {
+    const bool eighth = n % 2 == 1;
+    std::uint32_t index[4];
+    for (auto& i : index) i = n % 5 == 0 ? 0u : entry(rng);
+    const float t_in = u(rng);
+    glm::vec3 rgb(u(rng), u(rng), u(rng));
+    float t = t_in;
+    const glm::vec3 rgb_in = rgb;
+    lut.composite_sub4(index, eighth, rgb, t);
+    glm::dvec3 want = glm::dvec3(rgb_in);
+    double tw = t_in;
+    for (const std::uint32_t i : index) {
+      const glm::vec4& c = lut.rgba_step[i];
+      const double a = 1.0 - std::pow(1.0 - double(c.a), eighth ? 0.125 : 0.25);
+      want += tw * a * glm::dvec3(glm::vec3(c));
+      tw *= 1.0 - a;
+    }
+    worst = std::max({worst, std::abs(double(t) - tw), std::abs(double(rgb.r) - want.r), std::abs(double(rgb.g) - want.g),
+                      std::abs(double(rgb.b) - want.b)});
+    if (n % 5 == 0) {
+      EXPECT_EQ(t, t_in);
+      EXPECT_EQ(rgb, rgb_in);
+    }
+  }
+  EXPECT_LT(worst, 2e-6);
+  const std::uint32_t same[4] = {150, 150, 150, 150};  // value 15: 0.6 per mm
+  glm::vec3 rgb(0.f);
+  float t = 1.f;
+  lut.composite_sub4(same, true, rgb, t);
+  lut.composite_sub4(same, true, rgb, t);
+  EXPECT_NEAR(1.f - t, lut.rgba_step[150].a, 2e-6f);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(rgb[c], lut.rgba_step[150][c] * lut.rgba_step[150].a, 2e-6f);
+}
+
 }  // namespace
 }  // namespace rvx
