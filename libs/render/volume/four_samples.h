@@ -46,11 +46,6 @@ struct FourSamples {
     }
   }
 
-  // The four samples' gradients (VolumeSampler::gradients4 at the positions locate4 took).
-  template <class Voxel>
-  [[gnu::always_inline]] void gradients(const VolumeSampler<Voxel>& sampler, glm::vec3 out[4]) const {
-    if constexpr (kFourLaneVoxel<Voxel>) sampler.gradients4(px, py, pz, out);
-  }
 
   // The four samples' colours c lit by their gradients (lanes with opacity 0 left unlit): the
   // gradients in the lanes of gradients4 and the lighting in those of PhongLanes.
@@ -59,7 +54,7 @@ struct FourSamples {
                                     const glm::vec3& dir_world, glm::vec4 c[4]) const {
     if constexpr (kFourLaneVoxel<Voxel>) {
       __m128 gx, gy, gz;
-      sampler.gradients4(px, py, pz, gx, gy, gz);
+      sampler.gradients4(px, py, pz, cells, gx, gy, gz);
       phong.light(gx, gy, gz, dir_world, c);
     }
   }
@@ -77,8 +72,6 @@ struct FourSamples {
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4]) const {}
   template <class Voxel>
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4], float[4]) const {}
-  template <class Voxel>
-  void gradients(const VolumeSampler<Voxel>&, glm::vec3[4]) const {}
   template <class Voxel>
   void light(const VolumeSampler<Voxel>&, const PhongLanes&, const glm::vec3&, glm::vec4[4]) const {}
 };

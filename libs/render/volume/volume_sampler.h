@@ -228,7 +228,7 @@ struct VolumeSampler {
 #endif
 
 #if defined(__SSE2__)
-  // gradient() with its six samples in two four-lane runs (8- and 16-bit voxels, di == 1): each
+  // gradient_sampled() with its six samples in two four-lane runs (8- and 16-bit voxels, di == 1): each
   // lane's position is the scalar one's (p + 1, p - 1, and p + 0, p - 0 on the other axes, which
   // adding +-0 reproduces bit for bit, signed zeros included), located and interpolated with the
   // same arithmetic, so the gradient has the same bits. Shading takes one per lit sample, and the
@@ -250,28 +250,125 @@ struct VolumeSampler {
 #endif
 
 #if defined(__SSE2__)
-  // gradient4 of four positions at once (lane l: the position (px, py, pz)[l]), in six four-lane
-  // runs, one per neighbour (p + x, p - x, p + y, ...), instead of two runs a gradient: each
-  // lane adds the same +-1 and +-0 as gradient4's lanes, so every gradient has gradient4's bits.
-  // The gradients' x, y and z components in lanes (gx, gy, gz).
-  [[gnu::always_inline]] void gradients4(__m128 px, __m128 py, __m128 pz, __m128& gx, __m128& gy, __m128& gz) const
+  // gradient_in_cell of four located samples, one per lane, all interior (the same bits as the
+  // scalar one in each lane): the cell's four voxel rows are loaded four voxels wide (columns -1
+  // .. 2, for the x differences) and the eight rows around them two wide, 12 loads a sample
+  // instead of the 24 voxel pairs and six locates of sampling the six neighbours.
+  [[gnu::always_inline]] void gradients4_in_cells(const Cells4& c, __m128& gx, __m128& gy, __m128& gz) const
     requires kFourLaneVoxel<Voxel>
   {
-    const __m128 one = _mm_set1_ps(1.f), minus = _mm_set1_ps(-1.f), zero = _mm_setzero_ps(),
-                 nzero = _mm_set1_ps(-0.f), half = _mm_set1_ps(0.5f);
-    auto at = [&](__m128 ax, __m128 ay, __m128 az) __attribute__((always_inline)) {
-      return interpolate4(locate4_at(cells, _mm_add_ps(px, ax), _mm_add_ps(py, ay), _mm_add_ps(pz, az)));
+    const std::ptrdiff_t dj = std::ptrdiff_t(cells.stride_y), dk = std::ptrdiff_t(cells.stride_z);
+    const Voxel* const q[4] = {data + c.base[0], data + c.base[1], data + c.base[2], data + c.base[3]};
+    const __m128i zero = _mm_setzero_si128();
+    auto widen_lo = [&](__m128i v) __attribute__((always_inline)) {  // 16-bit lanes 0-3 to floats
+      if constexpr (std::is_same_v<Voxel, std::int16_t>) return _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(v, v), 16));
+      else return _mm_cvtepi32_ps(_mm_unpacklo_epi16(v, zero));
     };
-    gx = _mm_mul_ps(half, _mm_sub_ps(at(one, zero, zero), at(minus, nzero, nzero)));
-    gy = _mm_mul_ps(half, _mm_sub_ps(at(zero, one, zero), at(nzero, minus, nzero)));
-    gz = _mm_mul_ps(half, _mm_sub_ps(at(zero, zero, one), at(nzero, nzero, minus)));
+    auto widen_hi = [&](__m128i v) __attribute__((always_inline)) {  // 16-bit lanes 4-7
+      if constexpr (std::is_same_v<Voxel, std::int16_t>) return _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpackhi_epi16(v, v), 16));
+      else return _mm_cvtepi32_ps(_mm_unpackhi_epi16(v, zero));
+    };
+    // Columns -1, 0, 1, 2 of `row` (an offset from the cell's voxel) in every lane.
+    auto wide = [&](std::ptrdiff_t row, __m128 v[4]) __attribute__((always_inline)) {
+      if constexpr (sizeof(Voxel) == 2) {
+        auto load = [&](int l) __attribute__((always_inline)) {
+          return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q[l] + row - 1));
+        };
+        const __m128i a = _mm_unpacklo_epi16(load(0), load(1)), b = _mm_unpacklo_epi16(load(2), load(3));
+        const __m128i c01 = _mm_unpacklo_epi32(a, b), c23 = _mm_unpackhi_epi32(a, b);  // column-major, 4 lanes each
+        v[0] = widen_lo(c01), v[1] = widen_hi(c01), v[2] = widen_lo(c23), v[3] = widen_hi(c23);
+      } else {
+        auto load = [&](int l) __attribute__((always_inline)) {
+          std::int32_t x;
+          std::memcpy(&x, q[l] + row - 1, 4);
+          return _mm_cvtsi32_si128(x);
+        };
+        const __m128i a = _mm_unpacklo_epi8(load(0), load(1)), b = _mm_unpacklo_epi8(load(2), load(3));
+        const __m128i t = _mm_unpacklo_epi16(a, b);  // column-major bytes
+        const __m128i lo = _mm_unpacklo_epi8(t, zero), hi = _mm_unpackhi_epi8(t, zero);
+        v[0] = widen_lo(lo), v[1] = widen_hi(lo), v[2] = widen_lo(hi), v[3] = widen_hi(hi);
+      }
+    };
+    // Columns 0, 1 of `row` (as interpolate4 loads a corner pair).
+    auto pair = [&](std::ptrdiff_t row, __m128& v0, __m128& v1) __attribute__((always_inline)) {
+      using Pair = std::conditional_t<sizeof(Voxel) == 1, std::uint16_t, std::uint32_t>;
+      auto load = [&](int l) __attribute__((always_inline)) {
+        Pair x;
+        std::memcpy(&x, q[l] + row, sizeof(Pair));
+        return int(x);
+      };
+      const __m128i v = _mm_setr_epi32(load(0), load(1), load(2), load(3));
+      __m128i lo, hi;
+      if constexpr (std::is_same_v<Voxel, std::uint8_t>) {
+        lo = _mm_and_si128(v, _mm_set1_epi32(0xff));
+        hi = _mm_srli_epi32(v, 8);
+      } else if constexpr (std::is_same_v<Voxel, std::uint16_t>) {
+        lo = _mm_and_si128(v, _mm_set1_epi32(0xffff));
+        hi = _mm_srli_epi32(v, 16);
+      } else {
+        lo = _mm_srai_epi32(_mm_slli_epi32(v, 16), 16);
+        hi = _mm_srai_epi32(v, 16);
+      }
+      v0 = _mm_cvtepi32_ps(lo), v1 = _mm_cvtepi32_ps(hi);
+    };
+    auto lerp = [](__m128 a, __m128 b, __m128 f) __attribute__((always_inline)) {
+      return _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(b, a), f));
+    };
+    __m128 w[4];
+    __m128 m00, c00, p00, m10, c10, p10, m01, c01, p01, m11, c11, p11;
+    wide(0, w), m00 = lerp(w[0], w[1], c.fx), c00 = lerp(w[1], w[2], c.fx), p00 = lerp(w[2], w[3], c.fx);
+    wide(dj, w), m10 = lerp(w[0], w[1], c.fx), c10 = lerp(w[1], w[2], c.fx), p10 = lerp(w[2], w[3], c.fx);
+    wide(dk, w), m01 = lerp(w[0], w[1], c.fx), c01 = lerp(w[1], w[2], c.fx), p01 = lerp(w[2], w[3], c.fx);
+    wide(dj + dk, w), m11 = lerp(w[0], w[1], c.fx), c11 = lerp(w[1], w[2], c.fx), p11 = lerp(w[2], w[3], c.fx);
+    auto row = [&](std::ptrdiff_t r) __attribute__((always_inline)) {
+      __m128 v0, v1;
+      pair(r, v0, v1);
+      return lerp(v0, v1, c.fx);
+    };
+    const __m128 ym0 = row(-dj), yp0 = row(2 * dj), ym1 = row(dk - dj), yp1 = row(2 * dj + dk);
+    const __m128 zm0 = row(-dk), zm1 = row(dj - dk), zp0 = row(2 * dk), zp1 = row(dj + 2 * dk);
+    auto cell = [&](__m128 a00, __m128 a10, __m128 a01, __m128 a11) __attribute__((always_inline)) {
+      return lerp(lerp(a00, a10, c.fy), lerp(a01, a11, c.fy), c.fz);
+    };
+    const __m128 half = _mm_set1_ps(0.5f);
+    gx = _mm_mul_ps(half, _mm_sub_ps(cell(p00, p10, p01, p11), cell(m00, m10, m01, m11)));
+    gy = _mm_mul_ps(half, _mm_sub_ps(cell(c10, yp0, c11, yp1), cell(ym0, c00, ym1, c01)));
+    gz = _mm_mul_ps(half, _mm_sub_ps(cell(c01, c11, zp0, zp1), cell(zm0, zm1, c00, c10)));
   }
-  // The same, one gradient per sample.
-  [[gnu::always_inline]] void gradients4(__m128 px, __m128 py, __m128 pz, glm::vec3 out[4]) const
+
+  // gradient() of four samples at positions (px, py, pz) located as `c` (locate4_at of them),
+  // their x, y and z components in lanes: gradients4_in_cells where all four are interior (nearly
+  // always), else each lane by gradient().
+  [[gnu::always_inline]] void gradients4(__m128 px, __m128 py, __m128 pz, const Cells4& c, __m128& gx, __m128& gy,
+                                         __m128& gz) const
+    requires kFourLaneVoxel<Voxel>
+  {
+    // Interior cells are those of positions in [1, n - 2) on every axis (no clamping there).
+    auto inside = [](__m128 x, int n) __attribute__((always_inline)) {
+      return _mm_and_ps(_mm_cmpge_ps(x, _mm_set1_ps(1.f)), _mm_cmplt_ps(x, _mm_set1_ps(float(n - 2))));
+    };
+    const __m128 all = _mm_and_ps(_mm_and_ps(inside(px, cells.nx), inside(py, cells.ny)), inside(pz, cells.nz));
+    if (_mm_movemask_ps(all) == 0xf) [[likely]] {
+      gradients4_in_cells(c, gx, gy, gz);
+      return;
+    }
+    alignas(16) float x[4], y[4], z[4];
+    _mm_store_ps(x, px);
+    _mm_store_ps(y, py);
+    _mm_store_ps(z, pz);
+    alignas(16) float g[3][4];
+    for (int l = 0; l < 4; ++l) {
+      const glm::vec3 v = gradient(glm::vec3(x[l], y[l], z[l]));
+      g[0][l] = v.x, g[1][l] = v.y, g[2][l] = v.z;
+    }
+    gx = _mm_load_ps(g[0]), gy = _mm_load_ps(g[1]), gz = _mm_load_ps(g[2]);
+  }
+  // The same, one gradient per sample (positions only).
+  void gradients4(__m128 px, __m128 py, __m128 pz, glm::vec3 out[4]) const
     requires kFourLaneVoxel<Voxel>
   {
     __m128 x, y, z;
-    gradients4(px, py, pz, x, y, z);
+    gradients4(px, py, pz, locate4_at(cells, px, py, pz), x, y, z);
     alignas(16) float gx[4], gy[4], gz[4];
     _mm_store_ps(gx, x);
     _mm_store_ps(gy, y);
@@ -283,13 +380,57 @@ struct VolumeSampler {
   // Value at continuous index p; clamped to the edge voxels outside [0, n-1].
   float sample(const glm::vec3& p) const { return interpolate(cells.locate(p)); }
 
-  // Central differences of the interpolated field, one voxel either side, per index unit.
+  // Central differences of the interpolated field, one voxel either side, per index unit. In an
+  // interior cell (one voxel inside every face) each neighbour's value is the trilinear value of
+  // the neighbouring cell with the sample's own fractions (gradient_in_cell: the same field
+  // values, with the neighbours' rows shared); elsewhere the six neighbours are sampled, clamped.
   glm::vec3 gradient(const glm::vec3& p) const {
+    const SampleCell c = cells.locate(p);
+    if (interior(c)) [[likely]]
+      return gradient_in_cell(c);
 #if defined(__SSE2__)
     if constexpr (kFourLaneVoxel<Voxel>)
       if (cells.di == 1 && cells.offsets32) return gradient4(p);
 #endif
-    return gradient_scalar(p);
+    return gradient_sampled(p);
+  }
+  // The reference gradient() is tested against: the interior formula, or the six samples one at
+  // a time.
+  glm::vec3 gradient_scalar(const glm::vec3& p) const {
+    const SampleCell c = cells.locate(p);
+    return interior(c) ? gradient_in_cell(c) : gradient_sampled(p);
+  }
+
+  // 1 <= i <= nx - 3 and so on: every voxel gradient_in_cell reads exists, none clamped (and
+  // then the six sampled neighbours' cells are this one's shifted by one, with the same
+  // fractions up to the rounding of p +- 1).
+  bool interior(const SampleCell& c) const {
+    return c.i >= 1 && c.i <= cells.nx - 3 && c.j >= 1 && c.j <= cells.ny - 3 && c.k >= 1 && c.k <= cells.nz - 3;
+  }
+  // The gradient in an interior cell: f(cell shifted by one along an axis) with the cell's
+  // fractions (interpolate()'s arithmetic, in its order), differenced. The x-lerps of the cell's
+  // own four rows serve the y and z neighbours too.
+  glm::vec3 gradient_in_cell(const SampleCell& c) const {
+    const std::ptrdiff_t dj = std::ptrdiff_t(cells.stride_y), dk = std::ptrdiff_t(cells.stride_z);
+    const std::ptrdiff_t di = std::ptrdiff_t(cells.di);
+    const Voxel* b = data + c.base;
+    auto lerp = [](float a, float v, float f) { return a + (v - a) * f; };
+    // Row r (an offset from the cell's voxel) lerped in x from column `col`.
+    auto lx = [&](std::ptrdiff_t r, std::ptrdiff_t col) {
+      return lerp(float(b[r + col * di]), float(b[r + (col + 1) * di]), c.fx);
+    };
+    const float m00 = lx(0, -1), c00 = lx(0, 0), p00 = lx(0, 1);
+    const float m10 = lx(dj, -1), c10 = lx(dj, 0), p10 = lx(dj, 1);
+    const float m01 = lx(dk, -1), c01 = lx(dk, 0), p01 = lx(dk, 1);
+    const float m11 = lx(dj + dk, -1), c11 = lx(dj + dk, 0), p11 = lx(dj + dk, 1);
+    const float ym0 = lx(-dj, 0), yp0 = lx(2 * dj, 0), ym1 = lx(dk - dj, 0), yp1 = lx(2 * dj + dk, 0);
+    const float zm0 = lx(-dk, 0), zm1 = lx(dj - dk, 0), zp0 = lx(2 * dk, 0), zp1 = lx(dj + 2 * dk, 0);
+    auto cell = [&](float a00, float a10, float a01, float a11) {
+      return lerp(lerp(a00, a10, c.fy), lerp(a01, a11, c.fy), c.fz);
+    };
+    return 0.5f * glm::vec3(cell(p00, p10, p01, p11) - cell(m00, m10, m01, m11),
+                            cell(c10, yp0, c11, yp1) - cell(ym0, c00, ym1, c01),
+                            cell(c01, c11, zp0, zp1) - cell(zm0, zm1, c00, c10));
   }
   // interpolate() of three located samples, in the lanes of interpolate4 where it applies (the
   // same bits; lane 3 repeats lane 2), else one at a time.
@@ -313,8 +454,9 @@ struct VolumeSampler {
     out[1] = interpolate(c2);
     out[2] = interpolate(c3);
   }
-  // The six samples one at a time: the reference gradient4 is tested against.
-  glm::vec3 gradient_scalar(const glm::vec3& p) const {
+  // The six samples one at a time (cells outside the interior): the reference gradient4 is
+  // tested against.
+  glm::vec3 gradient_sampled(const glm::vec3& p) const {
     return 0.5f * glm::vec3(sample(p + glm::vec3(1, 0, 0)) - sample(p - glm::vec3(1, 0, 0)),
                             sample(p + glm::vec3(0, 1, 0)) - sample(p - glm::vec3(0, 1, 0)),
                             sample(p + glm::vec3(0, 0, 1)) - sample(p - glm::vec3(0, 0, 1)));

@@ -172,8 +172,10 @@ TEST(VolumeSampler, ThreeSamplesAgreeBitwiseWithScalar) {
     }
 }
 
-// The four-lane gradient (shading) against the six scalar samples, bit for bit, for every
-// four-lane voxel type, at positions inside, on the faces (signed zeros) and outside (clamped).
+// The gradients (shading) against their scalar references, bit for bit, for every four-lane
+// voxel type, at positions inside, on the faces (signed zeros) and outside (clamped): gradient()
+// and the four lanes against gradient_scalar(), the two-run gradient4 against the six samples
+// (gradient_sampled, the formula outside interior cells).
 TEST(VolumeSampler, FourLaneGradientAgreesBitwiseWithScalar) {
   std::mt19937 rng(11);
   auto bits = [](const glm::vec3& g) {
@@ -181,17 +183,26 @@ TEST(VolumeSampler, FourLaneGradientAgreesBitwiseWithScalar) {
     std::memcpy(b, &g, sizeof b);
     return std::vector<std::uint32_t>(b, b + 3);
   };
-  for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(9, 1, 4), glm::ivec3(5, 6, 1)})
+  for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(9, 1, 4), glm::ivec3(5, 6, 1),
+                                glm::ivec3(13, 11, 9), glm::ivec3(4, 4, 4)})
     for (int type = 0; type < 3; ++type) {
       const Volume volume = four_lane_type(u8_volume(dims, rng), type);
       auto check = [&](const auto& sampler) {
         std::uniform_real_distribution<float> u(-0.3f, 1.3f);
         const float corner[] = {-0.f, 0.f, 1.f};
         glm::vec3 group[4];
+        int interior = 0;
         for (int i = 0; i < 3000; ++i) {
           glm::vec3 p(u(rng) * float(dims.x), u(rng) * float(dims.y), u(rng) * float(dims.z));
           if (i < 27) p = glm::vec3(corner[i % 3], corner[(i / 3) % 3], corner[i / 9]);
-          ASSERT_EQ(bits(sampler.gradient4(p)), bits(sampler.gradient_scalar(p)))
+          if (i >= 27 && i < 1500) {  // interior cells: positions in [1, n - 2)
+            const glm::vec3 f(u(rng), u(rng), u(rng));
+            p = glm::vec3(1.f) + glm::clamp(f, 0.f, 0.999f) * glm::max(glm::vec3(dims) - 3.f, 0.f);
+          }
+          interior += sampler.interior(sampler.cells.locate(p)) ? 1 : 0;
+          ASSERT_EQ(bits(sampler.gradient(p)), bits(sampler.gradient_scalar(p)))
+              << "type " << type << " at " << p.x << "," << p.y << "," << p.z;
+          ASSERT_EQ(bits(sampler.gradient4(p)), bits(sampler.gradient_sampled(p)))
               << "type " << type << " at " << p.x << "," << p.y << "," << p.z;
           // Four at once (the shaded four-sample step): each lane the scalar gradient's bits.
           group[i % 4] = p;
@@ -204,6 +215,9 @@ TEST(VolumeSampler, FourLaneGradientAgreesBitwiseWithScalar) {
               ASSERT_EQ(bits(g[l]), bits(sampler.gradient_scalar(group[l]))) << "type " << type << " lane " << l;
           }
         }
+        if (dims == glm::ivec3(13, 11, 9)) {
+          EXPECT_GT(interior, 1400);
+        }
       };
       if (type == 0) check(VolumeSampler<std::uint8_t>(volume));
       if (type == 1) check(VolumeSampler<std::int16_t>(volume));
@@ -211,6 +225,37 @@ TEST(VolumeSampler, FourLaneGradientAgreesBitwiseWithScalar) {
     }
 }
 #endif
+
+// In interior cells the gradient takes the neighbours' values from the shifted cells with the
+// sample's own fractions: the same field values as sampling p +- 1 but for the rounding of
+// p +- 1 (a few ulps of the interpolation weights), so within that of the sampled gradient
+// (every voxel type, float too; `scale` the voxels' magnitude).
+TEST(VolumeSampler, InteriorGradientIsTheSampledOneUpToRounding) {
+  std::mt19937 rng(12);
+  const glm::ivec3 dims(12, 10, 9);
+  const Volume base = u8_volume(dims, rng);
+  for (int type = 0; type < 4; ++type) {
+    const Volume volume = type < 3 ? four_lane_type(base, type) : as_float(base);
+    const float scale = type == 1 ? 32000.f : type == 2 ? 65535.f : 255.f;
+    auto check = [&](const auto& sampler) {
+      std::uniform_real_distribution<float> u(0.f, 1.f);
+      int interior = 0;
+      for (int i = 0; i < 2000; ++i) {
+        const glm::vec3 p(1.f + u(rng) * float(dims.x - 3), 1.f + u(rng) * float(dims.y - 3), 1.f + u(rng) * float(dims.z - 3));
+        const SampleCell c = sampler.cells.locate(p);
+        if (!sampler.interior(c)) continue;
+        ++interior;
+        const glm::vec3 a = sampler.gradient_in_cell(c), b = sampler.gradient_sampled(p);
+        for (int axis = 0; axis < 3; ++axis) ASSERT_NEAR(a[axis], b[axis], 2e-6f * scale) << "type " << type << " axis " << axis;
+      }
+      EXPECT_GT(interior, 1900);
+    };
+    if (type == 0) check(VolumeSampler<std::uint8_t>(volume));
+    if (type == 1) check(VolumeSampler<std::int16_t>(volume));
+    if (type == 2) check(VolumeSampler<std::uint16_t>(volume));
+    if (type == 3) check(VolumeSampler<float>(volume));
+  }
+}
 
 TEST(ClassificationLut, IndexRoundsAndClampsToTheTable) {
   TransferFunction tf;
