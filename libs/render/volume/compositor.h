@@ -468,25 +468,16 @@ struct HitFreeRun {
         int l = 0;
         if constexpr (Shaded) {
           glm::vec4 c[4];
-          int opaque = 0;
+          int lit = 0;
           for (int j = 0; j < 4; ++j) {
             c[j] = model.lut->rgba_step[index[j]];
             if constexpr (Tinted) c[j] = beams.apply(c[j]);
-            opaque += c[j].a > 0.f ? 1 : 0;
+            lit += c[j].a > 0.f ? 1 : 0;
           }
-          // The lit ones lit in four lanes (PhongLanes: lit_by's bits in each).
-          if (opaque >= 3) {
-            // Most of the four are lit: their gradients in six four-lane runs (gradients4, the
-            // same bits) rather than two runs each.
-            four_samples.light(sampler, phong4, dir_world, c);
-          } else if (opaque > 0) {
-            glm::vec3 g[4]{};
-            for (int j = 0; j < 4; ++j) {
-              const float mid = (t0 + float(k + j) * s) + 0.5f * s;  // as locate4 places lane j
-              if (c[j].a > 0.f) g[j] = sampler.gradient(o + mid * d);
-            }
-            phong4.light(g, dir_world, c);
-          }
+          // Any lit: the four gradients and the lighting in four lanes (gradients4, PhongLanes:
+          // the scalar bits in each; transparent lanes stay unlit). One lit sample of four
+          // already costs about what its gradient alone costs one at a time.
+          if (lit > 0) four_samples.light(sampler, phong4, dir_world, c);
           while (l < 4 && !r.run.add(c[l], ert)) ++l;
         } else if constexpr (Tinted) {
           while (l < 4 && !r.run.add(beams.apply(model.lut->rgba_step[index[l]]), ert)) ++l;
