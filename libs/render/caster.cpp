@@ -103,6 +103,27 @@ void set_beam_highlighting(const Scene& scene, Frame& frame) {
   if (frame.face_normals.empty()) set_face_normals(frame);
 }
 
+// The octants of the rays' index-space directions (bit o as in EmptySpaceMap::octant), for the
+// octant distances the skips use. A perspective ray's direction is a positive multiple of a
+// linear function of the pixel position, so each component's sign over the image is bounded by
+// its signs at the image's corners. A ray whose octant is missed anyway (rounding at a sign
+// change) skips by the cube distances: only slower.
+unsigned ray_octants(const View& view, const glm::dmat4& world_to_index) {
+  const glm::dmat3 m(world_to_index);
+  unsigned up = 0, down = 0;  // per axis: some ray goes up / not up
+  for (int corner = 0; corner < 4; ++corner) {
+    const glm::dvec3 d = m * view.ray(corner & 1 ? view.width : 0, corner & 2 ? view.height : 0).dir;
+    for (int a = 0; a < 3; ++a) (d[a] > 0.0 ? up : down) |= 1u << a;
+  }
+  unsigned mask = 0;
+  for (int o = 0; o < 8; ++o) {
+    bool fits = true;
+    for (int a = 0; a < 3; ++a) fits = fits && ((o >> a & 1) ? up : down) >> a & 1u;
+    if (fits) mask |= 1u << o;
+  }
+  return mask;
+}
+
 // Entry and exit of the ray in the volume's index-space box, slab method.
 VolumeSpan volume_span(const Frame& f, const Ray& ray) {
   VolumeSpan span;
@@ -331,6 +352,8 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
                                          scene.labels ? &frame.label_classes : nullptr);
       stats.bricks_ms = ess.last_bricks_ms;
       stats.occupancy_ms = ess.last_map_ms;
+      if (settings.empty_space_skipping)
+        stats.occupancy_ms += ess.prepare_octants(ray_octants(frame.view, frame.world_to_index));
       frame.ess_view = view_of(map);
       if (settings.empty_space_skipping) frame.params.ess = &frame.ess_view;
       if (frame.params.adaptive) frame.params.adaptive_bricks = &frame.ess_view;

@@ -12,5 +12,6 @@ FrameCache& FrameCache::operator=(FrameCache&&) noexcept = default;
 void FrameCache::invalidate_volume() { parts_->empty_space.invalidate(); }
 int FrameCache::brick_builds() const { return parts_->empty_space.brick_builds; }
 int FrameCache::occupancy_builds() const { return parts_->empty_space.map_builds; }
+int FrameCache::octant_builds() const { return parts_->empty_space.octant_builds; }
 
 }  // namespace rvx

@@ -23,6 +23,7 @@ class FrameCache {
   // How often the empty-space bricks and their occupancy were (re)built: what a view keeps.
   int brick_builds() const;
   int occupancy_builds() const;
+  int octant_builds() const;  // octant distances built (one per octant of ray directions a view needed)
 
   struct Parts;
   Parts& parts() { return *parts_; }

@@ -340,7 +340,7 @@ inline bool terminates(RayAccumulator& acc, const CompositeParams& p) {
 // Empty-space skip from segment k, whose sample lies in an empty brick (`cell`, at distance
 // `dist`): the last segment that is certainly empty too, as far as the bricks and the next hit
 // allow. Segment m is skipped when its midpoint t0 + (m + 0.5) s lies before the exit of the
-// empty cube around the brick (itself pulled in by 0.01 voxel, which covers the float rounding
+// empty cube around the brick, or of the empty box ahead of it by the ray's octant (itself pulled in by 0.01 voxel, which covers the float rounding
 // of sample positions) less kExitSlack segments (covering the rounding of the segment index
 // here), and when it ends one segment before the next hit (the slack there keeps a hit out of
 // a skipped segment whatever the float rounding of the segment ends: a hit's segment must be
@@ -454,7 +454,7 @@ struct HitFreeRun {
           // find an empty brick where a ray crosses air or transparent tissue, and then the
           // four samples are never needed.
           const SampleCell cell0 = cells.locate(o + ((t0 + float(k) * s) + 0.5f * s) * d);
-          if (const std::uint8_t dist = ess->distance_of(cell0)) {
+          if (const std::uint8_t dist = ess->distance_of(cell0, seg.exits)) {
             r.k = skip_empty_bricks(seg, cell0, dist, k, double(next_hit_t), counts.skipped) + 1;
             return true;
           }
@@ -506,7 +506,7 @@ struct HitFreeRun {
     if (ess) {
       if (r.unchecked > 0) {
         --r.unchecked;
-      } else if (const std::uint8_t dist = ess->distance_of(cell)) {
+      } else if (const std::uint8_t dist = ess->distance_of(cell, seg.exits)) {
         r.k = skip_empty_bricks(seg, cell, dist, k, double(next_hit_t), counts.skipped) + 1;
         return true;
       } else {
@@ -699,7 +699,7 @@ template <bool Shaded, bool Tinted, class Voxel>
       if (four && unchecked == 0 && k + 4 < segments && next_hit_t >= (t0 + float(k + 3) * s) + s) {
         if (ess) {
           const SampleCell cell0 = cells.locate(mid_of(k));
-          if (const std::uint8_t dist = ess->distance_of(cell0)) {
+          if (const std::uint8_t dist = ess->distance_of(cell0, seg.exits)) {
             if (skip(cell0, dist)) {
               k = pk;
               stopped = true;
@@ -760,7 +760,7 @@ template <bool Shaded, bool Tinted, class Voxel>
     if (ess) {
       if (unchecked > 0) {
         --unchecked;
-      } else if (const std::uint8_t dist = ess->distance_of(cell)) {
+      } else if (const std::uint8_t dist = ess->distance_of(cell, seg.exits)) {
         if (skip(cell, dist)) {
           k = pk;
           stopped = true;
@@ -840,7 +840,7 @@ template <class Model>
   const SampleCell cell = sampler.cells.locate(pos);
   const bool hit_here = hits.more() && hits.hits[hits.next].t < seg_end;
   glm::vec4 c(0.f);
-  if (const std::uint8_t dist = p.ess ? p.ess->distance_of(cell) : 0) {
+  if (const std::uint8_t dist = p.ess ? p.ess->distance_of(cell, seg.exits) : 0) {
     // No hit, no opacity: the accumulator and the termination test are unchanged.
     if (!hit_here) return {skip_empty_bricks(seg, cell, dist, k, double(hits.next_t()), counts.skipped), false};
     ++counts.skipped;
@@ -919,7 +919,7 @@ StepEnd composite_preintegrated(const Model& model, const Segments& seg, const C
     if (ess) {
       if (unchecked > 0) {
         --unchecked;
-      } else if (const std::uint8_t dist = ess->distance_of(front_cell)) {
+      } else if (const std::uint8_t dist = ess->distance_of(front_cell, seg.exits)) {
         // Segments k..m end by boundary(m + 1) <= min(exit, next hit), one segment of slack
         // for rounding (the brick exit is pulled in by 0.01 voxel already); an exit at
         // infinity, where the cube reaches a face of the volume, ends at the last segment.

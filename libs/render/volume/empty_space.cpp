@@ -355,6 +355,78 @@ void fill_distance(EmptySpaceMap& m, const std::vector<std::uint64_t>& covered, 
   pass(false);
 }
 
+}  // namespace
+
+// One pass from the octant's far corner (storage order reversed on the axes the octant goes up):
+// a brick's distance is 0 when occupied, else 1 + the least of its (up to) 7 neighbours ahead,
+// b + e with e in {0, sign}^3 less 0. A shortest chessboard path to an occupied brick ahead
+// stays ahead (each step one of these), so this is the distance of the definition. Per row, the
+// 3 rows ahead (y, z, both) are folded 16 bricks at a time, then x's neighbour (x + sign,
+// in the folded rows and in the row itself) as in fill_distance.
+std::vector<std::uint8_t> octant_distances(const EmptySpaceMap& m, int octant) {
+  const glm::ivec3 c = m.count;
+  const std::size_t cx = std::size_t(c.x), rows = std::size_t(c.y) * std::size_t(c.z);
+  std::vector<std::uint8_t> out(cx * rows);
+  const std::uint8_t* occ = m.distance.data();
+  for (std::size_t b = 0; b < out.size(); ++b) out[b] = occ[b] == 0 ? 0 : 255;
+  if (m.empty_bricks == out.size()) return out;  // nothing occupied: every distance saturates
+  const bool up_x = octant & 1, up_y = octant & 2, up_z = octant & 4;
+  // v: the folded rows, with a 255 either side so that x - 1 and x + 1 always exist.
+  std::vector<std::uint8_t> v(cx + 2, 255);
+  for (int zs = 0; zs < c.z; ++zs) {
+    const int z = up_z ? c.z - 1 - zs : zs, zn = up_z ? z + 1 : z - 1;
+    for (int ys = 0; ys < c.y; ++ys) {
+      const int y = up_y ? c.y - 1 - ys : ys, yn = up_y ? y + 1 : y - 1;
+      auto row_at = [&](int zz, int yy) { return out.data() + (std::size_t(zz) * std::size_t(c.y) + std::size_t(yy)) * cx; };
+      std::uint8_t* row = row_at(z, y);
+      const std::uint8_t* ahead[3];
+      int na = 0;
+      const bool has_y = yn >= 0 && yn < c.y, has_z = zn >= 0 && zn < c.z;
+      if (has_y) ahead[na++] = row_at(z, yn);
+      if (has_z) ahead[na++] = row_at(zn, y);
+      if (has_y && has_z) ahead[na++] = row_at(zn, yn);
+      if (na > 0) {
+        std::uint8_t* vm = v.data() + 1;
+        std::size_t x = 0;
+#if defined(__SSE2__)
+        for (; x + 16 <= cx; x += 16) {
+          __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ahead[0] + x));
+          for (int i = 1; i < na; ++i) a = _mm_min_epu8(a, _mm_loadu_si128(reinterpret_cast<const __m128i*>(ahead[i] + x)));
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(vm + x), a);
+        }
+#endif
+        for (; x < cx; ++x) {
+          std::uint8_t a = ahead[0][x];
+          for (int i = 1; i < na; ++i) a = std::min(a, ahead[i][x]);
+          vm[x] = a;
+        }
+        // The neighbour ahead in x: vm[x + 1] going up, vm[x - 1] going down (v's 255 at the ends).
+        const std::uint8_t* side = up_x ? v.data() + 2 : v.data();
+        x = 0;
+#if defined(__SSE2__)
+        const __m128i one = _mm_set1_epi8(1);
+        for (; x + 16 <= cx; x += 16) {
+          const __m128i h = _mm_min_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(vm + x)),
+                                         _mm_loadu_si128(reinterpret_cast<const __m128i*>(side + x)));
+          __m128i* o = reinterpret_cast<__m128i*>(row + x);
+          _mm_storeu_si128(o, _mm_min_epu8(_mm_loadu_si128(o), _mm_adds_epu8(h, one)));
+        }
+#endif
+        for (; x < cx; ++x) {
+          const int h = std::min(vm[x], side[x]);
+          row[x] = std::uint8_t(std::min(int(row[x]), std::min(h + 1, 255)));
+        }
+      }
+      // The neighbour ahead in the row itself: a scan from the row's far end.
+      if (up_x) scan_backward(row, cx);
+      else scan_forward(row, cx);
+    }
+  }
+  return out;
+}
+
+namespace {
+
 #if defined(__SSE2__)
 // Which of four bricks ClassificationLut::transparent calls not transparent, as the low 4 bits
 // (bit i: brick i), from the same float operations in the same order, lane by lane: std::max(a,
@@ -617,6 +689,18 @@ const EmptySpaceMap& EmptySpaceCache::get(const Volume& volume, const LabelVolum
     ++map_builds;
   }
   return map_;
+}
+
+double EmptySpaceCache::prepare_octants(unsigned mask) {
+  if (!have_map_) return 0.0;
+  int todo[8], n = 0;
+  for (int o = 0; o < 8; ++o)
+    if ((mask >> o & 1u) && map_.octant[o].empty()) todo[n++] = o;
+  if (n == 0) return 0.0;
+  const auto start = Clock::now();
+  tbb::parallel_for(0, n, [&](int i) { map_.octant[todo[i]] = octant_distances(map_, todo[i]); });
+  octant_builds += n;
+  return ms_since(start);
 }
 
 }  // namespace rvx

@@ -59,7 +59,20 @@ struct EmptySpaceMap {
   // every brick within distance - 1 is empty too, so a ray can jump that whole cube at once.
   std::vector<std::uint8_t> distance;
   std::size_t empty_bricks = 0;
+  // Per octant of ray directions (bit a set: the ray goes up axis a; down or along it: clear),
+  // the chessboard distance to the nearest occupied brick in that octant ahead (0: occupied,
+  // capped at 255): every brick of the box from b to b + sign (distance - 1) on each axis is
+  // empty. A ray of that octant leaves the box by the same faces ahead as the cube of
+  // `distance`, which the box contains: never a shorter skip, and a much longer one where the
+  // nearest occupied brick lies behind or beside the ray (one leaving the skull, one skimming
+  // the holder). Built for the octants a view needs (EmptySpaceCache::prepare_octants); empty
+  // otherwise, and a ray then uses `distance`.
+  std::vector<std::uint8_t> octant[8];
 };
+
+// The octant distances of `m` (EmptySpaceMap::octant[octant]) from its occupancy (distance 0):
+// one pass from the far corner of the octant, each brick from its 7 neighbours ahead.
+std::vector<std::uint8_t> octant_distances(const EmptySpaceMap& m, int octant);
 
 EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut);
 // build_minmax_bricks(volume, nullptr) and classify_bricks(them, lut) in one pass over the voxels:
@@ -78,8 +91,13 @@ class EmptySpaceCache {
   // Forgets the bricks: for voxels edited in place (the fingerprint samples 4,096 voxels, so a
   // small edit may go unnoticed).
   void invalidate() { bricks_ = {}; have_map_ = false; }
-  int brick_builds = 0;  // how often the min/max bricks were (re)built
-  int map_builds = 0;    // how often the occupancy was (re)computed
+  // Builds the octant distances of the map get() returned for the octants in `mask` (bit o:
+  // EmptySpaceMap::octant[o]) that it lacks, in parallel; they are kept until the map changes.
+  // Returns the milliseconds spent (0 when all were there).
+  double prepare_octants(unsigned mask);
+  int brick_builds = 0;   // how often the min/max bricks were (re)built
+  int map_builds = 0;     // how often the occupancy was (re)computed
+  int octant_builds = 0;  // how many octant distances were built
   // What the last get() spent on each (0 when it reused them).
   double last_bricks_ms = 0.0, last_map_ms = 0.0;
 
@@ -95,6 +113,7 @@ class EmptySpaceCache {
 // that face is inside the volume. Set once per ray, so that a brick exit has no branch on the
 // ray's direction.
 struct BrickExits {
+  const std::uint8_t* distance;  // the ray's octant distances (EmptySpaceMap::octant), else the cube's
   double o[3], inv_d[3];
   double margin[3];  // -margin going up the axis, +margin going down (see EmptySpaceView::exit_t)
   int ahead[3];      // 1 up the axis (the face after brick b + r), 0 down (the face of brick b - r)
@@ -105,6 +124,7 @@ struct BrickExits {
 // What the per-sample loop reads.
 struct EmptySpaceView {
   const std::uint8_t* distance = nullptr;
+  const std::uint8_t* octant[8] = {};  // null where not built
   int cx = 0, cy = 0, cz = 0;
 
   std::size_t brick_of(const SampleCell& c) const {
@@ -114,12 +134,17 @@ struct EmptySpaceView {
   // 0: the cell's brick is occupied; else its distance (see EmptySpaceMap::distance).
   std::uint8_t distance_of(const SampleCell& c) const { return distance[brick_of(c)]; }
   bool empty(const SampleCell& c) const { return distance_of(c) != 0; }
+  // The same for a ray's skips: 0 where distance_of is 0, else the distance exit_t takes for the
+  // ray's octant (at least distance_of).
+  std::uint8_t distance_of(const SampleCell& c, const BrickExits& e) const { return e.distance[brick_of(c)]; }
 
   // The exits of p(t) = o + t d (index space); inv_d: 1 / d.
   BrickExits exits(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& inv_d) const {
     constexpr double margin = 0.01;
     BrickExits e;
     const int n[3] = {cx, cy, cz};
+    const int o8 = (d.x > 0.0 ? 1 : 0) | (d.y > 0.0 ? 2 : 0) | (d.z > 0.0 ? 4 : 0);
+    e.distance = octant[o8] ? octant[o8] : distance;
     for (int a = 0; a < 3; ++a) {
       e.o[a] = o[a];
       e.inv_d[a] = inv_d[a];
@@ -135,7 +160,8 @@ struct EmptySpaceView {
 
   // A ray parameter before which p(t) = o + t d stays in empty bricks (from where it is now, in
   // the empty brick of cell `c`, at distance `dist` > 0): the exit of the cube of bricks around it
-  // that its distance guarantees empty, pulled in by 0.01 voxel so that float rounding of sample
+  // that its distance guarantees empty (or of the box ahead of it that the distance of the ray's
+  // octant guarantees: the same faces ahead), pulled in by 0.01 voxel so that float rounding of sample
   // positions never carries a skipped sample beyond it. Where the cube reaches a face of the
   // volume it extends to infinity, as the clamped sampling does.
   [[gnu::always_inline]] static double exit_t(const SampleCell& c, std::uint8_t dist, const BrickExits& e) {
@@ -152,7 +178,11 @@ struct EmptySpaceView {
 };
 
 inline EmptySpaceView view_of(const EmptySpaceMap& m) {
-  return {m.distance.data(), m.count.x, m.count.y, m.count.z};
+  EmptySpaceView v;
+  v.distance = m.distance.data();
+  for (int o = 0; o < 8; ++o) v.octant[o] = m.octant[o].empty() ? nullptr : m.octant[o].data();
+  v.cx = m.count.x, v.cy = m.count.y, v.cz = m.count.z;
+  return v;
 }
 
 }  // namespace rvx

@@ -475,5 +475,143 @@ TEST(EmptySpace, OccupancyEqualsTheTablesTransparencyForEveryVoxelType) {
   expect_occupancy_matches_transparent<float>(lut, 14);
 }
 
+// The octant distances against their definition: for octant o (bit a: up axis a), the
+// chessboard distance to the nearest occupied brick b' with (b' - b) sign >= 0 on every axis,
+// capped at 255; on random occupancies (rows wider than 16 and 64 bricks, odd sizes) and on a
+// long row whose far end saturates one way and not the other.
+TEST(EmptySpace, OctantDistanceEqualsTheChessboardDistanceToTheNearestOccupiedBrickAhead) {
+  TransferFunction tf;
+  tf.points = {{0.0, {1.f, 1.f, 1.f, 0.f}}, {0.4, {1.f, 1.f, 1.f, 0.f}}, {0.6, {1.f, 1.f, 1.f, 0.5f}}, {1.0, {1.f, 1.f, 1.f, 0.5f}}};
+  const ClassificationLut lut(tf, 1.0);
+  struct Case {
+    glm::ivec3 count;
+    int one_in;  // occupied bricks: about one in this many (0: only brick 0)
+  };
+  test::XorShift32 next{777};
+  int checked = 0;
+  for (const Case c : {Case{{70, 9, 13}, 150}, Case{{5, 5, 5}, 40}, Case{{33, 17, 6}, 60}, Case{{300, 1, 1}, 0},
+                       Case{{1, 40, 30}, 200}, Case{{20, 20, 20}, 0}, Case{{8, 8, 8}, 1000000}}) {
+    MinMaxBricks b;
+    b.count = c.count;
+    const std::size_t n = std::size_t(c.count.x) * c.count.y * c.count.z;
+    std::vector<float> range(n, 0.f);
+    std::vector<glm::ivec3> occupied;
+    auto at = [&](std::size_t i) {
+      return glm::ivec3(int(i % std::size_t(c.count.x)), int(i / std::size_t(c.count.x) % std::size_t(c.count.y)),
+                        int(i / (std::size_t(c.count.x) * c.count.y)));
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t x = next();
+      const bool on = c.one_in == 0 ? i == 0 : x % std::uint32_t(c.one_in) == 0;
+      if (!on) continue;
+      range[i] = 1.f;
+      occupied.push_back(at(i));
+    }
+    b.lo = range;
+    b.hi = range;
+    const EmptySpaceMap m = classify_bricks(b, lut);
+    for (int o = 0; o < 8; ++o) {
+      SCOPED_TRACE("octant " + std::to_string(o) + ", " + std::to_string(c.count.x) + "x" + std::to_string(c.count.y) +
+                   "x" + std::to_string(c.count.z));
+      const glm::ivec3 sign(o & 1 ? 1 : -1, o & 2 ? 1 : -1, o & 4 ? 1 : -1);
+      const std::vector<std::uint8_t> d = octant_distances(m, o);
+      ASSERT_EQ(d.size(), n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const glm::ivec3 p = at(i);
+        int best = 255;
+        for (const glm::ivec3& q : occupied) {
+          const glm::ivec3 ahead = (q - p) * sign;
+          if (ahead.x < 0 || ahead.y < 0 || ahead.z < 0) continue;
+          best = std::min(best, std::max({ahead.x, ahead.y, ahead.z}));
+        }
+        ASSERT_EQ(int(d[i]), best) << p.x << " " << p.y << " " << p.z;
+        ASSERT_GE(d[i], m.distance[i]);  // the box ahead holds the cube's part ahead
+      }
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 56);
+}
+
+// Views whose rays lie in one octant or straddle several (perspective), with direction
+// components exactly 0 (axis-aligned parallel views), through shells in air and in a
+// transparent interior, for every voxel type: skips by the octant distances pass over
+// opacity-0 samples only (bitwise the image without skipping, and the same sample counts).
+template <class T>
+void expect_octant_skips_exact(T bone, T soft, T air) {
+  Scene scene;
+  Volume v;
+  v.geometry.dims = {61, 70, 38};
+  v.geometry.spacing_mm = {0.5, 0.45, 0.8};
+  std::vector<T> voxels(v.geometry.voxel_count());
+  for (int k = 0; k < v.geometry.dims.z; ++k)
+    for (int j = 0; j < v.geometry.dims.y; ++j)
+      for (int i = 0; i < v.geometry.dims.x; ++i) {
+        const double x = (i - 28) * 0.5, y = (j - 36) * 0.45, z = (k - 18) * 0.8;
+        const double r = std::sqrt(x * x + y * y + z * z);
+        const bool shell = std::abs(r - 12.0) < 0.7 || std::abs(r - 5.0) < 0.5 || (std::abs(x - 3.0) < 0.6 && r < 12.0);
+        voxels[v.geometry.linear_index(i, j, k)] = shell ? bone : r < 12.0 ? soft : air;
+      }
+  v.voxels = voxels;
+  scene.volume = v;
+  scene.transfer_function.points = {{double(soft) + 0.25 * (double(bone) - double(soft)), {1.f, 1.f, 1.f, 0.f}},
+                                    {double(bone), {1.f, 0.9f, 0.8f, 0.3f}}};
+  int checked = 0;
+  for (auto proj : {Projection::parallel, Projection::perspective})
+    for (double az : {0.0, 30.0, 90.0, 200.0})
+      for (double el : {0.0, 10.0, -63.0})
+        for (bool shading : {false, true}) {
+          Camera cam;
+          cam.width = cam.height = 40;
+          cam.projection = proj;
+          cam.azimuth_deg = az;
+          cam.elevation_deg = el;
+          RenderSettings rs;
+          rs.step_mm = el == 10.0 ? 0.31 : 0.0;
+          rs.shading = shading;
+          SCOPED_TRACE("proj " + std::to_string(int(proj)) + " az " + std::to_string(az) + " el " + std::to_string(el));
+          const Pair p = render_both(scene, cam, rs);
+          EXPECT_TRUE(bitwise_equal(p.on, p.off));
+          EXPECT_EQ(p.on_stats.samples + p.on_stats.samples_skipped, p.off_stats.samples);
+          EXPECT_GT(p.on_stats.samples_skipped, 0u);
+          ++checked;
+        }
+  EXPECT_EQ(checked, 48);
+}
+
+TEST(EmptySpace, OctantSkipsBitwiseIdenticalForEveryVoxelType) {
+  expect_octant_skips_exact<std::uint8_t>(220, 60, 5);
+  expect_octant_skips_exact<std::int16_t>(1500, 40, -1000);
+  expect_octant_skips_exact<std::uint16_t>(3000, 1100, 10);
+  expect_octant_skips_exact<float>(1500.f, 40.f, -1000.f);
+}
+
+// A view builds the octant distances its rays need, once; a turn into another octant builds
+// that one, and the map's rebuild drops them.
+TEST(EmptySpace, CacheBuildsTheOctantsAViewNeedsOnce) {
+  const Scene scene = make_demo_scene();
+  CachedView view(24);
+  const FrameCache& cache = view.frame_cache;
+  Camera cam = view.cam;
+  cam.projection = Projection::parallel;
+  cam.azimuth_deg = 30.0;
+  cam.elevation_deg = 10.0;
+  Image img;
+  ASSERT_TRUE(render(scene, cam, view.rs, img).ok());
+  EXPECT_EQ(cache.octant_builds(), 1);
+  ASSERT_TRUE(render(scene, cam, view.rs, img).ok());
+  EXPECT_EQ(cache.octant_builds(), 1);
+  cam.azimuth_deg = 210.0;  // the other way along two axes
+  ASSERT_TRUE(render(scene, cam, view.rs, img).ok());
+  EXPECT_EQ(cache.octant_builds(), 2);
+  cam.azimuth_deg = 30.0;
+  ASSERT_TRUE(render(scene, cam, view.rs, img).ok());
+  EXPECT_EQ(cache.octant_builds(), 2);
+  RenderSettings no = view.rs;
+  no.empty_space_skipping = false;
+  ASSERT_TRUE(render(scene, cam, no, img).ok());
+  EXPECT_EQ(cache.octant_builds(), 2);  // no skipping: none needed
+}
+
 }  // namespace
 }  // namespace rvx
