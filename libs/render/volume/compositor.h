@@ -366,6 +366,31 @@ inline constexpr double kExitSlack = 1.0 / 16.0;
   return last;
 }
 
+// The voxels of the four samples from segment k asked of memory ahead of their use (the
+// samples of lanes 0 and 3: the rows either side in the slices either side), while the ray
+// goes on with this group. A ray inside tissue takes groups of four one after another, each
+// waiting on its voxels' cache lines (a 512x512x300 CT is far larger than the caches): the
+// next group's lines then come in while this one and the other interleaved rays' steps run.
+// A hint only (no load, no fault): the image is the same.
+// The next group (8 ahead was no faster, docs/measurements.md; prefetching where a skip lands
+// was slower: most landings find another empty brick).
+inline constexpr int kPrefetchAhead = 4;
+template <class Voxel>
+[[gnu::always_inline]] inline void four_samples_prefetch(const VolumeSampler<Voxel>& sampler, const glm::vec3& o,
+                                                         const glm::vec3& d, float t0, float s, int k) {
+#if defined(__SSE2__)
+  const CellLocator& c = sampler.cells;
+  const Cells4 next = locate4(c, o, d, t0, s, k);
+  for (int l = 0; l < 4; l += 3) {
+    const Voxel* b = sampler.data + next.base[l];
+    __builtin_prefetch(b);
+    __builtin_prefetch(b + c.dj);
+    __builtin_prefetch(b + c.dk);
+    __builtin_prefetch(b + c.dk + c.dj);
+  }
+#endif
+}
+
 // Where a march step ended: the last segment it consumed, and whether the ray terminated there.
 struct StepEnd {
   int last;
@@ -460,6 +485,7 @@ struct HitFreeRun {
           }
         }
         const FourSamples four_samples(cells, o, d, t0, s, k);
+        if (k + kPrefetchAhead + 4 < segments) four_samples_prefetch(sampler, o, d, t0, s, k + kPrefetchAhead);
         std::uint32_t index[4];
         four_samples.lookup(sampler, *model.lut, index);
         int l = 0;
