@@ -340,7 +340,7 @@ inline bool terminates(RayAccumulator& acc, const CompositeParams& p) {
 // Empty-space skip from segment k, whose sample lies in an empty brick (`cell`, at distance
 // `dist`): the last segment that is certainly empty too, as far as the bricks and the next hit
 // allow. Segment m is skipped when its midpoint t0 + (m + 0.5) s lies before the exit of the
-// empty cube around the brick (itself pulled in by 0.01 voxel, which covers the float rounding
+// empty cube around the brick, or of the empty box ahead of it by the ray's octant (itself pulled in by 0.01 voxel, which covers the float rounding
 // of sample positions) less kExitSlack segments (covering the rounding of the segment index
 // here), and when it ends one segment before the next hit (the slack there keeps a hit out of
 // a skipped segment whatever the float rounding of the segment ends: a hit's segment must be
@@ -364,6 +364,31 @@ inline constexpr double kExitSlack = 1.0 / 16.0;
   if (last <= k) return k;
   skipped += std::uint64_t(last - k);
   return last;
+}
+
+// The voxels of the four samples from segment k asked of memory ahead of their use (the
+// samples of lanes 0 and 3: the rows either side in the slices either side), while the ray
+// goes on with this group. A ray inside tissue takes groups of four one after another, each
+// waiting on its voxels' cache lines (a 512x512x300 CT is far larger than the caches): the
+// next group's lines then come in while this one and the other interleaved rays' steps run.
+// A hint only (no load, no fault): the image is the same.
+// The next group (8 ahead was no faster, docs/measurements.md; prefetching where a skip lands
+// was slower: most landings find another empty brick).
+inline constexpr int kPrefetchAhead = 4;
+template <class Voxel>
+[[gnu::always_inline]] inline void four_samples_prefetch(const VolumeSampler<Voxel>& sampler, const glm::vec3& o,
+                                                         const glm::vec3& d, float t0, float s, int k) {
+#if defined(__SSE2__)
+  const CellLocator& c = sampler.cells;
+  const Cells4 next = locate4(c, o, d, t0, s, k);
+  for (int l = 0; l < 4; l += 3) {
+    const Voxel* b = sampler.data + next.base[l];
+    __builtin_prefetch(b);
+    __builtin_prefetch(b + c.dj);
+    __builtin_prefetch(b + c.dk);
+    __builtin_prefetch(b + c.dk + c.dj);
+  }
+#endif
 }
 
 // Where a march step ended: the last segment it consumed, and whether the ray terminated there.
@@ -457,12 +482,13 @@ struct HitFreeRun {
           // find an empty brick where a ray crosses air or transparent tissue, and then the
           // four samples are never needed.
           const SampleCell cell0 = cells.locate(o + ((t0 + float(k) * s) + 0.5f * s) * d);
-          if (const std::uint8_t dist = ess->distance_of(cell0)) {
+          if (const std::uint8_t dist = ess->distance_of(cell0, seg.exits)) {
             r.k = skip_empty_bricks(seg, cell0, dist, k, double(next_hit_t), counts.skipped) + 1;
             return true;
           }
         }
         const FourSamples four_samples(cells, o, d, t0, s, k);
+        if (k + kPrefetchAhead + 4 < segments) four_samples_prefetch(sampler, o, d, t0, s, k + kPrefetchAhead);
         std::uint32_t index[4];
         four_samples.lookup(sampler, *model.lut, index);
         int l = 0;
@@ -501,7 +527,7 @@ struct HitFreeRun {
     if (ess) {
       if (r.unchecked > 0) {
         --r.unchecked;
-      } else if (const std::uint8_t dist = ess->distance_of(cell)) {
+      } else if (const std::uint8_t dist = ess->distance_of(cell, seg.exits)) {
         r.k = skip_empty_bricks(seg, cell, dist, k, double(next_hit_t), counts.skipped) + 1;
         return true;
       } else {
@@ -692,7 +718,7 @@ template <bool Shaded, bool Tinted, class Voxel>
       if (four && unchecked == 0 && k + 4 < segments && next_hit_t >= (t0 + float(k + 3) * s) + s) {
         if (ess) {
           const SampleCell cell0 = cells.locate(mid_of(k));
-          if (const std::uint8_t dist = ess->distance_of(cell0)) {
+          if (const std::uint8_t dist = ess->distance_of(cell0, seg.exits)) {
             if (skip(cell0, dist)) {
               k = pk;
               stopped = true;
@@ -753,7 +779,7 @@ template <bool Shaded, bool Tinted, class Voxel>
     if (ess) {
       if (unchecked > 0) {
         --unchecked;
-      } else if (const std::uint8_t dist = ess->distance_of(cell)) {
+      } else if (const std::uint8_t dist = ess->distance_of(cell, seg.exits)) {
         if (skip(cell, dist)) {
           k = pk;
           stopped = true;
@@ -833,7 +859,7 @@ template <class Model>
   const SampleCell cell = sampler.cells.locate(pos);
   const bool hit_here = hits.more() && hits.hits[hits.next].t < seg_end;
   glm::vec4 c(0.f);
-  if (const std::uint8_t dist = p.ess ? p.ess->distance_of(cell) : 0) {
+  if (const std::uint8_t dist = p.ess ? p.ess->distance_of(cell, seg.exits) : 0) {
     // No hit, no opacity: the accumulator and the termination test are unchanged.
     if (!hit_here) return {skip_empty_bricks(seg, cell, dist, k, double(hits.next_t()), counts.skipped), false};
     ++counts.skipped;
@@ -912,7 +938,7 @@ StepEnd composite_preintegrated(const Model& model, const Segments& seg, const C
     if (ess) {
       if (unchecked > 0) {
         --unchecked;
-      } else if (const std::uint8_t dist = ess->distance_of(front_cell)) {
+      } else if (const std::uint8_t dist = ess->distance_of(front_cell, seg.exits)) {
         // Segments k..m end by boundary(m + 1) <= min(exit, next hit), one segment of slack
         // for rounding (the brick exit is pulled in by 0.01 voxel already); an exit at
         // infinity, where the cube reaches a face of the volume, ends at the last segment.
