@@ -9,6 +9,7 @@
 #include <dcmtk/dcmdata/dcxfer.h>
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <functional>
 #include <cstring>
@@ -23,6 +24,7 @@
 #include "io/input_file.h"
 #include "io/jpeg2000_frames.h"
 #include "io/siemens_csa.h"
+#include "scene/volume_bricks.h"
 
 namespace rvx {
 namespace {
@@ -747,6 +749,9 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
   }
   const PixelDecoder dec(s);
   const std::size_t plane_out = std::size_t(g.dims.x) * std::size_t(g.dims.y);
+  // The bricks' ranges slab by slab as the slices are written (still in cache): the renderer's
+  // first frame need not stream the voxels again (scene/volume_bricks.h).
+  VolumeBricksBuilder<T> bricks(g.dims);
   const bool tilted = s.tilt_deg != 0.0;
   const double fill = s.modality == "CT" ? -1024.0 : 0.0;
 
@@ -835,9 +840,12 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
           out[std::size_t(j) * std::size_t(g.dims.x) + std::size_t(i)] = store(v);
         }
     }
+    bricks.read_up_to(voxels.data(), std::size_t(k + 1) * plane_out);
     if (control) control->report(double(k + 1) / double(g.dims.z), "reading slices");
   }
-  vol.voxels = std::move(voxels);
+  auto ranges = std::make_shared<const VolumeBricks>(bricks.finish(voxels));
+  vol.voxels = std::move(voxels);  // the buffer the bricks name
+  vol.bricks = std::move(ranges);
   return vol;
 }
 
