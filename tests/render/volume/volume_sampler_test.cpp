@@ -140,10 +140,10 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
     }
 }
 
-// sample3_along (the adaptive march's refined values) against locate() and interpolate() one
+// sample4_along (the adaptive march's sub-samples) against locate() and interpolate() one
 // at a time, bit for bit, for the four-lane voxel types and for float (the scalar branch), also
 // for positions outside the volume (clamped).
-TEST(VolumeSampler, ThreeSamplesAlongAgreeBitwiseWithScalar) {
+TEST(VolumeSampler, FourSamplesAlongAgreeBitwiseWithScalar) {
   std::mt19937 rng(11);
   for (const glm::ivec3 dims : {glm::ivec3(7, 5, 6), glm::ivec3(2, 2, 2), glm::ivec3(30, 20, 25)})
     for (int type = 0; type < 4; ++type) {
@@ -155,12 +155,13 @@ TEST(VolumeSampler, ThreeSamplesAlongAgreeBitwiseWithScalar) {
           const glm::vec3 p(u(rng) * float(dims.x), u(rng) * float(dims.y), u(rng) * float(dims.z));
           const glm::vec3 d(w(rng), w(rng), w(rng));
           const float l = len(rng);
-          float three[3];
-          sampler.sample3_along(p, d, l, three);
-          for (int j = 0; j < 3; ++j) {
-            const float v = sampler.interpolate(sampler.cells.locate(p + (float(j + 1) * l) * d));
+          const int first = 4 * (i % 3);
+          float four[4];
+          sampler.sample4_along(p, d, first, l, four);
+          for (int j = 0; j < 4; ++j) {
+            const float v = sampler.interpolate(sampler.cells.locate(p + ((float(first + j) + 0.5f) * l) * d));
             std::uint32_t a, b;
-            std::memcpy(&a, &three[j], 4);
+            std::memcpy(&a, &four[j], 4);
             std::memcpy(&b, &v, 4);
             ASSERT_EQ(a, b) << "type " << type << " lane " << j;
           }
@@ -293,6 +294,53 @@ TEST(ClassificationLut, PiecesMergeTransparentAndFaintIntervals) {
   const ClassificationLut coarse(tf, 10.0, 601);
   EXPECT_NE(coarse.piece[coarse.index(35.f)], coarse.piece[coarse.index(45.f)]);
   EXPECT_EQ(coarse.piece[coarse.index(5.f)], coarse.piece[coarse.index(-5.f)]);
+}
+
+// Adaptive classification's sub-samples: four entries composited front to back as samples of a
+// quarter (or an eighth) of the step, against the definition in double: each sub-sample's
+// opacity 1 - (1 - a)^(1/n), colour weighted by the transmittance in front of it. Transparent
+// entries leave everything as it was; eight sub-samples of one entry give the step's opacity.
+TEST(ClassificationLut, SubSamplesCompositeAsTheirDefinition) {
+  TransferFunction tf;
+  tf.points = {{0.0, {0.f, 0.f, 0.f, 0.f}}, {10.0, {1.f, 0.2f, 0.1f, 0.3f}}, {20.0, {0.1f, 1.f, 0.5f, 0.9f}},
+               {30.0, {0.f, 0.f, 1.f, 0.f}}};
+  const ClassificationLut lut(tf, 1.5, 301);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<std::uint32_t> entry(0, 301);  // 301: the NaN entry
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  double worst = 0.0;
+  for (int n = 0; n < 2000; ++n) {
+    const bool eighth = n % 2 == 1;
+    std::uint32_t index[4];
+    for (auto& i : index) i = n % 5 == 0 ? 0u : entry(rng);
+    const float t_in = u(rng);
+    glm::vec3 rgb(u(rng), u(rng), u(rng));
+    float t = t_in;
+    const glm::vec3 rgb_in = rgb;
+    lut.composite_sub4(index, eighth, rgb, t);
+    glm::dvec3 want = glm::dvec3(rgb_in);
+    double tw = t_in;
+    for (const std::uint32_t i : index) {
+      const glm::vec4& c = lut.rgba_step[i];
+      const double a = 1.0 - std::pow(1.0 - double(c.a), eighth ? 0.125 : 0.25);
+      want += tw * a * glm::dvec3(glm::vec3(c));
+      tw *= 1.0 - a;
+    }
+    worst = std::max({worst, std::abs(double(t) - tw), std::abs(double(rgb.r) - want.r), std::abs(double(rgb.g) - want.g),
+                      std::abs(double(rgb.b) - want.b)});
+    if (n % 5 == 0) {
+      EXPECT_EQ(t, t_in);
+      EXPECT_EQ(rgb, rgb_in);
+    }
+  }
+  EXPECT_LT(worst, 2e-6);
+  const std::uint32_t same[4] = {150, 150, 150, 150};  // value 15: 0.6 per mm
+  glm::vec3 rgb(0.f);
+  float t = 1.f;
+  lut.composite_sub4(same, true, rgb, t);
+  lut.composite_sub4(same, true, rgb, t);
+  EXPECT_NEAR(1.f - t, lut.rgba_step[150].a, 2e-6f);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(rgb[c], lut.rgba_step[150][c] * lut.rgba_step[150].a, 2e-6f);
 }
 
 }  // namespace
