@@ -10,6 +10,7 @@
 #include <QSignalBlocker>
 #include <QSpinBox>
 
+#include "render/caster.h"
 #include "render/surface/methods.h"
 
 namespace rvx::gui {
@@ -31,6 +32,13 @@ RenderSettingsPanel::RenderSettingsPanel(SceneModel* model, QWidget* parent) : Q
   for (IntersectTest t : {IntersectTest::badouel, IntersectTest::watertight})
     intersect_->addItem(to_string(t), QString(to_string(t)));
   form->addRow(tr("Ray–triangle test"), intersect_);
+  classify_ = new QComboBox;
+  classify_->setObjectName("classify");
+  for (SegmentClassification c : {SegmentClassification::automatic, SegmentClassification::point,
+                                  SegmentClassification::preintegrated, SegmentClassification::adaptive})
+    classify_->addItem(to_string(c), QString(to_string(c)));
+  classify_->setToolTip(tr("auto: adaptive at 1 voxel for a table with a narrow band, point samples elsewhere"));
+  form->addRow(tr("Classification"), classify_);
   projection_ = new QComboBox;
   projection_->setObjectName("projection");
   projection_->addItem(tr("parallel"));
@@ -63,7 +71,7 @@ RenderSettingsPanel::RenderSettingsPanel(SceneModel* model, QWidget* parent) : Q
   background_ = new QPushButton;
   form->addRow(tr("Background"), background_);
 
-  for (QComboBox* c : {method_, intersect_, projection_})
+  for (QComboBox* c : {method_, intersect_, classify_, projection_})
     connect(c, &QComboBox::currentIndexChanged, this, &RenderSettingsPanel::store);
   connect(cells_, &QSpinBox::valueChanged, this, &RenderSettingsPanel::store);
   for (QDoubleSpinBox* s : {fov_, step_, ert_}) connect(s, &QDoubleSpinBox::valueChanged, this, &RenderSettingsPanel::store);
@@ -82,11 +90,12 @@ void RenderSettingsPanel::refresh(unsigned parts) {
   const auto& d = model_->description();
   {
     const QSignalBlocker b1(method_), b2(cells_), b3(intersect_), b4(projection_), b5(fov_), b6(step_), b7(ert_),
-        b8(ess_), b9(opacity_correction_);
+        b8(ess_), b9(opacity_correction_), b10(classify_);
     method_->setCurrentIndex(method_->findData(QString::fromStdString(d.render.method)));
     cells_->setValue(d.render.cells);
     cells_->setEnabled(d.render.method == "grid");
     intersect_->setCurrentIndex(intersect_->findData(QString::fromStdString(d.render.intersect)));
+    classify_->setCurrentIndex(classify_->findData(QString::fromStdString(d.render.classify)));
     projection_->setCurrentIndex(d.camera.projection == Projection::parallel ? 0 : 1);
     fov_->setValue(d.camera.fov_deg);
     fov_->setEnabled(d.camera.projection == Projection::perspective);
@@ -109,6 +118,7 @@ void RenderSettingsPanel::store() {
   r.method = method_->currentData().toString().toStdString();
   r.cells = cells_->value();
   r.intersect = intersect_->currentData().toString().toStdString();
+  r.classify = classify_->currentData().toString().toStdString();
   r.step_mm = step_->value();
   r.ert_threshold = ert_->value();
   r.empty_space_skipping = ess_->isChecked();

@@ -28,6 +28,7 @@ class RenderSettingsPanel : public QWidget {
   QComboBox* method_ = nullptr;
   QSpinBox* cells_ = nullptr;
   QComboBox* intersect_ = nullptr;
+  QComboBox* classify_ = nullptr;
   QComboBox* projection_ = nullptr;
   QDoubleSpinBox* fov_ = nullptr;
   QDoubleSpinBox* step_ = nullptr;

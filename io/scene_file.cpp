@@ -347,7 +347,7 @@ SceneDescription description_from(const json& doc, const std::string& origin, co
   if (doc.contains("render")) {
     const json& r = doc["render"];
     check_keys(r, "render", {"method", "intersect", "cells", "step_mm", "ert_threshold", "opacity_correction",
-                             "empty_space_skipping", "shading"});
+                             "empty_space_skipping", "shading", "classify"});
     if (r.contains("method")) d.render.method = string(r["method"], "render.method");
     if (r.contains("intersect")) d.render.intersect = string(r["intersect"], "render.intersect");
     if (r.contains("cells")) d.render.cells = integer(r["cells"], "render.cells");
@@ -358,6 +358,7 @@ SceneDescription description_from(const json& doc, const std::string& origin, co
     if (r.contains("empty_space_skipping"))
       d.render.empty_space_skipping = boolean(r["empty_space_skipping"], "render.empty_space_skipping");
     if (r.contains("shading")) d.render.shading = boolean(r["shading"], "render.shading");
+    if (r.contains("classify")) d.render.classify = string(r["classify"], "render.classify");
   }
   if (doc.contains("background")) d.background = unit_colour(doc["background"], "background");
   if (doc.contains("radiotherapy")) d.radiotherapy = radiotherapy_from(doc["radiotherapy"], folder);
@@ -509,7 +510,8 @@ std::string scene_json(const SceneDescription& d, const std::string& folder) {
                    {"ert_threshold", r.ert_threshold},
                    {"opacity_correction", r.opacity_correction},
                    {"empty_space_skipping", r.empty_space_skipping},
-                   {"shading", r.shading}};
+                   {"shading", r.shading},
+                   {"classify", r.classify}};
   doc["background"] = {d.background.r, d.background.g, d.background.b};
   if (!d.radiotherapy.empty()) doc["radiotherapy"] = radiotherapy_json(d.radiotherapy, folder);
   return doc.dump(2) + "\n";

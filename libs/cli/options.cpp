@@ -288,13 +288,14 @@ std::vector<OptionSpec> make_specs() {
                  j.settings.empty_space_skipping = false;
                  return std::string();
                }});
-  s.push_back({"--classify", "classify", "point|preintegrated|adaptive",
-               "segment classification: one sample at the midpoint, pre-integrated between the "
+  s.push_back({"--classify", "classify", "auto|point|preintegrated|adaptive",
+               "segment classification (default auto: adaptive at 1 voxel for a table with a narrow band, else point): one sample at the midpoint, pre-integrated between the "
                "samples at both ends (catches thin shells and narrow table bands), or adaptive: point "
                "samples, sampled finer between neighbours on different pieces of the table or whose opacities differ",
                [](RenderJob& j, const std::string& v) {
                  return set_choice(j.settings.classify, v,
-                                   {{"point", SegmentClassification::point},
+                                   {{"auto", SegmentClassification::automatic},
+                                    {"point", SegmentClassification::point},
                                     {"preintegrated", SegmentClassification::preintegrated},
                                     {"adaptive", SegmentClassification::adaptive}});
                }});

@@ -7,7 +7,8 @@ namespace rvx {
 Result<RenderSettings> render_settings_from(const RenderChoices& c) {
   RenderJob job;
   // Through the options that set these fields: one list of accepted names.
-  for (const auto& [field, value] : {std::pair{"method", c.method}, std::pair{"intersect", c.intersect}}) {
+  for (const auto& [field, value] :
+       {std::pair{"method", c.method}, std::pair{"intersect", c.intersect}, std::pair{"classify", c.classify}}) {
     const OptionSpec* spec = option_for_field(field);
     if (auto why = spec->apply(job, value); !why.empty()) return Error{std::string("render.") + field + ": " + why};
   }
@@ -32,6 +33,7 @@ RenderChoices render_choices_from(const RenderSettings& s) {
   c.opacity_correction = s.opacity_correction;
   c.empty_space_skipping = s.empty_space_skipping;
   c.shading = s.shading;
+  c.classify = to_string(s.classify);
   return c;
 }
 

@@ -228,6 +228,7 @@ const char* to_string(SegmentClassification c) {
     case SegmentClassification::point: return "point";
     case SegmentClassification::preintegrated: return "preintegrated";
     case SegmentClassification::adaptive: return "adaptive";
+    case SegmentClassification::automatic: return "auto";
   }
   return "point";
 }
@@ -246,15 +247,30 @@ double narrowest_band(const TransferFunction& tf) {
   return narrowest;
 }
 
-double default_step_voxels(const TransferFunction& tf) {
-  if (tf.points.size() < 2) return 0.5;
+namespace {
+bool has_narrow_band(const TransferFunction& tf) {
+  if (tf.points.size() < 2) return false;
   const double span = tf.points.back().value - tf.points.front().value;
-  return narrowest_band(tf) < kNarrowBandFraction * span ? 0.25 : 0.5;
+  return narrowest_band(tf) < kNarrowBandFraction * span;
+}
+}  // namespace
+
+double default_step_voxels(const TransferFunction& tf, SegmentClassification classify) {
+  if (!has_narrow_band(tf)) return 0.5;
+  return classify == SegmentClassification::adaptive ? kAdaptiveDefaultStepVoxels : 0.25;
+}
+
+SegmentClassification effective_classification(const Scene& scene, const RenderSettings& settings) {
+  if (settings.classify != SegmentClassification::automatic) return settings.classify;
+  return has_narrow_band(scene.transfer_function) && !scene.labels ? SegmentClassification::adaptive
+                                                                   : SegmentClassification::point;
 }
 
 double effective_step_mm(const Scene& scene, const RenderSettings& settings) {
   if (settings.step_mm > 0.0) return settings.step_mm;
-  return scene.volume ? default_step_voxels(scene.transfer_function) * scene.volume->geometry.min_spacing_mm() : 1.0;
+  return scene.volume ? default_step_voxels(scene.transfer_function, effective_classification(scene, settings)) *
+                            scene.volume->geometry.min_spacing_mm()
+                      : 1.0;
 }
 
 namespace {
@@ -279,7 +295,8 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
   stats.height = std::uint64_t(camera.height);
   stats.method = to_string(settings.method);
   stats.intersect = to_string(settings.intersect);
-  stats.classify = to_string(settings.classify);
+  const SegmentClassification classify = effective_classification(scene, settings);
+  stats.classify = to_string(classify);
   stats.jitter = settings.jitter;
 
   Frame frame;
@@ -332,13 +349,13 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
       frame.label_lookup = {scene.labels->labels.data(), frame.label_classes.classes.data(),
                             std::uint32_t(frame.label_classes.classes.size())};
     }
-    if (settings.classify == SegmentClassification::preintegrated) {
+    if (classify == SegmentClassification::preintegrated) {
       // Kept in the cache: rebuilt only when the classification changes.
       PreIntegrationCache& pre = frame.cache->parts().preintegration;
       frame.pre = &pre.table(scene.transfer_function);
       if (scene.labels) frame.label_pre = &pre.labels(scene.labels->table);
       frame.params.preintegrated = true;
-    } else if (settings.classify == SegmentClassification::adaptive && !scene.labels) {
+    } else if (classify == SegmentClassification::adaptive && !scene.labels) {
       // Segmented volumes keep to point samples (the labels' masks are blended per sample).
       frame.params.adaptive = true;
     }

@@ -24,7 +24,10 @@ struct PreparedFaces;
 // linear pieces of the table (a band, a shell's edge) or whose opacities differ by more than
 // kAdaptiveOpacityChange, point sub-samples at a quarter or an eighth of the step
 // (compositor.h, composite_adaptive_run).
-enum class SegmentClassification { point, preintegrated, adaptive };
+// `automatic` (the default, "auto"): adaptive for a table with a narrow band (kNarrowBandFraction)
+// on a volume without labels, at kAdaptiveDefaultStepVoxels; point elsewhere
+// (effective_classification).
+enum class SegmentClassification { point, preintegrated, adaptive, automatic };
 const char* to_string(SegmentClassification c);
 
 struct RenderSettings {
@@ -44,7 +47,7 @@ struct RenderSettings {
   bool ert_mean_fill = true;
   bool empty_space_skipping = true;  // same image either way; off only to measure
   bool shading = false;              // gradient Phong for volume samples, face-normal Phong for meshes
-  SegmentClassification classify = SegmentClassification::point;
+  SegmentClassification classify = SegmentClassification::automatic;
   // A per-pixel phase of the sampling start (deterministic, see sampling_phase): the contour
   // rings a fixed phase draws on every iso-surface become fine noise. On by default: it costs
   // nothing per sample and the chart's error is the same or lower (docs/classification.md).
@@ -84,7 +87,16 @@ double narrowest_band(const TransferFunction& tf);
 // table: 1.21 % RMSE at 1/2 voxel, 0.30 % at 1/4; docs/classification.md), so the default step
 // is then a quarter voxel.
 inline constexpr double kNarrowBandFraction = 0.1;
-// The default step in units of the smallest voxel spacing: 0.5, or 0.25 for a narrow band.
-double default_step_voxels(const TransferFunction& tf);
+// The classification `settings.classify` resolves to on `scene` (automatic: adaptive for a
+// narrow-band table without labels, point elsewhere; the others as they are).
+SegmentClassification effective_classification(const Scene& scene, const RenderSettings& settings);
+// The default step of automatic (adaptive) classification on a narrow-band table, in voxels:
+// on the demo 0.238 % RMSE against point at 1/4 voxel's 0.298 %, in 0.8x its time
+// (docs/classification.md).
+inline constexpr double kAdaptiveDefaultStepVoxels = 1.0;
+// The default step in units of the smallest voxel spacing for a classification (the effective
+// one): 0.5; for a narrow band 0.25, or kAdaptiveDefaultStepVoxels with adaptive classification.
+double default_step_voxels(const TransferFunction& tf,
+                           SegmentClassification classify = SegmentClassification::point);
 
 }  // namespace rvx

@@ -76,6 +76,7 @@ struct RenderChoices {
   bool opacity_correction = true;
   bool empty_space_skipping = true;
   bool shading = false;
+  std::string classify = "auto";  // "auto", "point", "preintegrated", "adaptive"
   bool operator==(const RenderChoices&) const = default;
 };
 

@@ -43,16 +43,16 @@ TEST(Chart, SvgHasPanelsPointsLabelsAndLegend) {
   EXPECT_EQ(rings, 2u);
 }
 
-// 60 with the default classification and phase, 5 steps for each of the other three of
-// point/pre-integrated x fixed phase/jitter.
-TEST(SpeedAccuracy, EightyConfigurationsEachOnce) {
+// 60 with the default classification (auto) and phase, 5 steps for each of point/pre-integrated
+// x fixed phase/jitter, and adaptive with jitter.
+TEST(SpeedAccuracy, EightyFiveConfigurationsEachOnce) {
   const auto configs = speed_accuracy_configs();
-  ASSERT_EQ(configs.size(), 80u);
+  ASSERT_EQ(configs.size(), 85u);
   std::vector<std::string> labels;
   for (const auto& c : configs) labels.push_back(c.label());
   std::sort(labels.begin(), labels.end());
   EXPECT_EQ(std::unique(labels.begin(), labels.end()), labels.end());
-  EXPECT_EQ(configs.front().label(), "4v oc 1.0 jit");
+  EXPECT_EQ(configs.front().label(), "4v oc 1.0 auto jit");
   EXPECT_EQ(configs.back().label(), "1/4v oc ess .99 adapt jit");
   const auto quick = speed_accuracy_quick_configs();
   ASSERT_EQ(quick.size(), 18u);

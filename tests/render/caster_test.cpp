@@ -134,6 +134,7 @@ TEST(Caster, FastCompositingIsBitwiseTheReferencePath) {
           Camera cam = demo_camera(64);
           cam.azimuth_deg = azimuth;
           RenderSettings s;
+          s.classify = SegmentClassification::point;  // the reference path is point sampling
           s.shading = shading;
           s.empty_space_skipping = ess;
           Image fast, reference;
@@ -338,17 +339,32 @@ TEST(Caster, AdaptiveRefinesWhereTheOpacityChangesFast) {
   EXPECT_LT(rmse(adaptive, reference), 0.75 * rmse(point, reference));  // measured 0.60
 }
 
-// The default step: half a voxel, a quarter for a table with a band narrower than a tenth of its
-// span (the demo's 90-190 HU band in a -1000..1000 table), and the bands measured exactly.
+// The default step and classification: for a table with a band narrower than a tenth of its
+// span (the demo's 90-190 HU band in a -1000..1000 table) `auto` is adaptive at 1 voxel (point
+// samples would take a quarter voxel), elsewhere point at half a voxel; the bands measured
+// exactly; labels keep point samples.
 TEST(Caster, DefaultStepFollowsTheNarrowestBand) {
   const TransferFunction demo = make_demo_transfer_function();
   EXPECT_DOUBLE_EQ(narrowest_band(demo), 100.0);  // 90 -> 190 HU (the skin band -400 -> 90 is wider)
   EXPECT_DOUBLE_EQ(default_step_voxels(demo), 0.25);
+  EXPECT_DOUBLE_EQ(default_step_voxels(demo, SegmentClassification::adaptive), 1.0);
   const TransferFunction bone = *preset_transfer_function("ct-bone", -1000.0, 1000.0);
   EXPECT_EQ(narrowest_band(bone), std::numeric_limits<double>::infinity());
   EXPECT_DOUBLE_EQ(default_step_voxels(bone), 0.5);
-  const Scene scene = make_demo_scene();
-  EXPECT_DOUBLE_EQ(effective_step_mm(scene, RenderSettings{}), 0.25 * 1.6);
+  EXPECT_DOUBLE_EQ(default_step_voxels(bone, SegmentClassification::adaptive), 0.5);
+  Scene scene = make_demo_scene();
+  const RenderSettings defaults;
+  EXPECT_EQ(defaults.classify, SegmentClassification::automatic);
+  EXPECT_EQ(effective_classification(scene, defaults), SegmentClassification::adaptive);
+  EXPECT_DOUBLE_EQ(effective_step_mm(scene, defaults), 1.6);
+  RenderSettings point;
+  point.classify = SegmentClassification::point;
+  EXPECT_EQ(effective_classification(scene, point), SegmentClassification::point);
+  EXPECT_DOUBLE_EQ(effective_step_mm(scene, point), 0.25 * 1.6);
+  Scene boned = scene;
+  boned.transfer_function = bone;
+  EXPECT_EQ(effective_classification(boned, defaults), SegmentClassification::point);
+  EXPECT_DOUBLE_EQ(effective_step_mm(boned, defaults), 0.5 * 1.6);
 }
 
 // A float volume may hold NaN and infinities (readers keep them): the classification reads

@@ -144,6 +144,7 @@ std::string SpeedAccuracyConfig::label() const {
   return step_text(step_voxels) + "v " + (opacity_correction ? "oc" : "no-oc") + (ess ? " ess " : " ") +
          ert_text(ert) + (classify == SegmentClassification::preintegrated ? " pre"
                           : classify == SegmentClassification::adaptive    ? " adapt"
+                          : classify == SegmentClassification::automatic   ? " auto"
                                                                             : "") +
          (jitter ? " jit" : "");
 }
@@ -189,6 +190,7 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
   {
     RenderSettings s = base;
     s.step_mm = options.reference_step_voxels * voxel;
+    s.classify = SegmentClassification::point;  // the same reference whatever the default
     s.ert_threshold = 1.0;
     s.empty_space_skipping = false;
     auto st = render(scene, options.camera, s, reference);
@@ -240,7 +242,7 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
     const std::vector<double>& times = options.cpu_time ? cpu : wall;
     SpeedAccuracyRow row;
     row.scene = name;
-    row.default_step_voxels = default_step_voxels(scene.transfer_function);
+    row.default_step_voxels = default_step_voxels(scene.transfer_function, effective_classification(scene, base));
     row.config = cfg;
     row.step_mm = s.step_mm;
     row.median_ms = times[times.size() / 2];
@@ -298,7 +300,7 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
       std::sort(w.begin(), w.end());
       SpeedAccuracyRow row;
       row.scene = name;
-      row.default_step_voxels = default_step_voxels(scene.transfer_function);
+      row.default_step_voxels = default_step_voxels(scene.transfer_function, effective_classification(scene, base));
       row.peer = "VTK " + peer.version();
       row.config.step_voxels = step;
       row.step_mm = vs.step_mm;
@@ -367,11 +369,13 @@ std::vector<std::string> speed_accuracy_summary(const std::vector<SpeedAccuracyR
           << "x), largest change " << def->ert_change_pct << " % (ERT bound 1 %)";
       }
       // The rings of a fixed sampling phase against the per-pixel jitter, same step otherwise.
-      SpeedAccuracyConfig flip = dc;
-      flip.jitter = !dc.jitter;
-      const auto* other = find_row(rows, scene, flip);
-      const auto* fixed = dc.jitter ? other : def;
-      const auto* jit = dc.jitter ? def : other;
+      // (Point samples at the default step: the rows that have both phases.)
+      SpeedAccuracyConfig fixed_c = dc, jit_c = dc;
+      fixed_c.classify = jit_c.classify = SegmentClassification::point;
+      fixed_c.jitter = false;
+      jit_c.jitter = true;
+      const auto* fixed = find_row(rows, scene, fixed_c);
+      const auto* jit = find_row(rows, scene, jit_c);
       if (fixed && jit) {
         flush();
         o << "rings (coherent error, <= 0: none): fixed phase " << fixed->ring_pct << " %, jitter " << jit->ring_pct

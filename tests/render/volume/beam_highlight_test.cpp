@@ -177,6 +177,7 @@ Rendered render_scene(const Scene& scene, Projection projection, double azimuth_
   s.method = method;
   s.intersect = test;
   s.ert_threshold = 1.0;
+  s.classify = SegmentClassification::point;  // the reference path is point sampling
   s.reference_compositing = reference;
   s.shading = shading;
   s.threads = 2;
