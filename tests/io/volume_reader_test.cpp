@@ -116,8 +116,9 @@ TEST(NiftiReader, NonFiniteVoxelsAreKeptAsTheyAre) {
     const auto& got = std::get<std::vector<float>>(vol->voxels);
     ASSERT_EQ(got.size(), v.size());
     EXPECT_TRUE(std::isnan(got[1]));
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (i != 1) EXPECT_EQ(got[i], v[i]) << name << " voxel " << i;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i != 1) { EXPECT_EQ(got[i], v[i]) << name << " voxel " << i; }
+    }
   }
   // convert keeps them: NIfTI -> NIfTI, bit for bit.
   auto vol = read_volume(d / "nan.nii");

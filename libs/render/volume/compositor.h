@@ -746,8 +746,9 @@ template <bool Shaded, bool Tinted, class Voxel>
         // up to the one whose value settled the terminating sample.
         const std::uint32_t q0 = piece[index[0]], q1 = piece[index[1]], q2 = piece[index[2]], q3 = piece[index[3]];
         const float a0 = rgba[index[0]].a, a1 = rgba[index[1]].a, a2 = rgba[index[2]].a, a3 = rgba[index[3]].a;
-        const bool steady = !(std::abs(a0 - pc.a) > kAdaptiveOpacityChange) & !(std::abs(a1 - a0) > kAdaptiveOpacityChange) &
-                            !(std::abs(a2 - a1) > kAdaptiveOpacityChange) & !(std::abs(a3 - a2) > kAdaptiveOpacityChange);
+        // Integer ors, not ||: no branch per pair (and no clang -Wbitwise-instead-of-logical).
+        const bool steady = (int(std::abs(a0 - pc.a) > kAdaptiveOpacityChange) | int(std::abs(a1 - a0) > kAdaptiveOpacityChange) |
+                             int(std::abs(a2 - a1) > kAdaptiveOpacityChange) | int(std::abs(a3 - a2) > kAdaptiveOpacityChange)) == 0;
         if (pending && !lazy && !left_taken && ((ppiece ^ q0) | (q0 ^ q1) | (q1 ^ q2) | (q2 ^ q3)) == 0 && steady) {
           // No pair bends: the pending sample and k..k+2 whole, k+3 pending.
           if (run.add(pc, ert)) {
