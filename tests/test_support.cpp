@@ -3,10 +3,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstring>
+#include <variant>
 #include <fstream>
 #include <sstream>
 
 #include "io/png.h"
+#include "scene/volume_bricks.h"
 
 namespace rvx {
 
@@ -60,6 +63,25 @@ std::string ScratchDir::write(const std::string& name, const std::string& conten
   const std::string p = *this / name;
   std::ofstream(p, std::ios::binary) << content;
   return p;
+}
+
+void expect_bricks_as_rebuilt(const Volume& v) {
+  ASSERT_TRUE(v.bricks);
+  ASSERT_TRUE(v.bricks->describe(v));
+  const VolumeBricks again = build_volume_bricks(v);
+  ASSERT_EQ(v.bricks->count, again.count);
+  std::visit(
+      [&](const auto& lo) {
+        using T = typename std::decay_t<decltype(lo)>::value_type;
+        const auto& hi = std::get<std::vector<T>>(v.bricks->hi);
+        const auto& lo2 = std::get<std::vector<T>>(again.lo);
+        const auto& hi2 = std::get<std::vector<T>>(again.hi);
+        ASSERT_EQ(lo.size(), lo2.size());
+        ASSERT_EQ(hi.size(), hi2.size());
+        EXPECT_EQ(std::memcmp(lo.data(), lo2.data(), lo.size() * sizeof(T)), 0);
+        EXPECT_EQ(std::memcmp(hi.data(), hi2.data(), hi.size() * sizeof(T)), 0);
+      },
+      v.bricks->lo);
 }
 
 }  // namespace test

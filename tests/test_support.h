@@ -8,6 +8,7 @@
 #include <string>
 
 #include "render/image.h"
+#include "scene/volume.h"
 
 namespace rvx {
 
@@ -17,6 +18,10 @@ namespace rvx {
 void expect_matches_golden(const Image& image, const std::string& name);
 
 namespace test {
+
+// A loaded volume's bricks (built by its reader while reading) are there, describe it, and are
+// bit for bit those built from its voxels afterwards.
+void expect_bricks_as_rebuilt(const Volume& v);
 
 // xorshift32: random test inputs that are the same on every run and platform.
 struct XorShift32 {

@@ -112,28 +112,11 @@ void expect_matches(const Volume& v, const Stack& st) {
       }
 }
 
-// Every series loaded comes with its bricks, bit for bit those built from its voxels afterwards.
-void expect_loader_bricks(const Volume& v) {
-  ASSERT_TRUE(v.bricks);
-  ASSERT_TRUE(v.bricks->describe(v));
-  const VolumeBricks again = build_volume_bricks(v);
-  ASSERT_EQ(v.bricks->count, again.count);
-  std::visit(
-      [&](const auto& lo) {
-        using T = typename std::decay_t<decltype(lo)>::value_type;
-        EXPECT_EQ(std::memcmp(lo.data(), std::get<std::vector<T>>(again.lo).data(), lo.size() * sizeof(T)), 0);
-        EXPECT_EQ(std::memcmp(std::get<std::vector<T>>(v.bricks->hi).data(), std::get<std::vector<T>>(again.hi).data(),
-                              lo.size() * sizeof(T)),
-                  0);
-      },
-      v.bricks->lo);
-}
-
 Volume load_ok(const std::string& path, const std::string& series = {}) {
   auto v = read_volume(path, series);
   EXPECT_TRUE(v.ok()) << (v.ok() ? "" : v.error());
   if (!v.ok()) return {};
-  expect_loader_bricks(*v);
+  test::expect_bricks_as_rebuilt(*v);  // bricks built while loading
   return std::move(v.value());
 }
 

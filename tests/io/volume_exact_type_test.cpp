@@ -60,21 +60,7 @@ std::vector<T> ramp(double first, double step) {
 // bit for bit those built from the volume's voxels, and the value range they give that of a
 // scan of the voxels.
 void expect_reader_bricks(const Volume& v) {
-  ASSERT_TRUE(v.bricks);
-  ASSERT_TRUE(v.bricks->describe(v));
-  const VolumeBricks again = build_volume_bricks(v);
-  ASSERT_EQ(v.bricks->count, again.count);
-  std::visit(
-      [&](const auto& lo) {
-        using T = typename std::decay_t<decltype(lo)>::value_type;
-        const auto& hi = std::get<std::vector<T>>(v.bricks->hi);
-        const auto& lo2 = std::get<std::vector<T>>(again.lo);
-        const auto& hi2 = std::get<std::vector<T>>(again.hi);
-        ASSERT_EQ(lo.size(), lo2.size());
-        EXPECT_EQ(std::memcmp(lo.data(), lo2.data(), lo.size() * sizeof(T)), 0);
-        EXPECT_EQ(std::memcmp(hi.data(), hi2.data(), hi.size() * sizeof(T)), 0);
-      },
-      v.bricks->lo);
+  test::expect_bricks_as_rebuilt(v);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   const glm::ivec3 d = v.geometry.dims;
   for (int k = 0; k < d.z; ++k)

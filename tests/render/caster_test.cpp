@@ -23,6 +23,14 @@ Camera demo_camera(int size) {
   return cam;
 }
 
+// RMSE over the RGB channels of two images of one size (linear values, not 8-bit).
+double rgb_rmse(const Image& a, const Image& b) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) sum += std::pow(double(a.pixels[i][c]) - double(b.pixels[i][c]), 2.0);
+  return std::sqrt(sum / double(3 * a.pixels.size()));
+}
+
 TEST(Caster, ImageDoesNotDependOnThreadCount) {
   const Scene scene = make_demo_scene();
   const Camera cam = demo_camera(96);
@@ -294,12 +302,6 @@ TEST(Caster, AdaptiveIsPointWhereTheTableIsLinearAndCatchesBands) {
   ASSERT_TRUE(render(scene, demo_camera(48), s, adaptive).ok());
   EXPECT_EQ(std::memcmp(point.pixels.data(), adaptive.pixels.data(), point.pixels.size() * sizeof(glm::vec4)), 0);
 
-  auto rmse = [](const Image& a, const Image& b) {
-    double sum = 0.0;
-    for (std::size_t i = 0; i < a.pixels.size(); ++i)
-      for (int c = 0; c < 3; ++c) sum += std::pow(double(a.pixels[i][c]) - double(b.pixels[i][c]), 2.0);
-    return std::sqrt(sum / double(3 * a.pixels.size()));
-  };
   RenderSettings r;
   r.step_mm = 0.1;
   r.ert_threshold = 1.0;
@@ -309,7 +311,7 @@ TEST(Caster, AdaptiveIsPointWhereTheTableIsLinearAndCatchesBands) {
   ASSERT_TRUE(render(banded, demo_camera(48), s, p_img).ok());
   s.classify = SegmentClassification::adaptive;
   ASSERT_TRUE(render(banded, demo_camera(48), s, a_img).ok());
-  EXPECT_LT(rmse(a_img, reference), 0.5 * rmse(p_img, reference));
+  EXPECT_LT(rgb_rmse(a_img, reference), 0.5 * rgb_rmse(p_img, reference));
 }
 
 // One linear piece, but an opacity that changes by far more than kAdaptiveOpacityChange per step
@@ -320,12 +322,6 @@ TEST(Caster, AdaptiveRefinesWhereTheOpacityChangesFast) {
   Scene scene = make_demo_scene();
   scene.meshes.clear();
   scene.transfer_function.points = {{0.0, {0.9f, 0.8f, 0.7f, 0.f}}, {1000.0, {1.f, 1.f, 1.f, 0.6f}}};
-  auto rmse = [](const Image& a, const Image& b) {
-    double sum = 0.0;
-    for (std::size_t i = 0; i < a.pixels.size(); ++i)
-      for (int c = 0; c < 3; ++c) sum += std::pow(double(a.pixels[i][c]) - double(b.pixels[i][c]), 2.0);
-    return std::sqrt(sum / double(3 * a.pixels.size()));
-  };
   RenderSettings r;
   r.step_mm = 0.1;
   r.ert_threshold = 1.0;
@@ -336,7 +332,7 @@ TEST(Caster, AdaptiveRefinesWhereTheOpacityChangesFast) {
   ASSERT_TRUE(render(scene, demo_camera(48), s, point).ok());
   s.classify = SegmentClassification::adaptive;
   ASSERT_TRUE(render(scene, demo_camera(48), s, adaptive).ok());
-  EXPECT_LT(rmse(adaptive, reference), 0.75 * rmse(point, reference));  // measured 0.60
+  EXPECT_LT(rgb_rmse(adaptive, reference), 0.75 * rgb_rmse(point, reference));  // measured 0.60
 }
 
 // The default step and classification: for a table with a band narrower than a tenth of its
