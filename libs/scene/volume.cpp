@@ -76,7 +76,7 @@ std::pair<double, double> Volume::value_range() const {
   // Every voxel lies in some brick, so for integer voxels the least brick minimum and the
   // greatest brick maximum are the range (float bricks also hold NaN and infinities, which the
   // range leaves out).
-  if (bricks && voxels.index() != 3 && bricks->describe(*this))
+  if (bricks && !std::holds_alternative<std::vector<float>>(voxels) && bricks->describe(*this))
     return std::visit(
         [](const auto& lo, const auto& hi) -> std::pair<double, double> {
           if (lo.empty()) return {0.0, 0.0};
