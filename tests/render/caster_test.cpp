@@ -286,6 +286,39 @@ TEST(Caster, AdaptiveSkipsExactlyNextToShells) {
   }
 }
 
+// Adaptive classification at every step from 1/16 to 4 voxels (1.6 mm on the demo), jittered,
+// from several views: bitwise the image without skipping, and every sample either classified or
+// counted as skipped. At coarse steps a ray's phase-shortened first segment often lies in an empty
+// brick and skips whole bricks (through the general step); the adaptive run after it must still
+// pair the skip's last sample with the next one, as the march without skipping pairs them.
+TEST(Caster, AdaptiveIsExactWithSkippingAtEveryStep) {
+  const Scene scene = make_demo_scene();
+  const double voxel_mm = 1.6;
+  int frames = 0;
+  for (const double step_voxels : {1.0 / 16.0, 0.25, 0.5, 1.0, 1.25, 2.0, 3.0, 4.0})
+    for (const double azimuth : {30.0, 115.0, 250.0}) {
+      Camera cam = demo_camera(48);
+      cam.azimuth_deg = azimuth;
+      cam.elevation_deg = azimuth > 100.0 ? -20.0 : 15.0;
+      RenderSettings s;
+      s.classify = SegmentClassification::adaptive;
+      s.step_mm = step_voxels * voxel_mm;
+      s.ert_threshold = azimuth > 200.0 ? 0.99 : 1.0;
+      Image with_ess, without_ess;
+      const auto a = render(scene, cam, s, with_ess);
+      s.empty_space_skipping = false;
+      const auto b = render(scene, cam, s, without_ess);
+      ASSERT_TRUE(a.ok() && b.ok());
+      const std::string what = "step " + std::to_string(step_voxels) + " voxels, azimuth " + std::to_string(azimuth);
+      EXPECT_GT(a->samples_skipped, 0u) << what;
+      EXPECT_EQ(a->samples + a->samples_skipped, b->samples) << what;
+      EXPECT_EQ(std::memcmp(with_ess.pixels.data(), without_ess.pixels.data(), with_ess.pixels.size() * sizeof(glm::vec4)), 0)
+          << what;
+      ++frames;
+    }
+  EXPECT_EQ(frames, 24);
+}
+
 // Where no two neighbouring samples lie on different pieces of the table (one linear piece over
 // every value: two control points spanning the volume's range), adaptive is the point image bit
 // for bit; with the demo's narrow band it is closer to the fine reference than point samples.

@@ -641,12 +641,17 @@ template <bool Shaded, bool Tinted, class Voxel>
 // Empty-space skips: a pair of two samples in empty bricks adds nothing (both transparent, and
 // the rule above is applied with or without skipping, CompositeParams::adaptive_bricks), so a
 // skip needs the values only of the samples that pair with occupied ones: the image is bitwise
-// the one without skipping.
+// the one without skipping. `after_skip`: sample k - 1 ended an empty-space skip taken before the
+// run (by the general step, from a phase-shortened first segment); it is pending, lazily, as after
+// a skip inside the run, so that it pairs with sample k as it does without skipping (without that,
+// sample k started the run unpaired: a different image wherever the pair bends, i.e. where a skip
+// lands on tissue, which at steps of 2-4 voxels it often does).
 template <bool Shaded, bool Tinted, class Voxel>
 [[gnu::always_inline]] inline StepEnd composite_adaptive_run(const TableModel<Voxel>& model, const Segments& seg,
                                                              const CompositeParams& p, const glm::vec3& dir_world,
-                                                             float next_hit_t, int k, RayAccumulator& acc,
-                                                             MarchCounts& counts, const BeamInside& beams) {
+                                                             float next_hit_t, int k, bool after_skip,
+                                                             RayAccumulator& acc, MarchCounts& counts,
+                                                             const BeamInside& beams) {
   const auto& sampler = *model.sampler;
   const ClassificationLut& lut = *model.lut;
   const std::uint16_t* const piece = lut.piece.data();
@@ -666,8 +671,8 @@ template <bool Shaded, bool Tinted, class Voxel>
   // The pending sample: its segment, value, piece, colour (tinted, lit), and whether its left half
   // went into the stretch before it. `lazy`: the last sample of an empty-space skip, its value
   // not taken yet (needed only if the next sample is classified).
-  bool pending = false, left_taken = false, lazy = false;
-  int pk = 0;
+  bool pending = after_skip, left_taken = false, lazy = after_skip;
+  int pk = k - 1;
   float pv = 0.f;
   std::uint16_t ppiece = 0;
   glm::vec4 pc(0.f);
@@ -837,15 +842,16 @@ template <class Sampler>
 }
 
 // A hit-free run inside highlighted beams. Out of line, so that the runs of rays in no beam are
-// inlined into composite_volume exactly as in a scene without beams.
+// inlined into composite_volume exactly as in a scene without beams. after_skip: as for
+// composite_adaptive_run (the point run needs nothing of a skip before it).
 template <class Model>
 [[gnu::noinline]] StepEnd composite_tinted_run(const Model& model, const Segments& seg, const CompositeParams& p,
-                                               const glm::vec3& dir_world, float next_hit_t, int k, RayAccumulator& acc,
-                                               MarchCounts& counts, const BeamInside& beams) {
+                                               const glm::vec3& dir_world, float next_hit_t, int k, bool after_skip,
+                                               RayAccumulator& acc, MarchCounts& counts, const BeamInside& beams) {
   if constexpr (std::is_same_v<Model, TableModel<typename Model::voxel_type>>) {
     if (p.adaptive)
-      return p.shading ? composite_adaptive_run<true, true>(model, seg, p, dir_world, next_hit_t, k, acc, counts, beams)
-                       : composite_adaptive_run<false, true>(model, seg, p, dir_world, next_hit_t, k, acc, counts, beams);
+      return p.shading ? composite_adaptive_run<true, true>(model, seg, p, dir_world, next_hit_t, k, after_skip, acc, counts, beams)
+                       : composite_adaptive_run<false, true>(model, seg, p, dir_world, next_hit_t, k, after_skip, acc, counts, beams);
   }
   return p.shading ? composite_hit_free_run<true, true>(model, seg, p, dir_world, next_hit_t, k, acc, counts, beams)
                    : composite_hit_free_run<false, true>(model, seg, p, dir_world, next_hit_t, k, acc, counts, beams);
@@ -1054,10 +1060,14 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
     } else {
       constexpr bool table_model = std::is_same_v<Model, TableModel<typename Model::voxel_type>>;
       const bool adaptive = table_model && p.adaptive;
+      // An empty-space skip by the general step (a phase-shortened first segment in an empty
+      // brick) ended at the segment before the run: the adaptive run pairs that skip's last sample
+      // with its own first, as the march without skipping does (composite_adaptive_run).
+      bool after_skip = false;
       auto adaptive_run = [&](int k) -> StepEnd {
         if constexpr (table_model)
-          return p.shading ? composite_adaptive_run<true, false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams)
-                           : composite_adaptive_run<false, false>(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams);
+          return p.shading ? composite_adaptive_run<true, false>(*model, seg, p, span.dir_world, hits.next_t(), k, after_skip, acc, counts, beams)
+                           : composite_adaptive_run<false, false>(*model, seg, p, span.dir_world, hits.next_t(), k, after_skip, acc, counts, beams);
         return {k, false};
       };
       for (int k = 0; k < seg.count; ++k) {
@@ -1066,7 +1076,7 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
         if (!p.reference_path && !(k == 0 && seg.first_partial)) {
           StepEnd run;
           if (beams.tint.strength > 0.f)
-            run = composite_tinted_run(*model, seg, p, span.dir_world, hits.next_t(), k, acc, counts, beams);
+            run = composite_tinted_run(*model, seg, p, span.dir_world, hits.next_t(), k, after_skip, acc, counts, beams);
           else if (adaptive)
             run = adaptive_run(k);
           else
@@ -1082,6 +1092,7 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
           if (k == seg.count) break;  // an empty-space skip reached the end of the span
         }
         const StepEnd step = composite_segment(*model, seg, p, span, k, hits, acc, counts, beams);
+        after_skip = step.last > k;  // only a skip takes more than one segment
         k = step.last;
         if (step.terminated) {
           counts.flush(counters);
