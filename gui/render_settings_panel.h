@@ -19,6 +19,7 @@ class RenderSettingsPanel : public QWidget {
  public:
   explicit RenderSettingsPanel(SceneModel* model, QWidget* parent = nullptr);
   QComboBox* method() const { return method_; }
+  QComboBox* classify() const { return classify_; }
 
  private:
   void refresh(unsigned parts);

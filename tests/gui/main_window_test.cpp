@@ -126,6 +126,32 @@ TEST_F(Window, ChangingTheMethodKeepsTheImage) {
   }
 }
 
+// The classification combo reaches the renderer: each method's window image is the one rvx renders
+// from the saved scene, point sampling differs from the demo's auto (adaptive on its narrow tumour
+// band), and auto again gives the first image back bit for bit.
+TEST_F(Window, ClassificationMethodReachesTheRendererAndRvx) {
+  QComboBox* classify = w_->render_settings_panel()->classify();
+  ASSERT_EQ(classify->currentData().toString(), "auto");
+  QImage point;
+  for (const char* m : {"point", "preintegrated", "adaptive"}) {
+    classify->setCurrentIndex(classify->findData(QString(m)));
+    ASSERT_EQ(w_->model()->description().render.classify, m);
+    const QImage shown = settle(*w_);
+    if (std::string(m) == "point") point = shown;
+    const std::string scene = dir_ + "/" + m + ".rvxscene", png = dir_ + "/" + m + ".png";
+    ASSERT_TRUE(w_->save_scene(QString::fromStdString(scene)));
+    ASSERT_EQ(std::system((std::string(RVX_RVX_EXE) + " render --scene " + scene + " -o " + png + " >/dev/null").c_str()), 0);
+    auto rvx_image = read_png(png);
+    ASSERT_TRUE(rvx_image.ok()) << rvx_image.error();
+    const QImage from_rvx(rvx_image->rgb.data(), rvx_image->width, rvx_image->height, rvx_image->width * 3,
+                          QImage::Format_RGB888);
+    EXPECT_EQ(differing_pixels(from_rvx, shown), 0u) << m;
+  }
+  EXPECT_GT(differing_pixels(point, first_, 2), 20u);
+  classify->setCurrentIndex(classify->findData(QString("auto")));
+  EXPECT_EQ(differing_pixels(settle(*w_), first_), 0u);
+}
+
 TEST_F(Window, EditingAClassificationPointChangesTheImage) {
   TransferFunctionEditor* editor = w_->classification_panel()->editor();
   QApplication::processEvents();  // the dock's layout has placed the editor
