@@ -287,14 +287,18 @@ TEST(Caster, AdaptiveSkipsExactlyNextToShells) {
 }
 
 // Adaptive classification at every step from 1/16 to 4 voxels (1.6 mm on the demo), jittered,
-// from several views: bitwise the image without skipping, and every sample either classified or
-// counted as skipped. At coarse steps a ray's phase-shortened first segment often lies in an empty
-// brick and skips whole bricks (through the general step); the adaptive run after it must still
-// pair the skip's last sample with the next one, as the march without skipping pairs them.
+// from several views, with the demo's table and with ct-bone (brain and scalp transparent: skips
+// end at the bone shells): bitwise the image without skipping, and every sample either classified
+// or counted as skipped. At coarse steps a ray's phase-shortened first segment often lies in an
+// empty brick and skips whole bricks (through the general step); the adaptive run after it must
+// still pair the skip's last sample with the next one, as the march without skipping pairs them.
 TEST(Caster, AdaptiveIsExactWithSkippingAtEveryStep) {
-  const Scene scene = make_demo_scene();
+  Scene demo = make_demo_scene();
+  Scene bone = demo;
+  bone.transfer_function = *preset_transfer_function("ct-bone", -1000.0, 1000.0);
   const double voxel_mm = 1.6;
   int frames = 0;
+  for (const Scene* scene : {&demo, &bone})
   for (const double step_voxels : {1.0 / 16.0, 0.25, 0.5, 1.0, 1.25, 2.0, 3.0, 4.0})
     for (const double azimuth : {30.0, 115.0, 250.0}) {
       Camera cam = demo_camera(48);
@@ -305,18 +309,19 @@ TEST(Caster, AdaptiveIsExactWithSkippingAtEveryStep) {
       s.step_mm = step_voxels * voxel_mm;
       s.ert_threshold = azimuth > 200.0 ? 0.99 : 1.0;
       Image with_ess, without_ess;
-      const auto a = render(scene, cam, s, with_ess);
+      const auto a = render(*scene, cam, s, with_ess);
       s.empty_space_skipping = false;
-      const auto b = render(scene, cam, s, without_ess);
+      const auto b = render(*scene, cam, s, without_ess);
       ASSERT_TRUE(a.ok() && b.ok());
-      const std::string what = "step " + std::to_string(step_voxels) + " voxels, azimuth " + std::to_string(azimuth);
+      const std::string what = std::string(scene == &bone ? "ct-bone" : "demo table") + ", step " +
+                               std::to_string(step_voxels) + " voxels, azimuth " + std::to_string(azimuth);
       EXPECT_GT(a->samples_skipped, 0u) << what;
       EXPECT_EQ(a->samples + a->samples_skipped, b->samples) << what;
       EXPECT_EQ(std::memcmp(with_ess.pixels.data(), without_ess.pixels.data(), with_ess.pixels.size() * sizeof(glm::vec4)), 0)
           << what;
       ++frames;
     }
-  EXPECT_EQ(frames, 24);
+  EXPECT_EQ(frames, 48);
 }
 
 // Where no two neighbouring samples lie on different pieces of the table (one linear piece over

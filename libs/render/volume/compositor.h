@@ -717,13 +717,17 @@ template <bool Shaded, bool Tinted, class Voxel>
     ppiece = piece[i];
   };
   // An empty-space skip from sample k (in an empty brick, `cell`): k settles a pending occupied
-  // sample, and the last skipped sample becomes pending, lazily.
+  // sample, and the last skipped sample becomes pending, lazily. Where that settling terminates
+  // the ray, only k is counted (as skipped): the march without skipping stops counting there too.
   auto skip = [&](const SampleCell& cell, std::uint8_t dist) __attribute__((always_inline)) {
-    const int last = skip_empty_bricks(seg, cell, dist, k, double(next_hit_t), skipped);
     if (pending && !lazy) {
       const float v = sampler.interpolate(cell);
-      if (settle(v, std::uint32_t(lut.index(v)))) return true;
+      if (settle(v, std::uint32_t(lut.index(v)))) {
+        ++skipped;
+        return true;
+      }
     }
+    const int last = skip_empty_bricks(seg, cell, dist, k, double(next_hit_t), skipped);
     pending = lazy = true;
     pk = last;
     k = last;
