@@ -3,6 +3,7 @@
 // the head-mesh cache (built on first use). Built with RVX_BUILD_BENCHMARKS, never run by ctest.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <map>
 
 #include "bench/head_mesh.h"
@@ -45,6 +46,8 @@ void BM_PaperFrame(benchmark::State& state) {
   rvx::FrameCache cache;
   rvx::RenderSettings s;
   s.cells = int(state.range(1));
+  // RVX_THREADS=1: one worker, for callgrind's instruction counts.
+  if (const char* t = std::getenv("RVX_THREADS")) s.threads = std::atoi(t);
   s.prepared_faces = &prepared;
   s.cache = &cache;
   rvx::Image img;
@@ -65,6 +68,9 @@ void BM_PaperFrame(benchmark::State& state) {
   state.counters["ray_face_tests"] = double(last.ray_face_tests);
   state.counters["intercepted"] = double(last.intercepted_faces);
   state.counters["samples"] = double(last.samples);
+  state.counters["skipped"] = double(last.samples_skipped);
+  state.counters["rays"] = double(last.rays);
+  state.counters["ert"] = double(last.rays_terminated_early);
 }
 
 BENCHMARK(BM_PaperFrame)

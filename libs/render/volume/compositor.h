@@ -220,12 +220,13 @@ struct Segments {
   bool first_partial;  // the first segment starts after t0 (phase > 0)
   double inv_s_d;      // 1 / s in double, for the brick exits
   BrickExits exits;    // set when there is empty-space skipping
+  RayLanes lanes;      // o, d, t0, s in four lanes, for the four-sample steps
 
   Segments() = default;
   Segments(const VolumeSpan& span, float step, const EmptySpaceView* ess)
       : o(span.origin_idx), d(span.dir_idx), t0(span.t0 - span.phase * step), t1(span.t1), entry(span.t0), s(step),
         inv_s(1.f / step), count(int(std::ceil((span.t1 - t0) * inv_s))), first_partial(t0 < entry),
-        inv_s_d(1.0 / double(step)) {
+        inv_s_d(1.0 / double(step)), lanes(o, d, t0, s) {
     if (ess) {
       const glm::dvec3 o_idx(span.origin_idx), d_idx(span.dir_idx);
       exits = ess->exits(o_idx, d_idx, 1.0 / d_idx);
@@ -376,11 +377,11 @@ inline constexpr double kExitSlack = 1.0 / 16.0;
 // was slower: most landings find another empty brick).
 inline constexpr int kPrefetchAhead = 4;
 template <class Voxel>
-[[gnu::always_inline]] inline void four_samples_prefetch(const VolumeSampler<Voxel>& sampler, const glm::vec3& o,
-                                                         const glm::vec3& d, float t0, float s, int k) {
+[[gnu::always_inline]] inline void four_samples_prefetch(const VolumeSampler<Voxel>& sampler, const CellLanes& lanes,
+                                                         const RayLanes& ray, int k) {
 #if defined(__SSE2__)
   const CellLocator& c = sampler.cells;
-  const Cells4 next = locate4(c, o, d, t0, s, k);
+  const Cells4 next = locate4(lanes, ray, k);
   for (int l = 0; l < 4; l += 3) {
     const Voxel* b = sampler.data + next.base[l];
     __builtin_prefetch(b);
@@ -418,11 +419,11 @@ template <class Sampler>
 // or when the ray terminates (`last`: the segment that terminated it). Tinted: every sample
 // inside the beams of `tint` (constant between hits).
 // Resumable: step() takes one brick skip, one sample or four, so that several rays' runs can be
-// taken in turns (composite_hit_free_rays) and their serial chains of brick visits and voxel
+// taken in turns (composite_interleaved_rays) and their serial chains of brick visits and voxel
 // loads overlap; composite_hit_free_run takes the steps of one ray in a row.
 template <bool Shaded, bool Tinted, class Model>
 struct HitFreeRun {
-  // The frame's constants (one HitFreeRun serves every ray of composite_hit_free_rays).
+  // The frame's constants (one HitFreeRun serves every ray of composite_interleaved_rays).
   const Model& model;
   const CompositeParams& p;
   const BeamInside& beams;
@@ -436,6 +437,7 @@ struct HitFreeRun {
     NoLanes(const PhongParams&, const glm::mat3&) {}
   };
   const std::conditional_t<Shaded, PhongLanes, NoLanes> phong4;
+  const CellLanes cell_lanes;  // the cells' constants in lanes, for the four-sample steps
 
   // One ray's run.
   struct Ray {
@@ -461,7 +463,7 @@ struct HitFreeRun {
   [[gnu::always_inline]] HitFreeRun(const Model& model_, const CompositeParams& p_, const BeamInside& beams_)
       : model(model_), p(p_), beams(beams_), cells(model_.sampler->cells), ess(p_.ess), ert(p_.ert_threshold),
         four(table_model && FourSamples::available && FourSamples::takes(*model_.sampler)),
-        phong4(p_.phong, p_.gradient_to_world) {}
+        phong4(p_.phong, p_.gradient_to_world), cell_lanes(model_.sampler->cells) {}
 
   // One step of ray r's run; false once it has ended (r.k, r.stopped: where and how).
   [[gnu::always_inline]] bool step(const Segments& seg, const glm::vec3& dir_world, float next_hit_t,
@@ -477,18 +479,19 @@ struct HitFreeRun {
       // unchecked anyway): the four at once, the brick tested on lane 0, then composited one by
       // one, so the result is bitwise the one-at-a-time path's.
       if (four && r.unchecked == 0 && k + 4 < segments && next_hit_t >= (t0 + float(k + 3) * s) + s) {
+        // The four cells' axes first; lane 0's brick (its cell is the scalar locate's) tested
+        // before their offsets: most brick tests find an empty brick where a ray crosses air or
+        // transparent tissue, and then the four samples are never needed.
+        FourSamples four_samples(cell_lanes, seg.lanes, k);
         if (ess) {
-          // Lane 0's cell located alone (the same bits as locate4's lane 0): most brick tests
-          // find an empty brick where a ray crosses air or transparent tissue, and then the
-          // four samples are never needed.
-          const SampleCell cell0 = cells.locate(o + ((t0 + float(k) * s) + 0.5f * s) * d);
+          const SampleCell cell0 = four_samples.lane0();
           if (const std::uint8_t dist = ess->distance_of(cell0, seg.exits)) {
             r.k = skip_empty_bricks(seg, cell0, dist, k, double(next_hit_t), counts.skipped) + 1;
             return true;
           }
         }
-        const FourSamples four_samples(cells, o, d, t0, s, k);
-        if (k + kPrefetchAhead + 4 < segments) four_samples_prefetch(sampler, o, d, t0, s, k + kPrefetchAhead);
+        four_samples.at(cell_lanes);
+        if (k + kPrefetchAhead + 4 < segments) four_samples_prefetch(sampler, cell_lanes, seg.lanes, k + kPrefetchAhead);
         std::uint32_t index[4];
         four_samples.lookup(sampler, *model.lut, index);
         int l = 0;
@@ -1100,12 +1103,14 @@ RayAccumulator composite_volume(const Model* model, const VolumeSpan& span, cons
 
 namespace compositing {
 
-// A ray that meets no surface, through the classification table with point samples: its march as
-// composite_volume takes it (the first segment, shortened by the phase, and the last through the
-// general step, the rest in hit-free runs), cut into steps so that composite_hit_free_rays can
-// take several rays in turns. The same arithmetic in the same order: the same bits.
+// A ray through the classification table with point samples, in no highlighted beam: its march
+// as composite_volume takes it (the surfaces before the volume, the first segment, shortened by
+// the phase, the last and those holding a surface hit through the general step, the rest in
+// hit-free runs, then the surfaces after the volume), cut into steps so that
+// composite_interleaved_rays can take several rays in turns. The same arithmetic in the same
+// order: the same bits.
 template <bool Shaded, class Voxel>
-struct HitFreeRay {
+struct InterleavedRay {
   using Model = TableModel<Voxel>;
   using Run = HitFreeRun<Shaded, false, Model>;
   const VolumeSpan* span = nullptr;
@@ -1113,50 +1118,73 @@ struct HitFreeRay {
   RayAccumulator acc;
   MarchCounts counts;
   typename Run::Ray run;
+  HitCursor hits{nullptr, 0};
+  float next_hit_t = std::numeric_limits<float>::infinity();  // hits.next_t(), for the runs
   bool done = true;
   bool terminated_early = false;
 
-  void start(const Run& ctx, const VolumeSpan& sp) {
+  // No highlighted beam (composite_interleaved_rays' condition): the ray's beams never change.
+  static BeamInside& beams(const Run& ctx) { return const_cast<BeamInside&>(ctx.beams); }
+
+  void start(const Run& ctx, const VolumeSpan& sp, const HitList& hit_list) {
     span = &sp;
     acc = RayAccumulator{};
     counts = MarchCounts{};
     terminated_early = false;
-    done = !(sp.t1 > sp.t0);
-    if (done) return;
+    hits = HitCursor{hit_list.hits, hit_list.count};
+    done = false;
+    if (!(sp.t1 > sp.t0)) {
+      after(ctx);
+      return;
+    }
+    if (hits.more() && composite_surfaces_before(sp.t0, hits, ctx.p, sp.dir_world, acc, beams(ctx))) {
+      terminated_early = true;  // the volume was left
+      done = true;
+      return;
+    }
+    next_hit_t = hits.next_t();
     seg = Segments(sp, ctx.p.step_mm, ctx.p.ess);
     begin_at(ctx, 0);
   }
 
+  // The surfaces after the volume; the ray is done.
+  void after(const Run& ctx) {
+    done = true;
+    if (hits.more())
+      terminated_early = composite_surfaces_before(std::numeric_limits<float>::infinity(), hits, ctx.p,
+                                                   span->dir_world, acc, beams(ctx)) &&
+                         hits.more();
+  }
+
   // composite_volume's loop from segment k: a hit-free run, or the general step first.
   [[gnu::always_inline]] void begin_at(const Run& ctx, int k) {
-    if (k >= seg.count) done = true;
+    if (k >= seg.count) after(ctx);
     else if (!(k == 0 && seg.first_partial)) run = typename Run::Ray(k, acc);
     else general(ctx, k);
   }
 
-  // Segment k through the general step (the phase-shortened first one, or the last one). Out of
-  // line: at most twice a ray.
+  // Segment k through the general step (the phase-shortened first one, the last one, or one
+  // holding a surface hit). Out of line: a few times a ray.
   [[gnu::noinline]] void general(const Run& ctx, int k) {
-    HitCursor no_hits{nullptr, 0};
-    BeamInside& no_beams = const_cast<BeamInside&>(ctx.beams);  // composite_hit_free_rays' own, not const
-    const StepEnd st = composite_segment(ctx.model, seg, ctx.p, *span, k, no_hits, acc, counts, no_beams);
+    const StepEnd st = composite_segment(ctx.model, seg, ctx.p, *span, k, hits, acc, counts, beams(ctx));
     if (st.terminated) {
-      terminated_early = st.last + 1 < seg.count;
+      terminated_early = st.last + 1 < seg.count || hits.more();
       done = true;
       return;
     }
+    next_hit_t = hits.next_t();
     begin_at(ctx, st.last + 1);
   }
 
   [[gnu::always_inline]] void step(const Run& ctx) {
-    if (ctx.step(seg, span->dir_world, std::numeric_limits<float>::infinity(), counts, run)) return;
+    if (ctx.step(seg, span->dir_world, next_hit_t, counts, run)) return;
     const StepEnd e = run.finish(acc, counts);
     if (e.terminated) {
       terminates(acc, ctx.p);  // closes the ray (mean fill)
       terminated_early = true;
       done = true;
     } else if (e.last == seg.count) {
-      done = true;
+      after(ctx);
     } else {
       general(ctx, e.last);
     }
@@ -1168,19 +1196,20 @@ struct HitFreeRay {
   }
 };
 
-// The rays `which[0..n)` of `spans`, none meeting a surface, kInterleavedRays at a time: each
-// ray's march is a serial chain (the brick's distance, then the exit, then the next position and
-// its brick; the voxels of a sample, then its table entry, then the next brick test) that keeps
-// the core waiting on loads; the steps of several rays taken in turn overlap their chains. A ray
-// that finishes hands its place to the next one. Results in out[which[i]].
+// The rays `which[0..n)` of `spans` (their surface hits in `hits`), kInterleavedRays at a time:
+// each ray's march is a serial chain (the brick's distance, then the exit, then the next position
+// and its brick; the voxels of a sample, then its table entry, then the next brick test) that
+// keeps the core waiting on loads; the steps of several rays taken in turn overlap their chains.
+// A ray that finishes hands its place to the next one. Results in out[which[i]].
 // 4: the CT frame's fastest with 2 and 8 about as fast (docs/measurements.md).
 inline constexpr int kInterleavedRays = 4;
 template <bool Shaded, class Voxel>
-[[gnu::noinline]] void composite_hit_free_rays(const TableModel<Voxel>& model, const VolumeSpan* spans, const int* which, int n,
-                             const CompositeParams& p, CompositeCounters& counters, RayAccumulator* out) {
-  BeamInside no_beams;  // no hit, no beam entered: never changed
-  const typename HitFreeRay<Shaded, Voxel>::Run ctx(model, p, no_beams);
-  HitFreeRay<Shaded, Voxel> lane[kInterleavedRays];
+[[gnu::noinline]] void composite_interleaved_rays(const TableModel<Voxel>& model, const VolumeSpan* spans,
+                                                  const HitList* hits, const int* which, int n, const CompositeParams& p,
+                                                  CompositeCounters& counters, RayAccumulator* out) {
+  BeamInside no_beams;  // no beam highlighted: never changed
+  const typename InterleavedRay<Shaded, Voxel>::Run ctx(model, p, no_beams);
+  InterleavedRay<Shaded, Voxel> lane[kInterleavedRays];
   int ray_of[kInterleavedRays];
   int next = 0, live = 0;
   // Starts the next ray that needs steps in lane l (rays done at once are finished here); false
@@ -1188,7 +1217,7 @@ template <bool Shaded, class Voxel>
   auto refill = [&](int l) {
     while (next < n) {
       const int r = which[next++];
-      lane[l].start(ctx, spans[r]);
+      lane[l].start(ctx, spans[r], hits[r]);
       if (!lane[l].done) {
         ray_of[l] = r;
         return true;
@@ -1214,9 +1243,10 @@ template <bool Shaded, class Voxel>
 
 }  // namespace compositing
 
-// composite_volume of n rays (spans[i], hits[i]) into out[i]: the same pixels. Rays that meet no
-// surface, under point classification through the table, are taken several at a time
-// (composite_hit_free_rays); the others one by one.
+// composite_volume of n rays (spans[i], hits[i]) into out[i]: the same pixels. Under point
+// classification through the table, the rays are taken several at a time
+// (composite_interleaved_rays), those with surface hits too unless a beam is highlighted (a ray
+// inside a beam takes its own tinted runs); the others one by one.
 template <class Model>
 void composite_volumes(const Model* model, const VolumeSpan* spans, const HitList* hits, int n,
                        const CompositeParams& p, CompositeCounters& counters, RayAccumulator* out) {
@@ -1228,11 +1258,11 @@ void composite_volumes(const Model* model, const VolumeSpan* spans, const HitLis
         int which[kRowRays];
         int m = 0;
         for (int i = c0; i < std::min(n, c0 + kRowRays); ++i) {
-          if (hits[i].count == 0) which[m++] = i;
+          if (hits[i].count == 0 || !p.beam_slot_of_mesh) which[m++] = i;
           else out[i] = composite_volume(model, spans[i], hits[i], p, counters);
         }
-        if (p.shading) composite_hit_free_rays<true>(*model, spans, which, m, p, counters, out);
-        else composite_hit_free_rays<false>(*model, spans, which, m, p, counters, out);
+        if (p.shading) composite_interleaved_rays<true>(*model, spans, hits, which, m, p, counters, out);
+        else composite_interleaved_rays<false>(*model, spans, hits, which, m, p, counters, out);
       }
       return;
     }

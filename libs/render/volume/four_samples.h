@@ -28,6 +28,15 @@ struct FourSamples {
     positions4(o, d, t0, s, k, px, py, pz);
     cells = locate4_at(c, px, py, pz);
   }
+  // The same from the frame's and the ray's constants in lanes (the same bits), in two steps:
+  // the cells' axes (lane 0's cell: lane0(), for its brick), then at() their offsets.
+  [[gnu::always_inline]] FourSamples(const CellLanes& c, const RayLanes& r, int k) {
+    positions4(r, k, px, py, pz);
+    axes = axes4_at(c, px, py, pz);
+  }
+  [[gnu::always_inline]] void at(const CellLanes& c) { cells = cells4_of(c, axes); }
+  // Lane 0's cell as CellLocator::locate gives it, its indices only (what the bricks read).
+  [[gnu::always_inline]] SampleCell lane0() const { return {0, axes.i0(), axes.j0(), axes.k0(), 0.f, 0.f, 0.f}; }
 
   // The four samples' entries in the classification table.
   template <class Voxel>
@@ -59,6 +68,7 @@ struct FourSamples {
     }
   }
 
+  Axes4 axes;  // only from the lanes' constructor
   Cells4 cells;
   __m128 px, py, pz;  // the positions
 };
@@ -68,6 +78,9 @@ struct FourSamples {
   template <class Voxel>
   static bool takes(const VolumeSampler<Voxel>&) { return false; }
   FourSamples(const CellLocator&, const glm::vec3&, const glm::vec3&, float, float, int) {}
+  FourSamples(const CellLanes&, const RayLanes&, int) {}
+  void at(const CellLanes&) {}
+  SampleCell lane0() const { return {}; }
   template <class Voxel>
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4]) const {}
   template <class Voxel>

@@ -84,49 +84,108 @@ struct Cells4 {
 #endif
 }
 
+// A CellLocator's clamp bounds and strides broadcast to four lanes, once per frame: the
+// broadcasts, repeated for every four-sample group of a ray (the compiler cannot keep them in
+// registers across the interleaved rays' steps), were the hit-free march's most costly line.
+struct CellLanes {
+  __m128 max_index[3];  // x_max, y_max, z_max
+  __m128 max_cell[3];   // float(i_max), float(j_max), float(k_max)
+  __m128i stride_y, stride_z;
+  explicit CellLanes(const CellLocator& c)
+      : max_index{_mm_set1_ps(c.x_max), _mm_set1_ps(c.y_max), _mm_set1_ps(c.z_max)},
+        max_cell{_mm_set1_ps(float(c.i_max)), _mm_set1_ps(float(c.j_max)), _mm_set1_ps(float(c.k_max))},
+        stride_y(_mm_set1_epi32(int(std::uint32_t(c.stride_y)))),
+        stride_z(_mm_set1_epi32(int(std::uint32_t(c.stride_z)))) {}
+};
+
 // Four positions, one per lane, located each exactly as CellLocator::locate does (same bits;
 // the cells' offsets as 32-bit integers, needs CellLocator::offsets32). The offsets stay in
 // 32-bit lanes: as 64-bit products, vectorised, they took about a fifth of a gradient's
 // instructions (docs/measurements.md).
-[[gnu::always_inline]] inline Cells4 locate4_at(const CellLocator& c, __m128 px, __m128 py, __m128 pz) {
+// locate4_at in two halves: the cells' indices and fractions per axis, then their offsets. The
+// compositor tests lane 0's brick between the two (an empty brick needs no offsets).
+struct Axes4 {
+  __m128i i, j, k;
+  __m128 fx, fy, fz;
+  // Lane 0's cell indices (what CellLocator::locate gives for lane 0's position).
+  int i0() const { return _mm_cvtsi128_si32(i); }
+  int j0() const { return _mm_cvtsi128_si32(j); }
+  int k0() const { return _mm_cvtsi128_si32(k); }
+};
+[[gnu::always_inline]] inline Axes4 axes4_at(const CellLanes& c, __m128 px, __m128 py, __m128 pz) {
   const __m128 zero = _mm_setzero_ps();
-  auto axis = [&](__m128 p, float max_index, int max_cell, __m128& frac) {
-    const __m128 x = _mm_min_ps(_mm_max_ps(p, zero), _mm_set1_ps(max_index));
+  auto axis = [&](__m128 p, int a, __m128& frac) __attribute__((always_inline)) {
+    const __m128 x = _mm_min_ps(_mm_max_ps(p, zero), c.max_index[a]);
     // min(int(x), max_cell) = int(min(x, max_cell)) for x >= 0: one conversion, no integer min
     // (SSE2 has none for 32-bit lanes).
-    const __m128i i = _mm_cvttps_epi32(_mm_min_ps(x, _mm_set1_ps(float(max_cell))));
+    const __m128i i = _mm_cvttps_epi32(_mm_min_ps(x, c.max_cell[a]));
     frac = _mm_sub_ps(x, _mm_cvtepi32_ps(i));
     return i;
   };
+  Axes4 r;
+  r.i = axis(px, 0, r.fx);
+  r.j = axis(py, 1, r.fy);
+  r.k = axis(pz, 2, r.fz);
+  return r;
+}
+[[gnu::always_inline]] inline Cells4 cells4_of(const CellLanes& c, const Axes4& a) {
   Cells4 r;
-  const __m128i i = axis(px, c.x_max, c.i_max, r.fx);
-  const __m128i j = axis(py, c.y_max, c.j_max, r.fy);
-  const __m128i kk = axis(pz, c.z_max, c.k_max, r.fz);
+  r.fx = a.fx, r.fy = a.fy, r.fz = a.fz;
   // k stride_z + j stride_y + i < 2^32 (offsets32), so the 32-bit lanes hold it whole.
-  const __m128i base = _mm_add_epi32(_mm_add_epi32(mul_u32(kk, _mm_set1_epi32(int(std::uint32_t(c.stride_z)))),
-                                                   mul_u32(j, _mm_set1_epi32(int(std::uint32_t(c.stride_y))))),
-                                     i);
+  const __m128i base = _mm_add_epi32(_mm_add_epi32(mul_u32(a.k, c.stride_z), mul_u32(a.j, c.stride_y)), a.i);
   _mm_storeu_si128(reinterpret_cast<__m128i*>(r.base), base);
   return r;
 }
+[[gnu::always_inline]] inline Cells4 locate4_at(const CellLanes& c, __m128 px, __m128 py, __m128 pz) {
+  return cells4_of(c, axes4_at(c, px, py, pz));
+}
+[[gnu::always_inline]] inline Cells4 locate4_at(const CellLocator& c, __m128 px, __m128 py, __m128 pz) {
+  return locate4_at(CellLanes(c), px, py, pz);
+}
+
+// A ray's constants broadcast to four lanes, once per ray: its origin, direction, the segment
+// grid's origin t0, the step s and s / 2.
+struct RayLanes {
+  __m128 o[3], d[3];
+  __m128 t0, s, half_s;
+  RayLanes() = default;
+  RayLanes(const glm::vec3& o_, const glm::vec3& d_, float t0_, float s_)
+      : o{_mm_set1_ps(o_.x), _mm_set1_ps(o_.y), _mm_set1_ps(o_.z)},
+        d{_mm_set1_ps(d_.x), _mm_set1_ps(d_.y), _mm_set1_ps(d_.z)}, t0(_mm_set1_ps(t0_)), s(_mm_set1_ps(s_)),
+        half_s(_mm_set1_ps(0.5f * s_)) {}
+};
 
 // The positions o + mid_l d, mid_l = t0 + float(k + l) s + 0.5 s, of four consecutive samples.
+[[gnu::always_inline]] inline void positions4(const RayLanes& r, int k, __m128& px, __m128& py, __m128& pz) {
+  const __m128 kf = _mm_cvtepi32_ps(_mm_add_epi32(_mm_set1_epi32(k), _mm_setr_epi32(0, 1, 2, 3)));
+  const __m128 mid = _mm_add_ps(_mm_add_ps(r.t0, _mm_mul_ps(kf, r.s)), r.half_s);
+  px = _mm_add_ps(r.o[0], _mm_mul_ps(mid, r.d[0]));
+  py = _mm_add_ps(r.o[1], _mm_mul_ps(mid, r.d[1]));
+  pz = _mm_add_ps(r.o[2], _mm_mul_ps(mid, r.d[2]));
+}
 [[gnu::always_inline]] inline void positions4(const glm::vec3& o, const glm::vec3& d, float t0, float s, int k,
                                               __m128& px, __m128& py, __m128& pz) {
-  const __m128 kf = _mm_cvtepi32_ps(_mm_setr_epi32(k, k + 1, k + 2, k + 3));
-  const __m128 mid = _mm_add_ps(_mm_add_ps(_mm_set1_ps(t0), _mm_mul_ps(kf, _mm_set1_ps(s))), _mm_set1_ps(0.5f * s));
-  auto at = [&](float oa, float da) { return _mm_add_ps(_mm_set1_ps(oa), _mm_mul_ps(mid, _mm_set1_ps(da))); };
-  px = at(o.x, d.x);
-  py = at(o.y, d.y);
-  pz = at(o.z, d.z);
+  positions4(RayLanes(o, d, t0, s), k, px, py, pz);
 }
 
-[[gnu::always_inline]] inline Cells4 locate4(const CellLocator& c, const glm::vec3& o, const glm::vec3& d,
-                                             float t0, float s, int k) {
+[[gnu::always_inline]] inline Cells4 locate4(const CellLanes& c, const RayLanes& r, int k) {
   __m128 px, py, pz;
-  positions4(o, d, t0, s, k, px, py, pz);
+  positions4(r, k, px, py, pz);
   return locate4_at(c, px, py, pz);
 }
+[[gnu::always_inline]] inline Cells4 locate4(const CellLocator& c, const glm::vec3& o, const glm::vec3& d,
+                                             float t0, float s, int k) {
+  return locate4(CellLanes(c), RayLanes(o, d, t0, s), k);
+}
+#else
+// Without SSE2 the compositor keeps to one sample at a time; these stand in for the lanes.
+struct CellLanes {
+  explicit CellLanes(const CellLocator&) {}
+};
+struct RayLanes {
+  RayLanes() = default;
+  RayLanes(const glm::vec3&, const glm::vec3&, float, float) {}
+};
 #endif
 
 // Voxel types with the four-lane sampling path. Float volumes keep the scalar one, which is

@@ -291,10 +291,10 @@ TEST(Compositor, SamplingPhaseIsDeterministicUniformAndVaried) {
   EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)), 0);
 }
 
-// Rays taken several at a time (composite_volumes: the hit-free ones interleaved, each a chain of
-// steps) give bitwise the accumulators and exactly the counts of composite_volume ray by ray: for
+// Rays taken several at a time (composite_volumes: interleaved, each a chain of steps) give bitwise the accumulators and exactly the counts of composite_volume ray by ray: for
 // every voxel type (four-lane and scalar), flat and shaded, with and without empty-space
-// skipping, with early termination, phases, empty spans and rays with a surface hit among them.
+// skipping, with early termination, phases, empty spans and rays with surface hits among them
+// (before, inside and after the volume, translucent and opaque).
 TEST(Compositor, InterleavedRaysAreBitwiseOneRayAtATime) {
   const Scene ct = make_demo_scene();
   const auto& hu = std::get<std::vector<std::int16_t>>(ct.volume->voxels);
@@ -332,10 +332,26 @@ TEST(Compositor, InterleavedRaysAreBitwiseOneRayAtATime) {
     s.phase = r % 3 ? next() : 0.f;
   }
   std::vector<HitList> hits(spans.size());
-  std::vector<glm::vec4> mesh_rgba = {{0.2f, 0.6f, 1.f, 0.4f}};
-  std::vector<std::uint32_t> mesh_of_face = {0};
-  std::vector<glm::vec3> face_normal = {{0.f, 0.f, 1.f}};
+  // Face 0 translucent, face 1 nearly opaque (it terminates the ray at once).
+  std::vector<glm::vec4> mesh_rgba = {{0.2f, 0.6f, 1.f, 0.4f}, {0.9f, 0.8f, 0.1f, 0.995f}};
+  std::vector<std::uint32_t> mesh_of_face = {0, 1};
+  std::vector<glm::vec3> face_normal = {{0.f, 0.f, 1.f}, {0.f, 1.f, 0.f}};
   for (std::size_t r = 7; r < spans.size(); r += 11) hits[r].insert({spans[r].t1 * 0.4f, 0});
+  // Surfaces around the volume (a head surface around a brain): before the entry, after the exit,
+  // at the exit, several inside; some rays stopped by an opaque face before the volume or in it.
+  for (std::size_t r = 2; r < spans.size(); r += 4) {
+    const float t1 = std::max(spans[r].t1, 1.f);
+    hits[r].insert({-2.f - next(), 0});
+    if (r % 3 == 0) hits[r].insert({t1 + next(), 0});
+    if (r % 5 == 2) hits[r].insert({t1, 0});
+    if (r % 7 == 3) {
+      hits[r].insert({t1 * 0.25f, 0});
+      hits[r].insert({t1 * 0.5f, 0});
+      hits[r].insert({t1 * 0.5f + 0.01f, 0});
+    }
+    if (r % 9 == 6) hits[r].insert({-1.f, 1});
+    if (r % 13 == 10) hits[r].insert({t1 * 0.7f, 1});
+  }
   int compared = 0;
   for (const auto& entry : volumes) {
     // Not a structured binding: clang 14 (CI's sanitizer stage) cannot capture one in a lambda.
