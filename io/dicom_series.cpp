@@ -1,6 +1,7 @@
 #include "io/dicom_series.h"
 
 #include "io/dicom_attributes.h"
+#include "scene/huge_pages.h"
 
 #include <dcmtk/config/osconfig.h>  // must come first
 #include <dcmtk/dcmdata/dcdeftag.h>
@@ -742,6 +743,7 @@ Result<Volume> load_as(const DicomStack& s, bool checked, const LoadControl* con
   if (auto first = reader.slice_bytes(s.slices.front()); !first) return Error{first.error()};
   std::vector<T> voxels;
   try {
+    reserve_advised(voxels, g.voxel_count());  // huge pages where offered (scene/huge_pages.h)
     voxels.assign(g.voxel_count(), T{});
   } catch (const std::bad_alloc&) {
     return Error{s.slices.front().file + ": not enough memory for a " + std::to_string(g.dims.x) + "x" +

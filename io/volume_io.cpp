@@ -29,6 +29,7 @@
 #include "io/input_file.h"
 #include "io/metaimage_header.h"
 #include "io/nifti_header.h"
+#include "scene/huge_pages.h"
 #include "scene/volume_bricks.h"
 
 namespace rvx {
@@ -224,7 +225,7 @@ template <class T>
 Result<ReadVoxels> read_elements(ByteSource& src, const RawLayout& l, const ShortMessage& short_read) {
   const int eb = elem_bytes(l.elem);
   std::vector<T> out;
-  out.reserve(l.count);
+  reserve_advised(out, l.count);  // huge pages where offered (scene/huge_pages.h)
   const bool grid = l.count > 0 && std::uint64_t(l.dims.x) * std::uint64_t(l.dims.y) * std::uint64_t(l.dims.z) == l.count;
   std::optional<VolumeBricksBuilder<T>> bricks;
   if (grid) bricks.emplace(l.dims);

@@ -3,6 +3,7 @@ add_library(rvx_scene
   scene/result.h
   scene/volume.h scene/volume.cpp
   scene/volume_bricks.h scene/volume_bricks.cpp
+  scene/huge_pages.h scene/huge_pages.cpp
   scene/mesh.h scene/mesh.cpp
   scene/beam.h scene/beam.cpp
   scene/structure_set.h scene/structure_set.cpp

@@ -49,6 +49,7 @@ target_include_directories(rvx_dicom_test_writer PUBLIC ${CMAKE_CURRENT_SOURCE_D
 rvx_test(scene_tests SANITIZE SOURCES scene/volume_test.cpp scene/mesh_test.cpp scene/camera_test.cpp
          scene/classification_test.cpp scene/classification_presets_test.cpp scene/label_volume_test.cpp
          scene/histogram_test.cpp scene/scene_description_test.cpp scene/beam_test.cpp scene/structure_set_test.cpp
+         scene/huge_pages_test.cpp
          LIBS rvx_scene)
 
 # libs/render: the caster and tiles, the volume half, the surface half.

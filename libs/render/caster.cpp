@@ -19,6 +19,7 @@
 #include "render/timing.h"
 #include "render/volume/compositor.h"
 #include "render/volume/dispatch.h"
+#include "scene/huge_pages.h"
 
 namespace rvx {
 namespace {
@@ -334,8 +335,15 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
   if (image.width == camera.width && image.height == camera.height &&
       image.pixels.size() == std::size_t(camera.width) * std::size_t(camera.height))
     std::fill(image.pixels.begin(), image.pixels.end(), glm::vec4(scene.background, 0.f));
-  else
-    image = Image(camera.width, camera.height, glm::vec4(scene.background, 0.f));
+  else {
+    // A new buffer in huge pages where offered (scene/huge_pages.h): the first frame's 4-8 MB
+    // then take a few page faults instead of ~1,000-2,000.
+    Image fresh;
+    fresh.width = camera.width;
+    fresh.height = camera.height;
+    fresh.pixels = advised_vector(std::size_t(camera.width) * std::size_t(camera.height), glm::vec4(scene.background, 0.f));
+    image = std::move(fresh);
+  }
   for (const auto& m : scene.meshes) frame.mesh_rgba.push_back(m.rgba);
   const double step = effective_step_mm(scene, settings);
   stats.step_mm = step;

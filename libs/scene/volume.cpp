@@ -1,5 +1,6 @@
 #include "scene/volume.h"
 
+#include "scene/huge_pages.h"
 #include "scene/volume_bricks.h"
 
 #include <algorithm>
@@ -140,7 +141,7 @@ bool store_in_smallest_exact_type(Volume& volume) {
   }
   auto move_to = [&](auto type) {
     using T = decltype(type);
-    std::vector<T> out(f->size());
+    std::vector<T> out = advised_vector<T>(f->size());
     for (std::size_t i = 0; i < out.size(); ++i) out[i] = T(std::int32_t((*f)[i]));
     // The float voxels' bricks, converted as the voxels are (exact and monotone: the ranges of
     // the new voxels, bit for bit what building them again would give).

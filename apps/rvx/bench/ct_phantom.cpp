@@ -1,4 +1,5 @@
 #include "bench/ct_phantom.h"
+#include "scene/huge_pages.h"
 
 #include <tbb/parallel_for.h>
 
@@ -94,7 +95,7 @@ Scene make_head_ct_phantom(double spacing_mm) {
   g.spacing_mm = glm::dvec3(spacing_mm);
   g.dims = glm::ivec3(glm::ceil(extent_mm / spacing_mm));
   g.origin_mm = -0.5 * (glm::dvec3(g.dims) - 1.0) * g.spacing_mm;
-  std::vector<std::int16_t> voxels(g.voxel_count());
+  std::vector<std::int16_t> voxels = advised_vector<std::int16_t>(g.voxel_count());
   const double pv = spacing_mm;  // partial-volume width
   tbb::parallel_for(0, g.dims.z, [&](int k) {
     for (int j = 0; j < g.dims.y; ++j)
@@ -119,7 +120,7 @@ Volume make_clinical_head_ct(const ClinicalCtOptions& o) {
   g.origin_mm = -0.5 * (glm::dvec3(g.dims) - 1.0) * g.spacing_mm;
   g.origin_mm.z = 106.0 - double(g.dims.z - 1) * g.spacing_mm.z;
   const double pv = std::cbrt(o.spacing_mm.x * o.spacing_mm.y * o.spacing_mm.z);
-  std::vector<std::int16_t> voxels(g.voxel_count());
+  std::vector<std::int16_t> voxels = advised_vector<std::int16_t>(g.voxel_count());
   tbb::parallel_for(0, g.dims.z, [&](int k) {
     for (int j = 0; j < g.dims.y; ++j)
       for (int i = 0; i < g.dims.x; ++i) {
