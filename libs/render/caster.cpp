@@ -372,12 +372,13 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
     // empty bricks keeps the two images the same).
     if (settings.empty_space_skipping || frame.params.adaptive) {
       EmptySpaceCache& ess = frame.cache->parts().empty_space;
+      // The octants the view's rays need: with a new map, built beside its cube distances.
+      const unsigned octants = settings.empty_space_skipping ? ray_octants(frame.view, frame.world_to_index) : 0u;
       const EmptySpaceMap& map = ess.get(*scene.volume, scene.labels ? &*scene.labels : nullptr, frame.lut,
-                                         scene.labels ? &frame.label_classes : nullptr);
+                                         scene.labels ? &frame.label_classes : nullptr, octants);
       stats.bricks_ms = ess.last_bricks_ms;
       stats.occupancy_ms = ess.last_map_ms;
-      if (settings.empty_space_skipping)
-        stats.occupancy_ms += ess.prepare_octants(ray_octants(frame.view, frame.world_to_index));
+      stats.occupancy_ms += ess.prepare_octants(octants);
       frame.ess_view = view_of(map);
       if (settings.empty_space_skipping) frame.params.ess = &frame.ess_view;
       if (frame.params.adaptive) frame.params.adaptive_bricks = &frame.ess_view;

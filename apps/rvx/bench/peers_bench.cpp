@@ -36,6 +36,7 @@
 #include "render/volume/classification_lut.h"
 #include "render/volume/empty_space.h"
 #include "scene/classification.h"
+#include "scene/huge_pages.h"
 
 namespace rvx {
 namespace {
@@ -96,9 +97,19 @@ Image reference_image(const OurView& v) {
   return ref;
 }
 
+// The scene's own copy of the voxels in memory advised for huge pages, as a reader leaves a
+// volume it reads (scene/huge_pages.h): a plain copy would be in 4 KB pages and its frames would
+// wait on more TLB misses than a user's do.
 Scene volume_scene(const Volume& volume, const TransferFunction& table) {
   Scene s;
   s.volume = volume;
+  std::visit(
+      [](auto& voxels) {
+        auto advised = advised_vector<typename std::decay_t<decltype(voxels)>::value_type>(voxels.size());
+        std::copy(voxels.begin(), voxels.end(), advised.begin());
+        voxels.swap(advised);
+      },
+      s.volume->voxels);
   s.transfer_function = table;
   return s;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cstring>
 #include <type_traits>
 
@@ -132,6 +133,18 @@ void scan_backward(std::uint8_t* row, std::size_t n) {
   while (end-- > 0) carry = row[end] = std::uint8_t(std::min(int(row[end]), carry + 1));
 }
 
+// Occupancy as bytes from the bits (row r of bricks at words [r * words, (r + 1) * words)):
+// 0 occupied, 255 empty; where both distance passes start.
+std::vector<std::uint8_t> occupancy_bytes(const glm::ivec3& c, const std::vector<std::uint64_t>& covered, std::size_t words) {
+  const std::size_t cx = std::size_t(c.x), rows = std::size_t(c.y) * std::size_t(c.z);
+  std::vector<std::uint8_t> d(cx * rows, 255);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t i = 0; i < words; ++i)
+      for (std::uint64_t bits = covered[r * words + i]; bits; bits &= bits - 1)
+        d[r * cx + i * 64 + std::size_t(__builtin_ctzll(bits))] = 0;
+  return d;
+}
+
 // Chessboard distance to the nearest occupied brick, capped at 255: a two-pass chamfer transform
 // with the 3x3x3 cube of unit steps. The chessboard distance is the length of the shortest path
 // of such steps; a shortest path can take its steps towards earlier bricks (in storage order)
@@ -139,15 +152,10 @@ void scan_backward(std::uint8_t* row, std::size_t n) {
 // and a backward pass (from the 13 after it) give it exactly. Per row, the neighbours in the
 // rows before (up to 4 rows: 3 columns each) are folded 16 bricks at a time; the one before in
 // the same row is a sequential scan. Distances saturate at 255.
-void fill_distance(EmptySpaceMap& m, const std::vector<std::uint64_t>& covered, std::size_t words, std::size_t occupied) {
+// In place on m.distance, the occupancy bytes (some brick occupied).
+void chamfer_distance(EmptySpaceMap& m) {
   const glm::ivec3 c = m.count;
-  const std::size_t cx = std::size_t(c.x), rows = std::size_t(c.y) * std::size_t(c.z);
-  m.distance.assign(cx * rows, 255);
-  for (std::size_t r = 0; r < rows; ++r)
-    for (std::size_t i = 0; i < words; ++i)
-      for (std::uint64_t bits = covered[r * words + i]; bits; bits &= bits - 1)
-        m.distance[r * cx + i * 64 + std::size_t(__builtin_ctzll(bits))] = 0;
-  if (occupied == 0) return;  // nothing occupied: every distance saturates
+  const std::size_t cx = std::size_t(c.x);
   // v: the rows' column minima, with one 255 either side so that x - 1 and x + 1 always exist.
   std::vector<std::uint8_t> v(cx + 2, 255);
   auto pass = [&](bool forward) {
@@ -212,13 +220,11 @@ void fill_distance(EmptySpaceMap& m, const std::vector<std::uint64_t>& covered, 
 // stays ahead (each step one of these), so this is the distance of the definition. Per row, the
 // 3 rows ahead (y, z, both) are folded 16 bricks at a time, then x's neighbour (x + sign,
 // in the folded rows and in the row itself) as in fill_distance.
-std::vector<std::uint8_t> octant_distances(const EmptySpaceMap& m, int octant) {
-  const glm::ivec3 c = m.count;
-  const std::size_t cx = std::size_t(c.x), rows = std::size_t(c.y) * std::size_t(c.z);
-  std::vector<std::uint8_t> out(cx * rows);
-  const std::uint8_t* occ = m.distance.data();
-  for (std::size_t b = 0; b < out.size(); ++b) out[b] = occ[b] == 0 ? 0 : 255;
-  if (m.empty_bricks == out.size()) return out;  // nothing occupied: every distance saturates
+namespace {
+
+// The pass of octant_distances in place on the occupancy bytes `out` (some brick occupied).
+void octant_pass(std::vector<std::uint8_t>& out, const glm::ivec3& c, int octant) {
+  const std::size_t cx = std::size_t(c.x);
   const bool up_x = octant & 1, up_y = octant & 2, up_z = octant & 4;
   // v: the folded rows, with a 255 either side so that x - 1 and x + 1 always exist.
   std::vector<std::uint8_t> v(cx + 2, 255);
@@ -271,6 +277,14 @@ std::vector<std::uint8_t> octant_distances(const EmptySpaceMap& m, int octant) {
       else scan_forward(row, cx);
     }
   }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> octant_distances(const EmptySpaceMap& m, int octant) {
+  std::vector<std::uint8_t> out(m.distance.size());
+  for (std::size_t b = 0; b < out.size(); ++b) out[b] = m.distance[b] == 0 ? 0 : 255;
+  if (m.empty_bricks < out.size()) octant_pass(out, m.count, octant);  // else nothing occupied: all saturate
   return out;
 }
 
@@ -334,12 +348,29 @@ __m128 four_floats(const std::uint8_t* p) {
 // ORs the visible bricks of one row into its words), in parallel over rows; then the distances
 // the ray jumps use.
 // The map from the occupancy bits (row r of bricks at words [r * words, (r + 1) * words)).
-EmptySpaceMap map_from_bits(const glm::ivec3& count, const std::vector<std::uint64_t>& covered, std::size_t occupied) {
+// With the octant distances of `octants` (bit o: EmptySpaceMap::octant[o]) too: each octant's
+// pass and the cube distances' two passes start from the same occupancy and are independent, so
+// they run side by side (a first frame otherwise waits for them one after another; each pass is
+// serial along its rows).
+EmptySpaceMap map_from_bits(const glm::ivec3& count, const std::vector<std::uint64_t>& covered, std::size_t occupied,
+                            unsigned octants) {
   EmptySpaceMap m;
   m.count = count;
   const std::size_t cx = std::size_t(count.x), rows = std::size_t(count.y) * std::size_t(count.z);
   m.empty_bricks = cx * rows - occupied;
-  fill_distance(m, covered, (cx + 63) / 64, occupied);
+  const std::vector<std::uint8_t> occ = occupancy_bytes(count, covered, (cx + 63) / 64);
+  int todo[8], n = 0;
+  for (int o = 0; o < 8; ++o)
+    if (octants >> o & 1u) todo[n++] = o;
+  tbb::parallel_for(tbb::blocked_range<int>(0, n + 1, 1), [&](const tbb::blocked_range<int>& r) {
+    for (int i = r.begin(); i != r.end(); ++i) {
+      std::vector<std::uint8_t>& d = i == 0 ? m.distance : m.octant[todo[i - 1]];
+      d = occ;
+      if (occupied == 0) continue;  // nothing occupied: every distance saturates
+      if (i == 0) chamfer_distance(m);
+      else octant_pass(d, count, todo[i - 1]);
+    }
+  });
   return m;
 }
 
@@ -353,7 +384,7 @@ std::size_t popcount(const std::uint64_t* w, std::size_t words) {
 // ORs the visible bricks of one row into its words), in parallel over rows; then the distances
 // the ray jumps use.
 template <class RowBits>
-EmptySpaceMap classify_bricks_by(const glm::ivec3& count, RowBits row_bits) {
+EmptySpaceMap classify_bricks_by(const glm::ivec3& count, unsigned octants, RowBits row_bits) {
   const std::size_t cx = std::size_t(count.x);
   const std::size_t words = (cx + 63) / 64, rows = std::size_t(count.y) * std::size_t(count.z);
   std::vector<std::uint64_t> covered(words * rows, 0);
@@ -367,7 +398,7 @@ EmptySpaceMap classify_bricks_by(const glm::ivec3& count, RowBits row_bits) {
     }
     occupied += n;
   });
-  return map_from_bits(count, covered, occupied);
+  return map_from_bits(count, covered, occupied, octants);
 }
 
 // The visible bricks among lo[0, n), hi[0, n) by the table, ORed into the words w.
@@ -407,12 +438,12 @@ MinMaxBricks build_minmax_bricks(const Volume& volume, const LabelVolume* labels
 namespace {
 
 EmptySpaceMap classify_ranges(const glm::ivec3& count, const VoxelStorage& lo_storage, const VoxelStorage& hi_storage,
-                              const ClassificationLut& lut) {
+                              const ClassificationLut& lut, unsigned octants) {
   return std::visit(
       [&](const auto& lo) {
         using T = typename std::decay_t<decltype(lo)>::value_type;
         const auto& hi = std::get<std::vector<T>>(hi_storage);
-        return classify_bricks_by(count, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
+        return classify_bricks_by(count, octants, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
           lut_row_bits(lut, lo.data() + first, hi.data() + first, n, w);
         });
       },
@@ -421,12 +452,12 @@ EmptySpaceMap classify_ranges(const glm::ivec3& count, const VoxelStorage& lo_st
 
 }  // namespace
 
-EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut) {
-  return classify_ranges(bricks.count, bricks.lo, bricks.hi, lut);
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut, unsigned octants) {
+  return classify_ranges(bricks.count, bricks.lo, bricks.hi, lut, octants);
 }
 
-EmptySpaceMap classify_bricks(const VolumeBricks& bricks, const ClassificationLut& lut) {
-  return classify_ranges(bricks.count, bricks.lo, bricks.hi, lut);
+EmptySpaceMap classify_bricks(const VolumeBricks& bricks, const ClassificationLut& lut, unsigned octants) {
+  return classify_ranges(bricks.count, bricks.lo, bricks.hi, lut, octants);
 }
 
 namespace {
@@ -471,12 +502,12 @@ BricksAndBits bricks_and_bits(const Volume& volume, const ClassificationLut& lut
 
 std::pair<MinMaxBricks, EmptySpaceMap> build_bricks_and_classify(const Volume& volume, const ClassificationLut& lut) {
   BricksAndBits r = bricks_and_bits(volume, lut);
-  EmptySpaceMap map = map_from_bits(r.bricks.count, r.covered, r.occupied);
+  EmptySpaceMap map = map_from_bits(r.bricks.count, r.covered, r.occupied, 0);
   return {std::move(r.bricks), std::move(map)};
 }
 
-EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels) {
-  return classify_bricks_by(bricks.count, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels, unsigned octants) {
+  return classify_bricks_by(bricks.count, octants, [&](std::size_t first, std::size_t n, std::uint64_t* w) {
     for (std::size_t x = 0; x < n; ++x) {
       const std::size_t b = first + x;
       bool visible = false;
@@ -500,7 +531,7 @@ std::uint64_t volume_fingerprint(const Volume& volume, const LabelVolume* labels
 
 const EmptySpaceMap& EmptySpaceCache::get(const Volume& volume, const LabelVolume* labels,
                                           const ClassificationLut& lut,
-                                          const LabelClassification* label_classes) {
+                                          const LabelClassification* label_classes, unsigned octants) {
   const void* voxels = std::visit([](const auto& v) -> const void* { return v.data(); }, volume.voxels);
   const void* label_data = labels ? labels->labels.data() : nullptr;
   const std::uint64_t fingerprint = volume_fingerprint(volume, labels);
@@ -512,8 +543,9 @@ const EmptySpaceMap& EmptySpaceCache::get(const Volume& volume, const LabelVolum
     // occupancy and the distances are left, the same map as from bricks built here.
     if (volume_bricks_ != volume.bricks || !have_map_ || key != key_) {
       const auto start = Clock::now();
-      map_ = classify_bricks(*volume.bricks, lut);
+      map_ = classify_bricks(*volume.bricks, lut, octants);
       last_map_ms = ms_since(start);
+      octant_builds += std::popcount(octants & 0xffu);
       volume_bricks_ = volume.bricks;
       bricks_ = {};
       key_ = key;
@@ -536,8 +568,9 @@ const EmptySpaceMap& EmptySpaceCache::get(const Volume& volume, const LabelVolum
       bricks_ = std::move(r.bricks);
       last_bricks_ms = ms_since(start);
       const auto map_start = Clock::now();
-      map_ = map_from_bits(bricks_.count, r.covered, r.occupied);
+      map_ = map_from_bits(bricks_.count, r.covered, r.occupied, octants);
       last_map_ms = ms_since(map_start);
+      octant_builds += std::popcount(octants & 0xffu);
       key_ = key;
       have_map_ = true;
       ++map_builds;
@@ -551,8 +584,9 @@ const EmptySpaceMap& EmptySpaceCache::get(const Volume& volume, const LabelVolum
   }
   if (!have_map_ || key != key_) {
     const auto start = Clock::now();
-    map_ = label_classes ? classify_bricks(bricks_, *label_classes) : classify_bricks(bricks_, lut);
+    map_ = label_classes ? classify_bricks(bricks_, *label_classes, octants) : classify_bricks(bricks_, lut, octants);
     last_map_ms = ms_since(start);
+    octant_builds += std::popcount(octants & 0xffu);
     key_ = key;
     have_map_ = true;
     ++map_builds;

@@ -73,22 +73,26 @@ struct EmptySpaceMap {
 // one pass from the far corner of the octant, each brick from its 7 neighbours ahead.
 std::vector<std::uint8_t> octant_distances(const EmptySpaceMap& m, int octant);
 
-EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut);
+// `octants` (bit o: EmptySpaceMap::octant[o]): the octant distances built with the map, side by side
+// with its cube distances (the same as octant_distances of the map afterwards).
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const ClassificationLut& lut, unsigned octants = 0);
 // build_minmax_bricks(volume, nullptr) and classify_bricks(them, lut) in one pass over the voxels:
 // each row of bricks is classified while its ranges are in cache, in the time the brick pass
 // spends waiting for the voxels from memory. The same bricks and map as the two calls.
 std::pair<MinMaxBricks, EmptySpaceMap> build_bricks_and_classify(const Volume& volume, const ClassificationLut& lut);
-EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels);
+EmptySpaceMap classify_bricks(const MinMaxBricks& bricks, const LabelClassification& labels, unsigned octants = 0);
 // The map from a volume's own bricks (Volume::bricks, the same ranges as build_minmax_bricks).
-EmptySpaceMap classify_bricks(const VolumeBricks& bricks, const ClassificationLut& lut);
+EmptySpaceMap classify_bricks(const VolumeBricks& bricks, const ClassificationLut& lut, unsigned octants = 0);
 
 // One per render loop (e.g. the application's view): get() is called by render() before the
 // tiles start and is not safe against a second render() using the same cache at the same time.
 class EmptySpaceCache {
  public:
-  // `labels` (with `label_classes`) when the scene is segmented, else null.
+  // `labels` (with `label_classes`) when the scene is segmented, else null. A map built here
+  // comes with the octant distances of `octants` (bit o: EmptySpaceMap::octant[o]), built beside
+  // its cube distances; a kept map gets missing ones from prepare_octants.
   const EmptySpaceMap& get(const Volume& volume, const LabelVolume* labels, const ClassificationLut& lut,
-                           const LabelClassification* label_classes);
+                           const LabelClassification* label_classes, unsigned octants = 0);
   // Forgets the bricks: for voxels edited in place (the fingerprint samples 4,096 voxels, so a
   // small edit may go unnoticed).
   void invalidate() { bricks_ = {}; have_map_ = false; }

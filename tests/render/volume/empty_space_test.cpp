@@ -600,6 +600,16 @@ TEST(EmptySpace, OctantDistanceEqualsTheChessboardDistanceToTheNearestOccupiedBr
       }
       ++checked;
     }
+    // Built with the map (beside its cube distances): the same distances, for any set of octants.
+    for (const unsigned mask : {0x01u, 0x82u, 0xffu}) {
+      const EmptySpaceMap with = classify_bricks(b, lut, mask);
+      EXPECT_EQ(with.distance, m.distance);
+      EXPECT_EQ(with.empty_bricks, m.empty_bricks);
+      for (int o = 0; o < 8; ++o) {
+        if (mask >> o & 1u) EXPECT_EQ(with.octant[o], octant_distances(m, o)) << "octant " << o << " mask " << mask;
+        else EXPECT_TRUE(with.octant[o].empty()) << "octant " << o << " mask " << mask;
+      }
+    }
   }
   EXPECT_EQ(checked, 56);
 }
