@@ -59,16 +59,27 @@ struct ClassificationLut {
   const glm::vec4& lookup(float value) const { return rgba_step[index(value)]; }
 #if defined(__SSE2__)
   // index() of four values, lane by lane.
-  [[gnu::always_inline]] void index4(__m128 value, std::uint32_t out[4]) const {
-    const __m128 f = _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(_mm_sub_ps(value, _mm_set1_ps(lo)), _mm_set1_ps(scale)),
-                                                      _mm_set1_ps(0.5f)),
-                                           _mm_setzero_ps()),
-                                _mm_set1_ps(last_index));
+  [[gnu::always_inline]] void index4(__m128 value, std::uint32_t out[4]) const { index4(Lanes(*this), value, out); }
+
+  // The table's constants of index4 in lanes, for a loop that takes many groups of four.
+  struct Lanes {
+    __m128 lo, scale, half, last, transparent;
+    explicit Lanes(const ClassificationLut& t)
+        : lo(_mm_set1_ps(t.lo)), scale(_mm_set1_ps(t.scale)), half(_mm_set1_ps(0.5f)), last(_mm_set1_ps(t.last_index)),
+          transparent(_mm_set1_ps(t.last_index + 1.f)) {}
+  };
+  [[gnu::always_inline]] static void index4(const Lanes& t, __m128 value, std::uint32_t out[4]) {
+    const __m128 f =
+        _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(_mm_sub_ps(value, t.lo), t.scale), t.half), _mm_setzero_ps()), t.last);
     // maxps turns NaN into 0; such lanes take the transparent entry instead, as in index().
     const __m128 ordered = _mm_cmpord_ps(value, value);
-    const __m128 g = _mm_or_ps(_mm_and_ps(ordered, f), _mm_andnot_ps(ordered, _mm_set1_ps(last_index + 1.f)));
+    const __m128 g = _mm_or_ps(_mm_and_ps(ordered, f), _mm_andnot_ps(ordered, t.transparent));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_cvttps_epi32(g));
   }
+#else
+  struct Lanes {
+    explicit Lanes(const ClassificationLut&) {}
+  };
 #endif
 
   // index() of four values in an array (index4 where SSE2 is compiled in).

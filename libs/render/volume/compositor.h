@@ -438,6 +438,16 @@ struct HitFreeRun {
   };
   const std::conditional_t<Shaded, PhongLanes, NoLanes> phong4;
   const CellLanes cell_lanes;  // the cells' constants in lanes, for the four-sample steps
+  // and the table's (table models only: a label model has none)
+  struct NoTableLanes {
+    template <class M>
+    explicit NoTableLanes(const M&) {}
+  };
+  static const auto& table_of(const Model& m) {
+    if constexpr (table_model) return *m.lut;
+    else return m;
+  }
+  const std::conditional_t<table_model, ClassificationLut::Lanes, NoTableLanes> lut_lanes;
 
   // One ray's run.
   struct Ray {
@@ -463,7 +473,7 @@ struct HitFreeRun {
   [[gnu::always_inline]] HitFreeRun(const Model& model_, const CompositeParams& p_, const BeamInside& beams_)
       : model(model_), p(p_), beams(beams_), cells(model_.sampler->cells), ess(p_.ess), ert(p_.ert_threshold),
         four(table_model && FourSamples::available && FourSamples::takes(*model_.sampler)),
-        phong4(p_.phong, p_.gradient_to_world), cell_lanes(model_.sampler->cells) {}
+        phong4(p_.phong, p_.gradient_to_world), cell_lanes(model_.sampler->cells), lut_lanes(table_of(model_)) {}
 
   // One step of ray r's run; false once it has ended (r.k, r.stopped: where and how).
   [[gnu::always_inline]] bool step(const Segments& seg, const glm::vec3& dir_world, float next_hit_t,
@@ -493,7 +503,7 @@ struct HitFreeRun {
         four_samples.at(cell_lanes);
         if (k + kPrefetchAhead + 4 < segments) four_samples_prefetch(sampler, cell_lanes, seg.lanes, k + kPrefetchAhead);
         std::uint32_t index[4];
-        four_samples.lookup(sampler, *model.lut, index);
+        four_samples.lookup(sampler, lut_lanes, index);
         int l = 0;
         if constexpr (Shaded) {
           glm::vec4 c[4];

@@ -44,6 +44,12 @@ struct FourSamples {
                                      std::uint32_t index[4]) const {
     if constexpr (kFourLaneVoxel<Voxel>) lut.index4(sampler.interpolate4(cells), index);
   }
+  // The same with the table's constants in lanes (ClassificationLut::Lanes, once per frame).
+  template <class Voxel>
+  [[gnu::always_inline]] void lookup(const VolumeSampler<Voxel>& sampler, const ClassificationLut::Lanes& lut,
+                                     std::uint32_t index[4]) const {
+    if constexpr (kFourLaneVoxel<Voxel>) ClassificationLut::index4(lut, sampler.interpolate4(cells), index);
+  }
   // The same, keeping the four interpolated values too.
   template <class Voxel>
   [[gnu::always_inline]] void lookup(const VolumeSampler<Voxel>& sampler, const ClassificationLut& lut,
@@ -85,6 +91,8 @@ struct FourSamples {
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4]) const {}
   template <class Voxel>
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4], float[4]) const {}
+  template <class Voxel>
+  void lookup(const VolumeSampler<Voxel>&, const ClassificationLut::Lanes&, std::uint32_t[4]) const {}
   template <class Voxel>
   void light(const VolumeSampler<Voxel>&, const PhongLanes&, const glm::vec3&, glm::vec4[4]) const {}
 };

@@ -257,6 +257,45 @@ struct VolumeSampler {
     requires kFourLaneVoxel<Voxel>
   {
     const std::size_t dj = cells.dj, dk = cells.dk;
+    if constexpr (std::is_same_v<Voxel, std::uint8_t>) {
+      // 8-bit: the corner pairs of two rows in the eight 16-bit lanes of one vector (one insert
+      // per pair, straight from memory), split into the two voxels by a mask and a shift: the
+      // same integers as the 32-bit lanes below, so the same floats and bits, with a third fewer
+      // instructions (the 32-bit lanes took a load, a move and a share of the shuffles a pair).
+      const std::uint8_t* const q[4] = {data + c.base[0], data + c.base[1], data + c.base[2], data + c.base[3]};
+      auto pair16 = [](const std::uint8_t* p) __attribute__((always_inline)) {
+        std::uint16_t v;
+        std::memcpy(&v, p, 2);
+        return int(v);
+      };
+      auto rows = [&](std::size_t r0, std::size_t r1) __attribute__((always_inline)) {
+        __m128i v = _mm_cvtsi32_si128(pair16(q[0] + r0));
+        v = _mm_insert_epi16(v, pair16(q[1] + r0), 1);
+        v = _mm_insert_epi16(v, pair16(q[2] + r0), 2);
+        v = _mm_insert_epi16(v, pair16(q[3] + r0), 3);
+        v = _mm_insert_epi16(v, pair16(q[0] + r1), 4);
+        v = _mm_insert_epi16(v, pair16(q[1] + r1), 5);
+        v = _mm_insert_epi16(v, pair16(q[2] + r1), 6);
+        v = _mm_insert_epi16(v, pair16(q[3] + r1), 7);
+        return v;
+      };
+      const __m128i zero = _mm_setzero_si128(), low = _mm_set1_epi16(0xff);
+      // Rows r0 and r1 (lanes 0-3, 4-7) lerped along x.
+      auto lerp_rows = [&](std::size_t r0, std::size_t r1, __m128& a, __m128& b) __attribute__((always_inline)) {
+        const __m128i v = rows(r0, r1);
+        const __m128i lo = _mm_and_si128(v, low), hi = _mm_srli_epi16(v, 8);
+        const __m128 lo0 = _mm_cvtepi32_ps(_mm_unpacklo_epi16(lo, zero)), hi0 = _mm_cvtepi32_ps(_mm_unpacklo_epi16(hi, zero));
+        const __m128 lo1 = _mm_cvtepi32_ps(_mm_unpackhi_epi16(lo, zero)), hi1 = _mm_cvtepi32_ps(_mm_unpackhi_epi16(hi, zero));
+        a = _mm_add_ps(lo0, _mm_mul_ps(_mm_sub_ps(hi0, lo0), c.fx));
+        b = _mm_add_ps(lo1, _mm_mul_ps(_mm_sub_ps(hi1, lo1), c.fx));
+      };
+      __m128 c00, c10, c01, c11;
+      lerp_rows(0, dj, c00, c10);
+      lerp_rows(dk, dk + dj, c01, c11);
+      const __m128 c0 = _mm_add_ps(c00, _mm_mul_ps(_mm_sub_ps(c10, c00), c.fy));
+      const __m128 c1 = _mm_add_ps(c01, _mm_mul_ps(_mm_sub_ps(c11, c01), c.fy));
+      return _mm_add_ps(c0, _mm_mul_ps(_mm_sub_ps(c1, c0), c.fz));
+    }
     using Pair = std::conditional_t<sizeof(Voxel) == 1, std::uint16_t, std::uint32_t>;
     auto pair = [&](int l, std::size_t offset) __attribute__((always_inline)) {
       Pair v;

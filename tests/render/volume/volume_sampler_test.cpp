@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "render/volume/classification_lut.h"
+#include "render/volume/four_samples.h"
 #include "render/volume/volume_sampler.h"
 
 namespace rvx {
@@ -116,6 +117,17 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
       const float t0 = u(rng) * 3.f, s = 0.05f + std::abs(u(rng));
       const int k = int(std::abs(u(rng)) * 40.f);
       const Cells4 c4 = locate4(sampler.cells, o, d, t0, s, k);
+      // The compositor's two-step form (lane 0's cell first, for its brick): the same cells.
+      FourSamples two_step(CellLanes(sampler.cells), RayLanes(o, d, t0, s), k);
+      const SampleCell lane0 = two_step.lane0();
+      two_step.at(CellLanes(sampler.cells));
+      for (int l = 0; l < 4; ++l) ASSERT_EQ(two_step.cells.base[l], c4.base[l]) << "lane " << l;
+      {
+        const SampleCell cell0 = sampler.cells.locate(o + ((t0 + float(k) * s) + 0.5f * s) * d);
+        ASSERT_EQ(lane0.i, cell0.i);
+        ASSERT_EQ(lane0.j, cell0.j);
+        ASSERT_EQ(lane0.k, cell0.k);
+      }
       alignas(16) float values[4];
       _mm_store_ps(values, sampler.interpolate4(c4));
       std::uint32_t index[4];
