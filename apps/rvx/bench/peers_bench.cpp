@@ -77,9 +77,14 @@ struct OurView {
   FrameCache cache;
   Image image;
   RenderStats last;
+  // The last frame's process CPU time (all threads), as `rvx render --stats` frame_cpu_ms: what
+  // the frame cost whatever else the machine ran meanwhile (the wall time waits for that too).
+  double last_cpu_ms = 0.0;
   OurView(Scene s, Camera c, RenderSettings rs) : scene(std::move(s)), camera(c), settings(rs) { settings.cache = &cache; }
   double frame() {
+    const std::clock_t cpu_start = std::clock();
     auto st = render(scene, camera, settings, image);
+    last_cpu_ms = 1000.0 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     if (!st) return -1.0;
     last = *st;
     return st->render_ms;
@@ -344,7 +349,7 @@ struct Bench {
            "(VTK's world: index x spacing, voxel rows read as stored); checked per case below "
            "(the identity beats every flip, quarter turn and shift by up to 2 px)\n";
     J["vtk"]["version"] = peer->version();
-    out << cell("case", 34) << cell("ours", 9) << cell("VTK", 9) << cell("VTK wall", 10) << cell("ours/VTK", 10)
+    out << cell("case", 34) << cell("ours", 9) << cell("ours CPU", 10) << cell("VTK", 9) << cell("VTK wall", 10) << cell("ours/VTK", 10)
         << cell("err ours", 10) << cell("err VTK", 9) << cell("max ours", 10) << cell("max VTK", 9) << cell("aligned", 9)
         << "\n";
     const Volume* loaded = nullptr;
@@ -377,9 +382,10 @@ struct Bench {
         out << cell(c.name, 34) << "  VTK failed: " << vtk_first.error() << "\n";
         continue;
       }
-      std::vector<double> t_ours, t_vtk, t_vtk_wall;
+      std::vector<double> t_ours, t_ours_cpu, t_vtk, t_vtk_wall;
       for (int r = 0; r < reps; ++r) {
         t_ours.push_back(ours.frame());
+        t_ours_cpu.push_back(ours.last_cpu_ms);
         auto f = peer->render(1);
         if (!f) break;
         t_vtk.push_back(f->mapper_ms[0]);
@@ -404,7 +410,7 @@ struct Bench {
       }
       const double mo = median(t_ours), mv = median(t_vtk), mw = median(t_vtk_wall);
       our_warm_by_case[c.name] = mo;
-      out << cell(c.name, 34) << cell(fmt(mo, 1), 9) << cell(fmt(mv, 1), 9) << cell(fmt(mw, 1), 10)
+      out << cell(c.name, 34) << cell(fmt(mo, 1), 9) << cell(fmt(median(t_ours_cpu), 1), 10) << cell(fmt(mv, 1), 9) << cell(fmt(mw, 1), 10)
           << cell(fmt(mo / mv, 2), 10) << cell(fmt(e_ours.rmse, 2) + "%", 10) << cell(fmt(e_vtk.rmse, 2) + "%", 9)
           << cell(fmt(e_ours.max, 1) + "%", 10) << cell(fmt(e_vtk.max, 1) + "%", 9)
           << cell(al.agrees() ? "yes" : al.best + " " + std::to_string(al.dx) + "," + std::to_string(al.dy), 9) << "\n";
@@ -414,6 +420,8 @@ struct Bench {
                                    {"step_mm", 0.5},
                                    {"ours_ms", mo},
                                    {"ours_first_ms", our_first},
+                                   {"ours_cpu_ms", median(t_ours_cpu)},
+                                   {"load", load_average()},
                                    {"vtk_mapper_ms", mv},
                                    {"vtk_wall_ms", mw},
                                    {"vtk_first_wall_ms", vtk_first->wall_ms[0]},
@@ -431,7 +439,7 @@ struct Bench {
       target("our error / VTK's against the 1/16-voxel reference, " + c.name, e_ours.rmse / std::max(e_vtk.rmse, 1e-9),
              1.0, true, "x");
     }
-    out << "  (ms: warm frame medians; VTK = the mapper's own time, VTK wall = the window's Render(), which adds "
+    out << "  (ms: warm frame medians; ours CPU = our frame's process CPU time, all threads (on a loaded machine the wall time also waits for others' work); VTK = the mapper's own time, VTK wall = the window's Render(), which adds "
            "showing the image through Xvfb's software OpenGL; err: RMSE of 8-bit RGB against our reference at 1/16 "
            "voxel without early termination, over pixels either image covers, % of full scale; max: largest channel "
            "error)\n";
