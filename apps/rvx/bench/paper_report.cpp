@@ -258,7 +258,8 @@ void PaperReport::targets(const PaperTableRuns& runs, const std::vector<EmbreeBe
   const MethodRun& g9 = runs.at(9184).at("grid");
   target("9,184 faces: brute / grid geometry time", runs.at(9184).at("brute").geometry_ms / g9.geometry_ms, 100.0,
          false, "x");
-  target("9,184 faces: 360x360 hybrid frame with grid", g9.total_ms, 50.0, true, " ms");
+  // 40 ms since the performance issue (12) tightened the paper's frame target from 50 ms.
+  target("9,184 faces: 360x360 hybrid frame with grid", g9.total_ms, 40.0, true, " ms");
   target("grid total growth 564 -> 9,184 faces", 100.0 * (g9.total_ms / runs.at(564).at("grid").total_ms - 1.0), 10.0,
          true, " %");
   // The growth target is the default grid's, whose cells follow the faces; with the paper's fixed
