@@ -54,6 +54,8 @@ struct RenderSettings {
   bool jitter = true;
   // Every volume sample one at a time through the compositor's general step: the reference its
   // fast paths are tested against (the same image, bit for bit); off except to test and measure.
+  // The general step samples points: under adaptive classification (and auto where it picks
+  // adaptive) this renders the point image, so compare with `classify = point`.
   bool reference_compositing = false;
   // Keeps the empty-space bricks and the surface buffers between frames (see frame_cache.h);
   // null: built afresh for each frame.
