@@ -74,6 +74,24 @@ void brick_labels(const LabelVolume& labels, const glm::ivec3& n, const glm::ive
   for (const auto& s : per_brick) out.label_values.insert(out.label_values.end(), s.begin(), s.end());
 }
 
+// out[x] = the least of rows[0..n)[x] for x < cx (n >= 1): the rows a distance pass folds
+// before it looks at x's neighbours.
+void min_of_rows(const std::uint8_t* const* rows, int n, std::size_t cx, std::uint8_t* out) {
+  std::size_t x = 0;
+#if defined(__SSE2__)
+  for (; x + 16 <= cx; x += 16) {
+    __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[0] + x));
+    for (int i = 1; i < n; ++i) a = _mm_min_epu8(a, _mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[i] + x)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x), a);
+  }
+#endif
+  for (; x < cx; ++x) {
+    std::uint8_t a = rows[0][x];
+    for (int i = 1; i < n; ++i) a = std::min(a, rows[i][x]);
+    out[x] = a;
+  }
+}
+
 // The in-row steps of the chamfer passes: row[x] = min(row[x], row[x - 1] + 1) from left to
 // right (forward) or min(row[x], row[x + 1] + 1) from right to left, that is row[x] = the least
 // row[x'] + |x - x'| over x' on the side already done. Eight bricks at a time as a running
@@ -174,20 +192,8 @@ void chamfer_distance(EmptySpaceMap& m) {
       if (yn >= 0 && yn < c.y) before[nb++] = m.distance.data() + (std::size_t(z) * std::size_t(c.y) + std::size_t(yn)) * cx;
       if (nb > 0) {
         std::uint8_t* vm = v.data() + 1;
+        min_of_rows(before, nb, cx, vm);
         std::size_t x = 0;
-#if defined(__SSE2__)
-        for (; x + 16 <= cx; x += 16) {
-          __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(before[0] + x));
-          for (int i = 1; i < nb; ++i) a = _mm_min_epu8(a, _mm_loadu_si128(reinterpret_cast<const __m128i*>(before[i] + x)));
-          _mm_storeu_si128(reinterpret_cast<__m128i*>(vm + x), a);
-        }
-#endif
-        for (; x < cx; ++x) {
-          std::uint8_t a = before[0][x];
-          for (int i = 1; i < nb; ++i) a = std::min(a, before[i][x]);
-          vm[x] = a;
-        }
-        x = 0;
 #if defined(__SSE2__)
         const __m128i one = _mm_set1_epi8(1);
         for (; x + 16 <= cx; x += 16) {
@@ -242,22 +248,10 @@ void octant_pass(std::vector<std::uint8_t>& out, const glm::ivec3& c, int octant
       if (has_y && has_z) ahead[na++] = row_at(zn, yn);
       if (na > 0) {
         std::uint8_t* vm = v.data() + 1;
-        std::size_t x = 0;
-#if defined(__SSE2__)
-        for (; x + 16 <= cx; x += 16) {
-          __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ahead[0] + x));
-          for (int i = 1; i < na; ++i) a = _mm_min_epu8(a, _mm_loadu_si128(reinterpret_cast<const __m128i*>(ahead[i] + x)));
-          _mm_storeu_si128(reinterpret_cast<__m128i*>(vm + x), a);
-        }
-#endif
-        for (; x < cx; ++x) {
-          std::uint8_t a = ahead[0][x];
-          for (int i = 1; i < na; ++i) a = std::min(a, ahead[i][x]);
-          vm[x] = a;
-        }
+        min_of_rows(ahead, na, cx, vm);
         // The neighbour ahead in x: vm[x + 1] going up, vm[x - 1] going down (v's 255 at the ends).
         const std::uint8_t* side = up_x ? v.data() + 2 : v.data();
-        x = 0;
+        std::size_t x = 0;
 #if defined(__SSE2__)
         const __m128i one = _mm_set1_epi8(1);
         for (; x + 16 <= cx; x += 16) {

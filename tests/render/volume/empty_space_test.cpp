@@ -42,6 +42,15 @@ Pair render_both(const Scene& scene, const Camera& cam, RenderSettings rs) {
   return p;
 }
 
+Camera square_view(Projection projection, double azimuth_deg, double elevation_deg, int size) {
+  Camera cam;
+  cam.width = cam.height = size;
+  cam.projection = projection;
+  cam.azimuth_deg = azimuth_deg;
+  cam.elevation_deg = elevation_deg;
+  return cam;
+}
+
 TEST(EmptySpace, DemoSceneBitwiseIdenticalAcrossViewsStepsAndModes) {
   const Scene scene = make_demo_scene();
   int checked = 0;
@@ -50,11 +59,7 @@ TEST(EmptySpace, DemoSceneBitwiseIdenticalAcrossViewsStepsAndModes) {
       for (double el : {0.0, -60.0})
         for (double step : {0.0, 0.37, 2.1})
           for (bool oc : {true, false}) {
-            Camera cam;
-            cam.width = cam.height = 40;
-            cam.projection = proj;
-            cam.azimuth_deg = az;
-            cam.elevation_deg = el;
+            const Camera cam = square_view(proj, az, el, 40);
             RenderSettings rs;
             rs.step_mm = step;
             rs.opacity_correction = oc;
@@ -642,11 +647,7 @@ void expect_octant_skips_exact(T bone, T soft, T air) {
     for (double az : {0.0, 30.0, 90.0, 200.0})
       for (double el : {0.0, 10.0, -63.0})
         for (bool shading : {false, true}) {
-          Camera cam;
-          cam.width = cam.height = 40;
-          cam.projection = proj;
-          cam.azimuth_deg = az;
-          cam.elevation_deg = el;
+          const Camera cam = square_view(proj, az, el, 40);
           RenderSettings rs;
           rs.step_mm = el == 10.0 ? 0.31 : 0.0;
           rs.shading = shading;
