@@ -53,7 +53,7 @@ rvx_test(scene_tests SANITIZE SOURCES scene/volume_test.cpp scene/mesh_test.cpp 
          LIBS rvx_scene)
 
 # libs/render: the caster and tiles, the volume half, the surface half.
-rvx_test(render_tests SANITIZE SOURCES render/caster_test.cpp render/tiles_test.cpp
+rvx_test(render_tests SANITIZE SOURCES render/caster_test.cpp render/refine_test.cpp render/tiles_test.cpp
          render/volume/compositor_test.cpp render/volume/volume_sampler_test.cpp render/volume/accuracy_test.cpp
          render/volume/empty_space_test.cpp render/volume/label_render_test.cpp render/volume/shading_test.cpp
          render/volume/non_finite_test.cpp render/volume/preintegration_test.cpp

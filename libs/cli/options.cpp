@@ -316,6 +316,19 @@ std::vector<OptionSpec> make_specs() {
                  j.settings.shading = true;
                  return std::string();
                }});
+  s.push_back({"--refine", "refine_px", "off|2|4",
+               "image-space adaptive refinement (default off): cast the corners of 2x2 or 4x4 pixel blocks first and "
+               "fill a block bilinearly where its corners agree within --refine-tolerance, hit the volume alike and meet "
+               "the same faces (4: undecided blocks split into 2x2); faster, loses features narrower than a block",
+               [](RenderJob& j, const std::string& v) {
+                 return set_choice(j.settings.refine_px, v, {{"off", 0}, {"2", 2}, {"4", 4}});
+               }});
+  s.push_back({"--refine-tolerance", "refine_tolerance_levels", "L",
+               "with --refine: the largest difference of a colour or alpha channel between a block's corners, in 8-bit "
+               "levels, that still lets the block be interpolated (default 3)",
+               [](RenderJob& j, const std::string& v) {
+                 return set_number(j.settings.refine_tolerance_levels, v, 0.0, 255.0, "8-bit levels");
+               }});
   s.push_back({"--threads", "threads", "N", "worker threads (default: all cores)",
                [](RenderJob& j, const std::string& v) {
                  return set_count(j.settings.threads, v, 1, 1024, "a positive thread count");

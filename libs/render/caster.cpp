@@ -35,11 +35,31 @@ inline std::uint64_t ticks() {
 }
 #endif
 
+// Image-space refinement: what a block decision needs of a cast pixel.
+inline constexpr int kRefineMaxFaces = 8;  // faces a block may hold and still be interpolated
+struct RefinePoint {
+  glm::vec4 rgba{0.f};
+  bool in_box = false;             // the ray meets the volume's box
+  int faces = 0;                   // surface hits, -1: more than kRefineMaxFaces
+  std::uint32_t face[kRefineMaxFaces];
+};
+// A tile pixel's state under refinement.
+enum RefineState : std::uint8_t { kUndecided, kInterpolated, kToCast };
+enum RefineRay : std::uint8_t { kNotCast, kQueued, kCastDone };
+
 struct ThreadState {
   RowHits row;
   CompositeCounters composite;
   std::uint64_t geometry_ticks = 0;
   std::uint64_t rays = 0;
+  std::uint64_t pixels_cast = 0;       // of `rays`, those that wrote their own pixel
+  std::uint64_t rays_interpolated = 0;
+  // The tile's pixels and its far row and column (refinement only; grown once, kept).
+  std::vector<RefinePoint> points;
+  std::vector<std::uint8_t> known;  // RefineRay: points[i] holds a cast ray
+  std::vector<std::uint8_t> state;  // RefineState
+  std::vector<int> queue;           // local indices to cast
+  std::vector<int> blocks, split;   // the tile's blocks; those of side 4 split in four
 };
 
 // Everything the tiles read, fixed for the frame.
@@ -150,8 +170,42 @@ VolumeSpan volume_span(const Frame& f, const Ray& ray) {
   return span;
 }
 
+// Whether a block's corners let it be filled by interpolation: colours within the tolerance, all
+// in the volume's box or none, and every face whose rectangle overlaps the block (its corners
+// included) met by all four corner rays. Then every ray inside meets the same faces: a projected
+// triangle is convex, and so holds the block, the convex hull of its corners.
+template <class Method>
+bool block_is_smooth(const Method& method, bool has_faces, const RefinePoint* const c[4], const PixelRect& block,
+                     float tolerance) {
+  for (int k = 0; k < 4; ++k) {
+    const float lo = std::min(std::min(c[0]->rgba[k], c[1]->rgba[k]), std::min(c[2]->rgba[k], c[3]->rgba[k]));
+    const float hi = std::max(std::max(c[0]->rgba[k], c[1]->rgba[k]), std::max(c[2]->rgba[k], c[3]->rgba[k]));
+    if (!(hi - lo <= tolerance)) return false;
+  }
+  if (c[0]->in_box != c[1]->in_box || c[0]->in_box != c[2]->in_box || c[0]->in_box != c[3]->in_box) return false;
+  if (!has_faces) return true;
+  for (int k = 0; k < 4; ++k)
+    if (c[k]->faces != c[0]->faces || c[k]->faces < 0) return false;
+  if constexpr (std::is_same_v<Method, ViewportGrid>) {
+    std::uint32_t faces[kRefineMaxFaces];
+    const int n = method.faces_overlapping(block, faces, kRefineMaxFaces);
+    if (n != c[0]->faces) return false;  // also -1: too many
+    for (int f = 0; f < n; ++f)
+      for (int k = 0; k < 4; ++k) {
+        bool hit = false;
+        for (int i = 0; i < n && !hit; ++i) hit = c[k]->face[i] == faces[f];
+        if (!hit) return false;
+      }
+    return true;
+  } else {
+    (void)method;
+    (void)block;
+    return false;  // brute and rects have no cheap list of a block's faces: cast
+  }
+}
+
 template <IntersectTest Test, class Voxel, class Method>
-void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile>& tiles,
+void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile>& tiles, const PixelRect& bounds,
                 const RenderSettings& settings, Image& image,
                 tbb::enumerable_thread_specific<ThreadState>& states, std::atomic<bool>& cancelled) {
   std::unique_ptr<VolumeSampler<Voxel>> sampler;
@@ -164,6 +218,161 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
   else if (sampler)
     table_model = std::make_unique<TableModel<Voxel>>(TableModel<Voxel>{sampler.get(), &frame.lut, frame.pre});
   const bool has_faces = frame.faces->size() > 0;
+  // Refinement where its face rule can be checked: without faces, or with the grid's cell lists.
+  const int block = settings.refine_px;
+  const bool refine = block > 0 && (!has_faces || std::is_same_v<Method, ViewportGrid>);
+  const float tolerance = float(settings.refine_tolerance_levels / 255.0);
+
+  // Casts the rays of the local pixels idx[0, n) of a tile whose local grid starts at (x0, y0)
+  // and is `w` wide, n <= kRowRays; keeps what the block decisions need in st.points.
+  auto cast_points = [&](ThreadState& st, const int* idx, int n, int gx0, int gy0, int w) {
+    Ray rays[kRowRays];
+    FloatRay frays[kRowRays];
+    VolumeSpan spans[kRowRays];
+    for (int i = 0; i < n; ++i) {
+      const int x = gx0 + idx[i] % w, y = gy0 + idx[i] / w;
+      rays[i] = frame.view.pixel_ray(x, y);
+      frays[i] = {glm::vec3(rays[i].origin), glm::vec3(rays[i].dir), float(rays[i].t_min)};
+      st.row.hits[i].clear();
+      if (has_faces) {
+        const std::uint64_t g0 = ticks();
+        method.template collect<Test>(x, y, frays[i], st.row.hits[i], st.row.counters);
+        st.geometry_ticks += ticks() - g0;
+      }
+      if (sampler) spans[i] = volume_span(frame, rays[i]);
+      else spans[i].dir_world = glm::vec3(rays[i].dir);
+      if (frame.jitter) spans[i].phase = sampling_phase(x, y);
+    }
+    RayAccumulator acc[kRowRays];
+    if (label_model) composite_volumes(label_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
+    else composite_volumes(table_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
+    const glm::vec3 bg = frame.scene->background;
+    for (int i = 0; i < n; ++i) {
+      RefinePoint& p = st.points[std::size_t(idx[i])];
+      p.rgba = glm::vec4(acc[i].color + (1.f - acc[i].alpha) * bg, acc[i].alpha);
+      p.in_box = spans[i].t1 > spans[i].t0;
+      const HitList& h = st.row.hits[i];
+      p.faces = h.count > kRefineMaxFaces ? -1 : h.count;
+      for (int k = 0; k < std::min(h.count, kRefineMaxFaces); ++k) p.face[k] = h.hits[k].face;
+      st.known[std::size_t(idx[i])] = kCastDone;
+    }
+    st.rays += std::uint64_t(n);
+  };
+
+  // One tile under refinement. Blocks lie on the viewport's grid of `block` pixels (tiles are
+  // aligned to it), each pixel decided by the block that holds it, so the image does not depend
+  // on the tiles or the threads. A block whose far corner lies outside the tile is decided with
+  // that corner cast here too (the next tile casts it again); one reaching past the scene's
+  // bounds is cast whole.
+  auto refine_tile = [&](const Tile& tile, ThreadState& st) {
+    const int tw = tile.x1 - tile.x0 + 1, th = tile.y1 - tile.y0 + 1;
+    const int w = tw + 1, h = th + 1;  // with the far column and row
+    const std::size_t count = std::size_t(w) * std::size_t(h);
+    if (st.points.size() < count) {
+      st.points.resize(count);
+      st.known.resize(count);
+      st.state.resize(count);
+    }
+    std::fill_n(st.known.begin(), count, std::uint8_t(kNotCast));
+    std::fill_n(st.state.begin(), count, std::uint8_t(kToCast));
+    st.queue.clear();
+    auto at = [&](int x, int y) { return (y - tile.y0) * w + (x - tile.x0); };
+    auto need = [&](int x, int y) {  // queues a point's ray once
+      const int i = at(x, y);
+      if (st.known[std::size_t(i)] == kNotCast) {
+        st.known[std::size_t(i)] = kQueued;
+        st.queue.push_back(i);
+      }
+    };
+    auto cast_queue = [&] {
+      for (std::size_t q = 0; q < st.queue.size(); q += kRowRays) {
+        const int n = int(std::min<std::size_t>(kRowRays, st.queue.size() - q));
+        cast_points(st, st.queue.data() + q, n, tile.x0, tile.y0, w);
+      }
+      st.queue.clear();
+    };
+    // The blocks of the tile that can be refined: inside the tile, far corner inside the bounds.
+    const int bx0 = (tile.x0 + block - 1) / block * block, by0 = (tile.y0 + block - 1) / block * block;
+    const int xlim = std::min(tile.x1 + 1, bounds.x1), ylim = std::min(tile.y1 + 1, bounds.y1);
+    std::vector<int>& blocks = st.blocks;
+    blocks.clear();
+    for (int y = by0; y + block <= ylim; y += block)
+      for (int x = bx0; x + block <= xlim; x += block) {
+        blocks.push_back(at(x, y));
+        for (int yy = y; yy < y + block; ++yy)
+          for (int xx = x; xx < x + block; ++xx) st.state[std::size_t(at(xx, yy))] = kUndecided;
+      }
+    for (const int b : blocks) {
+      const int x = tile.x0 + b % w, y = tile.y0 + b / w;
+      need(x, y);
+      need(x + block, y);
+      need(x, y + block);
+      need(x + block, y + block);
+    }
+    cast_queue();
+    // Decides the block of side s at (x, y): interpolated, else its undecided pixels cast.
+    auto decide = [&](int x, int y, int s, bool last_level) {
+      const RefinePoint* c[4] = {&st.points[std::size_t(at(x, y))], &st.points[std::size_t(at(x + s, y))],
+                                 &st.points[std::size_t(at(x, y + s))], &st.points[std::size_t(at(x + s, y + s))]};
+      const bool smooth = block_is_smooth(method, has_faces, c, PixelRect{x, y, x + s, y + s}, tolerance);
+      if (!smooth && !last_level) return false;
+      for (int yy = y; yy < y + s; ++yy)
+        for (int xx = x; xx < x + s; ++xx) {
+          const std::size_t i = std::size_t(at(xx, yy));
+          if (st.known[i] || st.state[i] != kUndecided) continue;
+          if (!smooth) {
+            st.state[i] = kToCast;
+            continue;
+          }
+          // Bilinear, in a form exact where the corners are equal.
+          const float u = float(xx - x) / float(s), v = float(yy - y) / float(s);
+          const glm::vec4 top = c[0]->rgba + (c[1]->rgba - c[0]->rgba) * u;
+          const glm::vec4 bottom = c[2]->rgba + (c[3]->rgba - c[2]->rgba) * u;
+          image.at(xx, yy) = top + (bottom - top) * v;
+          st.state[i] = kInterpolated;
+          ++st.rays_interpolated;
+        }
+      return true;
+    };
+    if (block == 4) {
+      std::vector<int>& split = st.split;
+      split.clear();
+      for (const int b : blocks)
+        if (!decide(tile.x0 + b % w, tile.y0 + b / w, 4, false)) split.push_back(b);
+      for (const int b : split) {
+        const int x = tile.x0 + b % w, y = tile.y0 + b / w;
+        need(x + 2, y);
+        need(x, y + 2);
+        need(x + 2, y + 2);
+        need(x + 4, y + 2);
+        need(x + 2, y + 4);
+      }
+      cast_queue();
+      for (const int b : split) {
+        const int x = tile.x0 + b % w, y = tile.y0 + b / w;
+        for (int sy = 0; sy < 4; sy += 2)
+          for (int sx = 0; sx < 4; sx += 2) decide(x + sx, y + sy, 2, true);
+      }
+    } else {
+      for (const int b : blocks) decide(tile.x0 + b % w, tile.y0 + b / w, block, true);
+    }
+    // The rest of the tile's pixels.
+    for (int y = tile.y0; y <= tile.y1; ++y)
+      for (int x = tile.x0; x <= tile.x1; ++x) {
+        const int i = at(x, y);
+        if (st.known[std::size_t(i)] == kNotCast && st.state[std::size_t(i)] == kToCast) st.queue.push_back(i);
+      }
+    cast_queue();
+    // Cast pixels of the tile into the image, unless their block was interpolated (a point cast
+    // for a neighbouring block's sub-blocks).
+    for (int y = tile.y0; y <= tile.y1; ++y)
+      for (int x = tile.x0; x <= tile.x1; ++x) {
+        const std::size_t i = std::size_t(at(x, y));
+        if (st.known[i] != kCastDone || st.state[i] == kInterpolated) continue;
+        image.at(x, y) = st.points[i].rgba;
+        ++st.pixels_cast;
+      }
+  };
   std::atomic<std::size_t> next{0};
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, tiles.size(), 1),
@@ -176,6 +385,11 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
               (settings.cancel && settings.cancel->load(std::memory_order_relaxed))) {
             cancelled = true;
             return;
+          }
+          if (refine) {
+            refine_tile(tile, st);
+            if (settings.on_tile) settings.on_tile(tile);
+            continue;
           }
           Ray rays[kRowRays];
           FloatRay frays[kRowRays];
@@ -206,6 +420,7 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
               for (int i = 0; i < n; ++i)
                 image.at(x0 + i, y) = glm::vec4(acc[i].color + (1.f - acc[i].alpha) * bg, acc[i].alpha);
               st.rays += std::uint64_t(n);
+              st.pixels_cast += std::uint64_t(n);
             }
           if (settings.on_tile) settings.on_tile(tile);
         }
@@ -221,6 +436,9 @@ std::optional<Error> RenderSettings::validate() const {
   if (cells < 0) return field_error("cells", "must be positive");
   if (tile_px <= 0) return field_error("tile_px", "must be positive");
   if (threads < 0) return field_error("threads", "must not be negative");
+  if (refine_px != 0 && refine_px != 2 && refine_px != 4) return field_error("refine_px", "must be 0 (off), 2 or 4");
+  if (!(refine_tolerance_levels >= 0.0 && refine_tolerance_levels <= 255.0))
+    return field_error("refine_tolerance_levels", "must lie in [0, 255] (8-bit levels)");
   return std::nullopt;
 }
 
@@ -402,8 +620,10 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
   frame.jitter = settings.jitter;
 
   const PixelRect scene_rect = projected_scene_bounds(scene, frame.view, frame.faces);
-  const std::vector<Tile> tiles =
-      centre_out_tiles(scene_rect, camera.width, camera.height, settings.tile_px);
+  // Refinement's blocks lie on the viewport's grid, and so do its tiles (of a multiple of 4 pixels).
+  const bool refine = settings.refine_px > 0;
+  const std::vector<Tile> tiles = centre_out_tiles(scene_rect, camera.width, camera.height,
+                                                   refine ? (settings.tile_px + 3) / 4 * 4 : settings.tile_px, refine);
 
   const auto surface_start = Clock::now();
   SurfaceMethodSet methods{{}, frame.cache->parts().rects, frame.cache->parts().grid};
@@ -417,16 +637,18 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
   methods.visit(settings.method, [&](const auto& method) {
     with_intersect_test(settings.intersect, [&](auto test) {
       with_voxel_type(scene.volume ? &*scene.volume : nullptr, [&](auto voxel) {
-        cast_tiles<decltype(test)::value, typename decltype(voxel)::type>(frame, method, tiles, settings, image,
+        cast_tiles<decltype(test)::value, typename decltype(voxel)::type>(frame, method, tiles, scene_rect, settings, image,
                                                                           states, cancelled);
       });
     });
   });
   if (cancelled) return Error{"rendering was cancelled"};
 
-  std::uint64_t geometry_ticks = 0;
+  std::uint64_t geometry_ticks = 0, pixels_cast = 0;
   for (const ThreadState& st : states) {
     stats.rays += st.rays;
+    stats.rays_interpolated += st.rays_interpolated;
+    pixels_cast += st.pixels_cast;
     stats.samples += st.composite.samples;
     stats.samples_skipped += st.composite.samples_skipped;
     stats.rays_terminated_early += st.composite.rays_terminated_early;
@@ -436,7 +658,7 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
     stats.hits_dropped += st.row.dropped();
     geometry_ticks += st.geometry_ticks;
   }
-  stats.rays_skipped = stats.width * stats.height - stats.rays;
+  stats.rays_skipped = stats.width * stats.height - pixels_cast - stats.rays_interpolated;
   stats.render_ms = ms_since(frame_start);
   const double frame_ticks = double(ticks() - frame_start_ticks);
   if (frame_ticks > 0.0) stats.geometry_ms = double(geometry_ticks) * stats.render_ms / frame_ticks;

@@ -60,8 +60,16 @@ struct RenderSettings {
   // Keeps the empty-space bricks and the surface buffers between frames (see frame_cache.h);
   // null: built afresh for each frame.
   FrameCache* cache = nullptr;
+  // Image-space adaptive refinement (Levoy 1990): 0 casts every pixel's ray (the default); 2 or 4
+  // casts the corners of the viewport's B x B pixel blocks first and fills a block bilinearly from
+  // its corners when they agree (colour and alpha within refine_tolerance_levels of 8-bit levels,
+  // all in the volume's box or none, every face whose rectangle overlaps the block met by all four
+  // corners, grid method only), else casts it (B = 4: its 2 x 2 sub-blocks decided again). A
+  // feature narrower than a block between corners of equal colour is lost (README).
+  int refine_px = 0;
+  double refine_tolerance_levels = 3.0;
   int threads = 0;           // 0: all cores
-  int tile_px = 16;
+  int tile_px = 16;          // with refine_px: rounded up to a multiple of 4
   // Checked between tiles: set it to abandon the frame (render returns an error).
   const std::atomic<bool>* cancel = nullptr;
   // Called after each finished tile, from a worker thread, in centre-out order of start.

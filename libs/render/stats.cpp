@@ -37,6 +37,7 @@ std::string RenderStats::to_json() const {
   u("cells", cells);
   u("rays", rays);
   u("rays_skipped", rays_skipped);
+  u("rays_interpolated", rays_interpolated);
   u("samples", samples);
   u("samples_skipped", samples_skipped);
   u("rays_terminated_early", rays_terminated_early);

@@ -9,6 +9,10 @@ struct RenderStats {
   std::uint64_t width = 0, height = 0;
   std::uint64_t rays = 0;            // rays cast (inside the projected scene bounds)
   std::uint64_t rays_skipped = 0;    // pixels outside the projected bounds: background, no ray
+  // Pixels filled from their block's corners by image-space refinement (RenderSettings::refine_px)
+  // instead of a ray; `rays` then also counts a block corner on a tile's far edge once more for
+  // the tile beside it, which casts it again.
+  std::uint64_t rays_interpolated = 0;
   std::uint64_t samples = 0;         // volume samples classified and composited
   std::uint64_t samples_skipped = 0; // samples passed over by empty-space skipping
   std::uint64_t rays_terminated_early = 0;

@@ -75,12 +75,15 @@ PixelRect projected_scene_bounds(const Scene& scene, const View& view, const Pre
   return total;
 }
 
-std::vector<Tile> centre_out_tiles(const PixelRect& bounds, int width, int height, int tile_px) {
+std::vector<Tile> centre_out_tiles(const PixelRect& bounds, int width, int height, int tile_px, bool aligned) {
   std::vector<Tile> tiles;
   if (bounds.empty()) return tiles;
-  for (int y = bounds.y0; y <= bounds.y1; y += tile_px)
-    for (int x = bounds.x0; x <= bounds.x1; x += tile_px)
-      tiles.push_back({x, y, std::min(x + tile_px - 1, bounds.x1), std::min(y + tile_px - 1, bounds.y1)});
+  const int ys = aligned ? bounds.y0 - bounds.y0 % tile_px : bounds.y0;
+  const int xs = aligned ? bounds.x0 - bounds.x0 % tile_px : bounds.x0;
+  for (int y = ys; y <= bounds.y1; y += tile_px)
+    for (int x = xs; x <= bounds.x1; x += tile_px)
+      tiles.push_back({std::max(x, bounds.x0), std::max(y, bounds.y0), std::min(x + tile_px - 1, bounds.x1),
+                       std::min(y + tile_px - 1, bounds.y1)});
   const double cx = 0.5 * width, cy = 0.5 * height;
   auto dist2 = [&](const Tile& t) {
     const double dx = 0.5 * (t.x0 + t.x1 + 1) - cx, dy = 0.5 * (t.y0 + t.y1 + 1) - cy;

@@ -24,7 +24,10 @@ struct Tile {
   int x0, y0, x1, y1;  // inclusive pixel range
 };
 
-// Tiles of `tile_px` covering `bounds`, nearest to the viewport centre first.
-std::vector<Tile> centre_out_tiles(const PixelRect& bounds, int width, int height, int tile_px);
+// Tiles of `tile_px` covering `bounds`, nearest to the viewport centre first. `aligned`: the
+// tiles of the viewport's own grid of tile_px squares (from pixel 0), clipped to `bounds`, so
+// that tile edges fall on multiples of tile_px (image-space refinement's blocks, see caster.h).
+std::vector<Tile> centre_out_tiles(const PixelRect& bounds, int width, int height, int tile_px,
+                                   bool aligned = false);
 
 }  // namespace rvx

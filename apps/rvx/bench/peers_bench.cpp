@@ -41,6 +41,10 @@
 namespace rvx {
 namespace {
 
+// The refinement `rvx bench peers` times beside our exact frame (RenderSettings::refine_px).
+constexpr int kPeersRefinePx = 4;
+constexpr double kPeersRefineTolerance = 3.0;
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
@@ -95,6 +99,7 @@ struct OurView {
 Image reference_image(const OurView& v) {
   RenderSettings rs = v.settings;
   rs.cache = nullptr;
+  rs.refine_px = 0;  // every ray cast
   rs.step_mm = v.scene.volume->geometry.min_spacing_mm() / 16.0;
   rs.ert_threshold = 1.0;
   Image ref;
@@ -327,6 +332,7 @@ struct Bench {
   std::map<std::string, double> our_warm_by_case;  // for the CT targets
 
   void peers(const std::vector<PeerCase>& cases) {
+    std::vector<std::string> refined_not_judged;
     out << "\nVTK " << "side by side: vtkFixedPointVolumeRayCastMapper (python3-vtk9, a subprocess) and ours, same "
            "table, step, view, viewport, " << threads << " threads; warm frames interleaved, medians of " << reps
         << "\n";
@@ -382,10 +388,18 @@ struct Bench {
         out << cell(c.name, 34) << "  VTK failed: " << vtk_first.error() << "\n";
         continue;
       }
-      std::vector<double> t_ours, t_ours_cpu, t_vtk, t_vtk_wall;
+      // Ours with image-space refinement beside ours exact, interleaved with both.
+      RenderSettings refined_settings = settings(0.5, c.shading);
+      refined_settings.refine_px = kPeersRefinePx;
+      refined_settings.refine_tolerance_levels = kPeersRefineTolerance;
+      OurView refined(volume_scene(*c.volume, c.table), camera_of(c), refined_settings);
+      refined.frame();
+      std::vector<double> t_ours, t_ours_cpu, t_vtk, t_vtk_wall, t_ref, t_ref_cpu;
       for (int r = 0; r < reps; ++r) {
         t_ours.push_back(ours.frame());
         t_ours_cpu.push_back(ours.last_cpu_ms);
+        t_ref.push_back(refined.frame());
+        t_ref_cpu.push_back(refined.last_cpu_ms);
         auto f = peer->render(1);
         if (!f) break;
         t_vtk.push_back(f->mapper_ms[0]);
@@ -400,6 +414,7 @@ struct Bench {
       const auto ref8 = ref.to_rgb8(), ours8 = ours.image.to_rgb8(), vtk8 = vtk_img->to_rgb8();
       const std::vector<std::uint8_t> bg = {0, 0, 0};
       const ErrorPct e_ours = error_pct(ours8, ref8, bg), e_vtk = error_pct(vtk8, ref8, bg);
+      const ErrorPct e_refined = error_pct(refined.image.to_rgb8(), ref8, bg);
       const Alignment al = check_alignment(vtk8, ours8, c.px, c.px);
       if (const char* dump = std::getenv("RVX_PEERS_DUMP"); dump && *dump) {
         // The three images of the case, to look at: RVX_PEERS_DUMP=DIR.
@@ -435,10 +450,43 @@ struct Bench {
                                                   {"rmse_next_best_pct", al.rmse_next}}},
                                    {"samples", ours.last.samples},
                                    {"repetitions", t_ours.size()}});
+      const double mr = median(t_ref);
+      const std::string refined_name = "  + refine " + std::to_string(kPeersRefinePx) + " (tol " + fmt(kPeersRefineTolerance, 0) + ")";
+      out << cell(refined_name, 34) << cell(fmt(mr, 1), 9) << cell(fmt(median(t_ref_cpu), 1), 10) << cell("", 9) << cell("", 10)
+          << cell(fmt(mr / mv, 2), 10) << cell(fmt(e_refined.rmse, 2) + "%", 10) << cell("", 9)
+          << cell(fmt(e_refined.max, 1) + "%", 10) << cell("", 9) << cell("", 9) << "   "
+          << fmt(100.0 * double(refined.last.rays_interpolated) /
+                     double(std::max<std::uint64_t>(1, refined.last.rays_interpolated + refined.last.rays)), 0)
+          << " % of pixels interpolated\n";
+      J["vtk"]["cases"].back()["refined"] = {{"refine_px", kPeersRefinePx},
+                                             {"refine_tolerance_levels", kPeersRefineTolerance},
+                                             {"ours_ms", mr},
+                                             {"ours_cpu_ms", median(t_ref_cpu)},
+                                             {"ratio", mr / mv},
+                                             {"rmse_pct", e_refined.rmse},
+                                             {"max_pct", e_refined.max},
+                                             {"rays", refined.last.rays},
+                                             {"rays_interpolated", refined.last.rays_interpolated}};
       target("ours / VTK warm frame, " + c.name, mo / mv, 1.0 / 3.0, true, "x");
       target("our error / VTK's against the 1/16-voxel reference, " + c.name, e_ours.rmse / std::max(e_vtk.rmse, 1e-9),
              1.0, true, "x");
+      // The refined frame counts for the speed target only at no larger error than VTK's.
+      if (e_refined.rmse <= e_vtk.rmse)
+        target("ours refined / VTK warm frame (refined error " + fmt(e_refined.rmse, 2) + " % <= VTK's " +
+                   fmt(e_vtk.rmse, 2) + " %), " + c.name,
+               mr / mv, 1.0 / 3.0, true, "x");
+      else
+        refined_not_judged.push_back(c.name + " (refined error " + fmt(e_refined.rmse, 2) + " % > VTK's " +
+                                     fmt(e_vtk.rmse, 2) + " %)");
     }
+    if (!refined_not_judged.empty()) {
+      out << "  refined rows not judged against the speed target (their error exceeds VTK's):";
+      for (const auto& n : refined_not_judged) out << " " << n << ";";
+      out << "\n";
+    }
+    out << "  (+ refine: ours with image-space refinement, --refine " << kPeersRefinePx << " --refine-tolerance "
+        << fmt(kPeersRefineTolerance, 0) << ", its rays cast only where a block's corners differ; judged against the "
+           "speed target only where its error is no larger than VTK's)\n";
     out << "  (ms: warm frame medians; ours CPU = our frame's process CPU time, all threads (on a loaded machine the wall time also waits for others' work); VTK = the mapper's own time, VTK wall = the window's Render(), which adds "
            "showing the image through Xvfb's software OpenGL; err: RMSE of 8-bit RGB against our reference at 1/16 "
            "voxel without early termination, over pixels either image covers, % of full scale; max: largest channel "

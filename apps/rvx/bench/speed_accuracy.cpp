@@ -146,8 +146,23 @@ std::string SpeedAccuracyConfig::label() const {
                           : classify == SegmentClassification::adaptive    ? " adapt"
                           : classify == SegmentClassification::automatic   ? " auto"
                                                                             : "") +
-         (jitter ? " jit" : "");
+         (jitter ? " jit" : "") +
+         (refine_px > 0 ? " r" + std::to_string(refine_px) + "t" + step_text(refine_tolerance_levels) : "");
 }
+
+namespace {
+// The default classification and jitter with ESS and ERT 0.99, refined in blocks of each size.
+void append_refined(std::vector<SpeedAccuracyConfig>& out, std::initializer_list<double> steps,
+                    std::initializer_list<int> blocks, double tolerance = RenderSettings().refine_tolerance_levels) {
+  for (const double step : steps)
+    for (const int block : blocks) {
+      SpeedAccuracyConfig c{step, true, true, 0.99};
+      c.refine_px = block;
+      c.refine_tolerance_levels = tolerance;
+      out.push_back(c);
+    }
+}
+}  // namespace
 
 std::vector<SpeedAccuracyConfig> speed_accuracy_configs() {
   std::vector<SpeedAccuracyConfig> out;
@@ -163,6 +178,8 @@ std::vector<SpeedAccuracyConfig> speed_accuracy_configs() {
     }
   for (double step : {4.0, 2.0, 1.0, 0.5, 0.25})
     out.push_back({step, true, true, 0.99, SegmentClassification::adaptive, RenderSettings().jitter});
+  append_refined(out, {1.0, 0.5, 0.25}, {2, 4});
+  for (const double tol : {2.0, 6.0}) append_refined(out, {1.0, 0.5}, {4}, tol);
   return out;
 }
 
@@ -177,6 +194,7 @@ std::vector<SpeedAccuracyConfig> speed_accuracy_quick_configs() {
     out.push_back({step, true, false, 0.99, SegmentClassification::adaptive, jit});
     out.push_back({step, true, true, 0.99, SegmentClassification::adaptive, jit});
   }
+  append_refined(out, {1.0, 0.5}, {4});
   return out;
 }
 
@@ -211,10 +229,10 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
   }
   std::vector<SpeedAccuracyRow> rows;
   // Images kept for the within-study checks, keyed by (step, oc, ess, ert).
-  using Key = std::tuple<double, bool, double, SegmentClassification, bool>;  // all but ESS
+  using Key = std::tuple<double, bool, double, SegmentClassification, bool, int, double>;  // all but ESS
   std::map<Key, Image> kept;
   auto key = [](const SpeedAccuracyConfig& c, double ert) {
-    return Key{c.step_voxels, c.opacity_correction, ert, c.classify, c.jitter};
+    return Key{c.step_voxels, c.opacity_correction, ert, c.classify, c.jitter, c.refine_px, c.refine_tolerance_levels};
   };
   for (const auto& cfg : options.configs) {
     RenderSettings s = base;
@@ -224,6 +242,8 @@ Result<std::vector<SpeedAccuracyRow>> measure_speed_accuracy(const std::string& 
     s.ert_threshold = cfg.ert;
     s.classify = cfg.classify;
     s.jitter = cfg.jitter;
+    s.refine_px = cfg.refine_px;
+    s.refine_tolerance_levels = cfg.refine_tolerance_levels;
     s.cache = &cache;
     std::vector<double> wall, cpu;
     Image img;

@@ -24,17 +24,22 @@ struct SpeedAccuracyConfig {
   double ert = 0.99;
   SegmentClassification classify = RenderSettings().classify;
   bool jitter = RenderSettings().jitter;
-  std::string label() const;  // "1/2v oc ess .99", "1/2v oc ess .99 pre jit"
+  int refine_px = 0;  // image-space refinement's block (RenderSettings::refine_px); 0: off
+  double refine_tolerance_levels = RenderSettings().refine_tolerance_levels;
+  std::string label() const;  // "1/2v oc ess .99", "1/2v oc ess .99 pre jit", "1v oc ess .99 auto jit r4t3"
 };
 
 // Steps 4, 2, 1, 1/2, 1/4 voxel x correction on/off x ESS on/off x ERT 1.0/0.99/0.9 with the
 // default classification and jitter (60), then the same steps with correction, ESS and ERT 0.99
 // for the other three of point/pre-integrated x fixed phase/jitter (15).
-// ... and the adaptive classification at the same steps (5): 80 in all.
+// ... and the adaptive classification at the same steps (5), and image-space refinement (blocks
+// of 2 and 4 at steps 1, 1/2, 1/4 with the default classification, and blocks of 4 at
+// tolerances 2 and 6 at 1/2 and 1 voxel: 10): 90 in all.
 std::vector<SpeedAccuracyConfig> speed_accuracy_configs();
 // `rvx chart --quick`: steps 1, 1/2, 1/4 with correction and ERT 0.99: the default, the other
 // phase, pre-integrated and adaptive (with skipping, and adaptive without it to compare
-// bitwise), and point without skipping or ERT (18).
+// bitwise), and point without skipping or ERT (18); and refinement in blocks of 4 at steps 1
+// and 1/2 (2).
 std::vector<SpeedAccuracyConfig> speed_accuracy_quick_configs();
 
 class VtkPeer;

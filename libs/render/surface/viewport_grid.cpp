@@ -135,4 +135,24 @@ void ViewportGrid::prepare(const PreparedFaces& faces, const View& view, int cel
   });
 }
 
+int ViewportGrid::faces_overlapping(const PixelRect& r, std::uint32_t* out, int cap) const {
+  int n = 0;
+  const int c0 = col_of_x_[std::size_t(r.x0)], c1 = col_of_x_[std::size_t(r.x1)];
+  const int w0 = row_of_y_[std::size_t(r.y0)], w1 = row_of_y_[std::size_t(r.y1)];
+  for (int row = w0; row <= w1; ++row)
+    for (int col = c0; col <= c1; ++col) {
+      const std::size_t cell = std::size_t(row) * std::size_t(cols_) + std::size_t(col);
+      for (std::uint32_t k = cell_start_[cell]; k != cell_start_[cell + 1]; ++k) {
+        const Entry& e = entries_[k];
+        if (e.x0 > r.x1 || -int(e.neg_x1) < r.x0 || e.y0 > r.y1 || -int(e.neg_y1) < r.y0) continue;
+        bool seen = false;  // a face is listed in every cell its rectangle overlaps
+        for (int i = 0; i < n && !seen; ++i) seen = out[i] == e.face;
+        if (seen) continue;
+        if (n == cap) return -1;
+        out[n++] = e.face;
+      }
+    }
+  return n;
+}
+
 }  // namespace rvx

@@ -99,6 +99,11 @@ class ViewportGrid {
     counters.intercepted_faces += local.intercepted_faces;
   }
 
+  // The faces whose rectangles overlap the pixels `r` (inside the viewport), each once, into
+  // out[0, cap); returns how many, or -1 when there are more than cap. Image-space refinement
+  // (caster.cpp) asks it whether a block's corner rays meet every face that could lie in it.
+  int faces_overlapping(const PixelRect& r, std::uint32_t* out, int cap) const;
+
  private:
   static constexpr int kBatch = 32;
   static constexpr int kMaxRow = 64;            // rays gathered at once by collect_row
