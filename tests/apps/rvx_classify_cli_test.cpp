@@ -86,8 +86,9 @@ TEST_F(ClassifyCli, ChartWritesSvgAndCsv) {
   EXPECT_NE(s.str().find("Pareto"), std::string::npos);
   const std::string table = c.str();
   // header + 60 configurations at the default classification (auto) + 5 steps x (point, point
-  // jitter, pre-integrated, both, adaptive)
-  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 86);
+  // jitter, pre-integrated, both, adaptive) + 10 refined (blocks of 2 and 4)
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 96);
+  EXPECT_NE(table.find("1/2v oc ess .99 auto jit r4t3,"), std::string::npos);
   EXPECT_NE(table.find(",classify,jitter,peer,ring_pct\n"), std::string::npos);
   EXPECT_NE(table.find("1/2v oc ess .99 pre jit,"), std::string::npos);
   EXPECT_NE(table.find("1/2v oc ess .99 adapt jit,"), std::string::npos);

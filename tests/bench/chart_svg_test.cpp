@@ -45,17 +45,20 @@ TEST(Chart, SvgHasPanelsPointsLabelsAndLegend) {
 
 // 60 with the default classification (auto) and phase, 5 steps for each of point/pre-integrated
 // x fixed phase/jitter, and adaptive with jitter.
-TEST(SpeedAccuracy, EightyFiveConfigurationsEachOnce) {
+TEST(SpeedAccuracy, NinetyFiveConfigurationsEachOnce) {
   const auto configs = speed_accuracy_configs();
-  ASSERT_EQ(configs.size(), 85u);
+  ASSERT_EQ(configs.size(), 95u);
   std::vector<std::string> labels;
   for (const auto& c : configs) labels.push_back(c.label());
   std::sort(labels.begin(), labels.end());
   EXPECT_EQ(std::unique(labels.begin(), labels.end()), labels.end());
   EXPECT_EQ(configs.front().label(), "4v oc 1.0 auto jit");
-  EXPECT_EQ(configs.back().label(), "1/4v oc ess .99 adapt jit");
+  EXPECT_EQ(configs[84].label(), "1/4v oc ess .99 adapt jit");
+  EXPECT_EQ(configs[85].label(), "1v oc ess .99 auto jit r2t3");  // image-space refinement
+  EXPECT_EQ(configs.back().label(), "1/2v oc ess .99 auto jit r4t6");
   const auto quick = speed_accuracy_quick_configs();
-  ASSERT_EQ(quick.size(), 18u);
+  ASSERT_EQ(quick.size(), 20u);
+  EXPECT_EQ(quick.back().label(), "1/2v oc ess .99 auto jit r4t3");
   labels.clear();
   for (const auto& c : quick) labels.push_back(c.label());
   std::sort(labels.begin(), labels.end());

@@ -34,7 +34,7 @@ struct SpeedAccuracyConfig {
 // for the other three of point/pre-integrated x fixed phase/jitter (15).
 // ... and the adaptive classification at the same steps (5), and image-space refinement (blocks
 // of 2 and 4 at steps 1, 1/2, 1/4 with the default classification, and blocks of 4 at
-// tolerances 2 and 6 at 1/2 and 1 voxel: 10): 90 in all.
+// tolerances 2 and 6 at 1/2 and 1 voxel: 10): 95 in all.
 std::vector<SpeedAccuracyConfig> speed_accuracy_configs();
 // `rvx chart --quick`: steps 1, 1/2, 1/4 with correction and ERT 0.99: the default, the other
 // phase, pre-integrated and adaptive (with skipping, and adaptive without it to compare
