@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "render/frame_cache_parts.h"
+#include "render/refine_point.h"
 #include "render/surface/dispatch.h"
 #include "render/surface/prepared_faces.h"
 #include "render/timing.h"
@@ -35,17 +36,10 @@ inline std::uint64_t ticks() {
 }
 #endif
 
-// Image-space refinement: what a block decision needs of a cast pixel.
-inline constexpr int kRefineMaxFaces = 8;  // faces a block may hold and still be interpolated
-struct RefinePoint {
-  glm::vec4 rgba{0.f};
-  bool in_box = false;             // the ray meets the volume's box
-  int faces = 0;                   // surface hits, -1: more than kRefineMaxFaces
-  std::uint32_t face[kRefineMaxFaces];
-};
 // A tile pixel's state under refinement.
 enum RefineState : std::uint8_t { kUndecided, kInterpolated, kToCast };
-enum RefineRay : std::uint8_t { kNotCast, kQueued, kCastDone };
+// kSeeded: a block corner, cast before the tiles (its pixel written then).
+enum RefineRay : std::uint8_t { kNotCast, kQueued, kCastDone, kSeeded };
 
 struct ThreadState {
   RowHits row;
@@ -223,14 +217,14 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
   const bool refine = block > 0 && (!has_faces || std::is_same_v<Method, ViewportGrid>);
   const float tolerance = float(settings.refine_tolerance_levels / 255.0);
 
-  // Casts the rays of the local pixels idx[0, n) of a tile whose local grid starts at (x0, y0)
-  // and is `w` wide, n <= kRowRays; keeps what the block decisions need in st.points.
-  auto cast_points = [&](ThreadState& st, const int* idx, int n, int gx0, int gy0, int w) {
+  // Casts the rays of pixels (xs[i], ys[i]), i < n <= kRowRays, into *out[i]: what the block
+  // decisions need.
+  auto cast_points = [&](ThreadState& st, const int* xs, const int* ys, int n, RefinePoint* const* out) {
     Ray rays[kRowRays];
     FloatRay frays[kRowRays];
     VolumeSpan spans[kRowRays];
     for (int i = 0; i < n; ++i) {
-      const int x = gx0 + idx[i] % w, y = gy0 + idx[i] / w;
+      const int x = xs[i], y = ys[i];
       rays[i] = frame.view.pixel_ray(x, y);
       frays[i] = {glm::vec3(rays[i].origin), glm::vec3(rays[i].dir), float(rays[i].t_min)};
       st.row.hits[i].clear();
@@ -248,22 +242,49 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
     else composite_volumes(table_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
     const glm::vec3 bg = frame.scene->background;
     for (int i = 0; i < n; ++i) {
-      RefinePoint& p = st.points[std::size_t(idx[i])];
+      RefinePoint& p = *out[i];
       p.rgba = glm::vec4(acc[i].color + (1.f - acc[i].alpha) * bg, acc[i].alpha);
       p.in_box = spans[i].t1 > spans[i].t0;
       const HitList& h = st.row.hits[i];
       p.faces = h.count > kRefineMaxFaces ? -1 : h.count;
       for (int k = 0; k < std::min(h.count, kRefineMaxFaces); ++k) p.face[k] = h.hits[k].face;
-      st.known[std::size_t(idx[i])] = kCastDone;
     }
     st.rays += std::uint64_t(n);
   };
 
-  // One tile under refinement. Blocks lie on the viewport's grid of `block` pixels (tiles are
-  // aligned to it), each pixel decided by the block that holds it, so the image does not depend
-  // on the tiles or the threads. A block whose far corner lies outside the tile is decided with
-  // that corner cast here too (the next tile casts it again); one reaching past the scene's
-  // bounds is cast whole.
+  // The frame's block corners (pixels at multiples of `block` inside the bounds), cast once each
+  // by the tile that holds them, before any tile decides its blocks.
+  std::vector<RefinePoint>& corners = frame.cache->parts().refine_corners;
+  const int corner_cols = image.width / std::max(block, 1) + 1;
+  if (refine) corners.resize(std::size_t(corner_cols) * std::size_t(image.height / block + 1));
+  auto corner = [&](int x, int y) -> RefinePoint& {
+    return corners[std::size_t(y / block) * std::size_t(corner_cols) + std::size_t(x / block)];
+  };
+  auto cast_corners = [&](const Tile& tile, ThreadState& st) {
+    int xs[kRowRays], ys[kRowRays];
+    RefinePoint* out[kRowRays];
+    int n = 0;
+    auto flush = [&] {
+      cast_points(st, xs, ys, n, out);
+      for (int i = 0; i < n; ++i) image.at(xs[i], ys[i]) = out[i]->rgba;
+      st.pixels_cast += std::uint64_t(n);
+      n = 0;
+    };
+    const int bx0 = (tile.x0 + block - 1) / block * block, by0 = (tile.y0 + block - 1) / block * block;
+    for (int y = by0; y <= tile.y1; y += block)
+      for (int x = bx0; x <= tile.x1; x += block) {
+        xs[n] = x;
+        ys[n] = y;
+        out[n] = &corner(x, y);
+        if (++n == kRowRays) flush();
+      }
+    if (n > 0) flush();
+  };
+
+  // One tile under refinement, after cast_corners. Blocks lie on the viewport's grid of `block`
+  // pixels (tiles are aligned to it), each pixel decided by the block that holds it, so the image
+  // does not depend on the tiles or the threads. A block reaching past the scene's bounds is cast
+  // whole; a sub-block corner on the tile's far edge is cast again by the next tile if it needs it.
   auto refine_tile = [&](const Tile& tile, ThreadState& st) {
     const int tw = tile.x1 - tile.x0 + 1, th = tile.y1 - tile.y0 + 1;
     const int w = tw + 1, h = th + 1;  // with the far column and row
@@ -277,6 +298,13 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
     std::fill_n(st.state.begin(), count, std::uint8_t(kToCast));
     st.queue.clear();
     auto at = [&](int x, int y) { return (y - tile.y0) * w + (x - tile.x0); };
+    // The block corners of the tile and of its far column and row, cast before the tiles.
+    const int bx0 = (tile.x0 + block - 1) / block * block, by0 = (tile.y0 + block - 1) / block * block;
+    for (int y = by0; y <= std::min(tile.y1 + 1, bounds.y1); y += block)
+      for (int x = bx0; x <= std::min(tile.x1 + 1, bounds.x1); x += block) {
+        st.points[std::size_t(at(x, y))] = corner(x, y);
+        st.known[std::size_t(at(x, y))] = kSeeded;
+      }
     auto need = [&](int x, int y) {  // queues a point's ray once
       const int i = at(x, y);
       if (st.known[std::size_t(i)] == kNotCast) {
@@ -287,12 +315,20 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
     auto cast_queue = [&] {
       for (std::size_t q = 0; q < st.queue.size(); q += kRowRays) {
         const int n = int(std::min<std::size_t>(kRowRays, st.queue.size() - q));
-        cast_points(st, st.queue.data() + q, n, tile.x0, tile.y0, w);
+        int xs[kRowRays], ys[kRowRays];
+        RefinePoint* out[kRowRays];
+        for (int i = 0; i < n; ++i) {
+          const int idx = st.queue[q + std::size_t(i)];
+          xs[i] = tile.x0 + idx % w;
+          ys[i] = tile.y0 + idx / w;
+          out[i] = &st.points[std::size_t(idx)];
+          st.known[std::size_t(idx)] = kCastDone;
+        }
+        cast_points(st, xs, ys, n, out);
       }
       st.queue.clear();
     };
     // The blocks of the tile that can be refined: inside the tile, far corner inside the bounds.
-    const int bx0 = (tile.x0 + block - 1) / block * block, by0 = (tile.y0 + block - 1) / block * block;
     const int xlim = std::min(tile.x1 + 1, bounds.x1), ylim = std::min(tile.y1 + 1, bounds.y1);
     std::vector<int>& blocks = st.blocks;
     blocks.clear();
@@ -302,14 +338,6 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
         for (int yy = y; yy < y + block; ++yy)
           for (int xx = x; xx < x + block; ++xx) st.state[std::size_t(at(xx, yy))] = kUndecided;
       }
-    for (const int b : blocks) {
-      const int x = tile.x0 + b % w, y = tile.y0 + b / w;
-      need(x, y);
-      need(x + block, y);
-      need(x, y + block);
-      need(x + block, y + block);
-    }
-    cast_queue();
     // Decides the block of side s at (x, y): interpolated, else its undecided pixels cast.
     auto decide = [&](int x, int y, int s, bool last_level) {
       const RefinePoint* c[4] = {&st.points[std::size_t(at(x, y))], &st.points[std::size_t(at(x + s, y))],
@@ -373,59 +401,70 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
         ++st.pixels_cast;
       }
   };
-  std::atomic<std::size_t> next{0};
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, tiles.size(), 1),
-      [&](const tbb::blocked_range<std::size_t>& range) {
-        ThreadState& st = states.local();
-        for (std::size_t n = range.begin(); n != range.end(); ++n) {
-          // Tiles start strictly in centre-out order whatever TBB's split of the range.
-          const Tile& tile = tiles[next.fetch_add(1)];
-          if (cancelled.load(std::memory_order_relaxed) ||
-              (settings.cancel && settings.cancel->load(std::memory_order_relaxed))) {
-            cancelled = true;
-            return;
-          }
-          if (refine) {
-            refine_tile(tile, st);
-            if (settings.on_tile) settings.on_tile(tile);
-            continue;
-          }
-          Ray rays[kRowRays];
-          FloatRay frays[kRowRays];
-          for (int y = tile.y0; y <= tile.y1; ++y)
-            for (int x0 = tile.x0; x0 <= tile.x1; x0 += kRowRays) {
-              // The surface hits of a run of the row first, then each ray's compositing.
-              const int n = std::min(kRowRays, tile.x1 - x0 + 1);
-              for (int i = 0; i < n; ++i) {
-                rays[i] = frame.view.pixel_ray(x0 + i, y);
-                frays[i] = {glm::vec3(rays[i].origin), glm::vec3(rays[i].dir), float(rays[i].t_min)};
-                st.row.hits[i].clear();
-              }
-              if (has_faces) {
-                const std::uint64_t g0 = ticks();
-                method.template collect_row<Test>(x0, y, n, frays, st.row.hits, st.row.counters);
-                st.geometry_ticks += ticks() - g0;
-              }
-              VolumeSpan spans[kRowRays];
-              for (int i = 0; i < n; ++i) {
-                if (sampler) spans[i] = volume_span(frame, rays[i]);
-                else spans[i].dir_world = glm::vec3(rays[i].dir);
-                if (frame.jitter) spans[i].phase = sampling_phase(x0 + i, y);
-              }
-              RayAccumulator acc[kRowRays];
-              if (label_model) composite_volumes(label_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
-              else composite_volumes(table_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
-              const glm::vec3 bg = frame.scene->background;
-              for (int i = 0; i < n; ++i)
-                image.at(x0 + i, y) = glm::vec4(acc[i].color + (1.f - acc[i].alpha) * bg, acc[i].alpha);
-              st.rays += std::uint64_t(n);
-              st.pixels_cast += std::uint64_t(n);
+  // f(tile, thread state) for every tile, in parallel, started in centre-out order; stops when
+  // the frame is cancelled.
+  auto for_tiles = [&](auto&& f) {
+    std::atomic<std::size_t> next{0};
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, tiles.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          ThreadState& st = states.local();
+          for (std::size_t n = range.begin(); n != range.end(); ++n) {
+            // Tiles start strictly in centre-out order whatever TBB's split of the range.
+            const Tile& tile = tiles[next.fetch_add(1)];
+            if (cancelled.load(std::memory_order_relaxed) ||
+                (settings.cancel && settings.cancel->load(std::memory_order_relaxed))) {
+              cancelled = true;
+              return;
             }
-          if (settings.on_tile) settings.on_tile(tile);
+            f(tile, st);
+          }
+        },
+        tbb::simple_partitioner());
+  };
+  if (refine) {
+    for_tiles(cast_corners);
+    if (cancelled) return;
+    for_tiles([&](const Tile& tile, ThreadState& st) {
+      refine_tile(tile, st);
+      if (settings.on_tile) settings.on_tile(tile);
+    });
+    return;
+  }
+  for_tiles([&](const Tile& tile, ThreadState& st) {
+    Ray rays[kRowRays];
+    FloatRay frays[kRowRays];
+    for (int y = tile.y0; y <= tile.y1; ++y)
+      for (int x0 = tile.x0; x0 <= tile.x1; x0 += kRowRays) {
+        // The surface hits of a run of the row first, then each ray's compositing.
+        const int n = std::min(kRowRays, tile.x1 - x0 + 1);
+        for (int i = 0; i < n; ++i) {
+          rays[i] = frame.view.pixel_ray(x0 + i, y);
+          frays[i] = {glm::vec3(rays[i].origin), glm::vec3(rays[i].dir), float(rays[i].t_min)};
+          st.row.hits[i].clear();
         }
-      },
-      tbb::simple_partitioner());
+        if (has_faces) {
+          const std::uint64_t g0 = ticks();
+          method.template collect_row<Test>(x0, y, n, frays, st.row.hits, st.row.counters);
+          st.geometry_ticks += ticks() - g0;
+        }
+        VolumeSpan spans[kRowRays];
+        for (int i = 0; i < n; ++i) {
+          if (sampler) spans[i] = volume_span(frame, rays[i]);
+          else spans[i].dir_world = glm::vec3(rays[i].dir);
+          if (frame.jitter) spans[i].phase = sampling_phase(x0 + i, y);
+        }
+        RayAccumulator acc[kRowRays];
+        if (label_model) composite_volumes(label_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
+        else composite_volumes(table_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
+        const glm::vec3 bg = frame.scene->background;
+        for (int i = 0; i < n; ++i)
+          image.at(x0 + i, y) = glm::vec4(acc[i].color + (1.f - acc[i].alpha) * bg, acc[i].alpha);
+        st.rays += std::uint64_t(n);
+        st.pixels_cast += std::uint64_t(n);
+      }
+    if (settings.on_tile) settings.on_tile(tile);
+  });
 }
 
 }  // namespace

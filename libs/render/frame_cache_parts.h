@@ -1,6 +1,9 @@
 #pragma once
 // The renderer's side of FrameCache: the parts it keeps across frames.
+#include <vector>
+
 #include "render/frame_cache.h"
+#include "render/refine_point.h"
 #include "render/surface/bounding_rects.h"
 #include "render/surface/viewport_grid.h"
 #include "render/volume/empty_space.h"
@@ -13,6 +16,7 @@ struct FrameCache::Parts {
   PreIntegrationCache preintegration;
   BoundingRects rects;
   ViewportGrid grid;
+  std::vector<RefinePoint> refine_corners;  // image-space refinement's block corners, per frame
 };
 
 }  // namespace rvx

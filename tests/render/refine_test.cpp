@@ -54,7 +54,9 @@ TEST(Refine, UniformSceneInterpolatesEveryWholeBlock) {
   EXPECT_EQ(r2->rays_interpolated, 31u * 31u * 3u);   // origins 0..60: 31 a side
   EXPECT_EQ(r4->rays_skipped, 0u);
   EXPECT_EQ(r2->rays_skipped, 0u);
-  EXPECT_LT(r4->rays, 64u * 64u / 3u);
+  // The rest are cast, each once (no block needed a sub-block corner).
+  EXPECT_EQ(r4->rays, 64u * 64u - 15u * 15u * 15u);
+  EXPECT_EQ(r2->rays, 64u * 64u - 31u * 31u * 3u);
   const glm::vec4 c = full.at(32, 32);
   EXPECT_GT(c.a, 0.9f);
   for (int y = 0; y < 64; ++y)

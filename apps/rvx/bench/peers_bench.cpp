@@ -41,9 +41,29 @@
 namespace rvx {
 namespace {
 
-// The refinement `rvx bench peers` times beside our exact frame (RenderSettings::refine_px).
-constexpr int kPeersRefinePx = 4;
-constexpr double kPeersRefineTolerance = 3.0;
+// The refinement `rvx bench peers` times beside our exact frame (RenderSettings::refine_px):
+// blocks of 4 at the default tolerance; RVX_PEERS_REFINE="B:L,B:L..." times those instead.
+struct PeersRefinement {
+  int block = 4;
+  double tolerance_levels = RenderSettings().refine_tolerance_levels;
+};
+std::vector<PeersRefinement> peers_refinements() {
+  std::vector<PeersRefinement> out;
+  const char* env = std::getenv("RVX_PEERS_REFINE");
+  std::string list = env && *env ? env : "";
+  for (std::size_t at = 0; at < list.size();) {
+    const std::size_t end = std::min(list.find(',', at), list.size());
+    const std::string item = list.substr(at, end - at);
+    const std::size_t colon = item.find(':');
+    PeersRefinement r;
+    r.block = std::atoi(item.substr(0, colon).c_str());
+    if (colon != std::string::npos) r.tolerance_levels = std::atof(item.substr(colon + 1).c_str());
+    if (r.block == 2 || r.block == 4) out.push_back(r);
+    at = end + 1;
+  }
+  if (out.empty()) out.push_back({});
+  return out;
+}
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -333,6 +353,7 @@ struct Bench {
 
   void peers(const std::vector<PeerCase>& cases) {
     std::vector<std::string> refined_not_judged;
+    const std::vector<PeersRefinement> refinements = peers_refinements();
     out << "\nVTK " << "side by side: vtkFixedPointVolumeRayCastMapper (python3-vtk9, a subprocess) and ours, same "
            "table, step, view, viewport, " << threads << " threads; warm frames interleaved, medians of " << reps
         << "\n";
@@ -389,17 +410,23 @@ struct Bench {
         continue;
       }
       // Ours with image-space refinement beside ours exact, interleaved with both.
-      RenderSettings refined_settings = settings(0.5, c.shading);
-      refined_settings.refine_px = kPeersRefinePx;
-      refined_settings.refine_tolerance_levels = kPeersRefineTolerance;
-      OurView refined(volume_scene(*c.volume, c.table), camera_of(c), refined_settings);
-      refined.frame();
-      std::vector<double> t_ours, t_ours_cpu, t_vtk, t_vtk_wall, t_ref, t_ref_cpu;
+      std::vector<std::unique_ptr<OurView>> refined;
+      for (const PeersRefinement& rf : refinements) {
+        RenderSettings rs = settings(0.5, c.shading);
+        rs.refine_px = rf.block;
+        rs.refine_tolerance_levels = rf.tolerance_levels;
+        refined.push_back(std::make_unique<OurView>(volume_scene(*c.volume, c.table), camera_of(c), rs));
+        refined.back()->frame();
+      }
+      std::vector<double> t_ours, t_ours_cpu, t_vtk, t_vtk_wall;
+      std::vector<std::vector<double>> t_ref(refined.size()), t_ref_cpu(refined.size());
       for (int r = 0; r < reps; ++r) {
         t_ours.push_back(ours.frame());
         t_ours_cpu.push_back(ours.last_cpu_ms);
-        t_ref.push_back(refined.frame());
-        t_ref_cpu.push_back(refined.last_cpu_ms);
+        for (std::size_t k = 0; k < refined.size(); ++k) {
+          t_ref[k].push_back(refined[k]->frame());
+          t_ref_cpu[k].push_back(refined[k]->last_cpu_ms);
+        }
         auto f = peer->render(1);
         if (!f) break;
         t_vtk.push_back(f->mapper_ms[0]);
@@ -414,7 +441,6 @@ struct Bench {
       const auto ref8 = ref.to_rgb8(), ours8 = ours.image.to_rgb8(), vtk8 = vtk_img->to_rgb8();
       const std::vector<std::uint8_t> bg = {0, 0, 0};
       const ErrorPct e_ours = error_pct(ours8, ref8, bg), e_vtk = error_pct(vtk8, ref8, bg);
-      const ErrorPct e_refined = error_pct(refined.image.to_rgb8(), ref8, bg);
       const Alignment al = check_alignment(vtk8, ours8, c.px, c.px);
       if (const char* dump = std::getenv("RVX_PEERS_DUMP"); dump && *dump) {
         // The three images of the case, to look at: RVX_PEERS_DUMP=DIR.
@@ -450,43 +476,45 @@ struct Bench {
                                                   {"rmse_next_best_pct", al.rmse_next}}},
                                    {"samples", ours.last.samples},
                                    {"repetitions", t_ours.size()}});
-      const double mr = median(t_ref);
-      const std::string refined_name = "  + refine " + std::to_string(kPeersRefinePx) + " (tol " + fmt(kPeersRefineTolerance, 0) + ")";
-      out << cell(refined_name, 34) << cell(fmt(mr, 1), 9) << cell(fmt(median(t_ref_cpu), 1), 10) << cell("", 9) << cell("", 10)
-          << cell(fmt(mr / mv, 2), 10) << cell(fmt(e_refined.rmse, 2) + "%", 10) << cell("", 9)
-          << cell(fmt(e_refined.max, 1) + "%", 10) << cell("", 9) << cell("", 9) << "   "
-          << fmt(100.0 * double(refined.last.rays_interpolated) /
-                     double(std::max<std::uint64_t>(1, refined.last.rays_interpolated + refined.last.rays)), 0)
-          << " % of pixels interpolated\n";
-      J["vtk"]["cases"].back()["refined"] = {{"refine_px", kPeersRefinePx},
-                                             {"refine_tolerance_levels", kPeersRefineTolerance},
-                                             {"ours_ms", mr},
-                                             {"ours_cpu_ms", median(t_ref_cpu)},
-                                             {"ratio", mr / mv},
-                                             {"rmse_pct", e_refined.rmse},
-                                             {"max_pct", e_refined.max},
-                                             {"rays", refined.last.rays},
-                                             {"rays_interpolated", refined.last.rays_interpolated}};
-      target("ours / VTK warm frame, " + c.name, mo / mv, 1.0 / 3.0, true, "x");
-      target("our error / VTK's against the 1/16-voxel reference, " + c.name, e_ours.rmse / std::max(e_vtk.rmse, 1e-9),
-             1.0, true, "x");
-      // The refined frame counts for the speed target only at no larger error than VTK's.
-      if (e_refined.rmse <= e_vtk.rmse)
-        target("ours refined / VTK warm frame (refined error " + fmt(e_refined.rmse, 2) + " % <= VTK's " +
-                   fmt(e_vtk.rmse, 2) + " %), " + c.name,
-               mr / mv, 1.0 / 3.0, true, "x");
-      else
-        refined_not_judged.push_back(c.name + " (refined error " + fmt(e_refined.rmse, 2) + " % > VTK's " +
-                                     fmt(e_vtk.rmse, 2) + " %)");
+      for (std::size_t k = 0; k < refined.size(); ++k) {
+        const OurView& rv = *refined[k];
+        const ErrorPct e_refined = error_pct(rv.image.to_rgb8(), ref8, bg);
+        const double mr = median(t_ref[k]);
+        const std::string what = "refine " + std::to_string(refinements[k].block) + " tol " +
+                                 fmt(refinements[k].tolerance_levels, 0);
+        const double interpolated = 100.0 * double(rv.last.rays_interpolated) /
+                                    double(std::max<std::uint64_t>(1, rv.last.rays_interpolated + rv.last.rays));
+        out << cell("  + " + what, 34) << cell(fmt(mr, 1), 9) << cell(fmt(median(t_ref_cpu[k]), 1), 10) << cell("", 9)
+            << cell("", 10) << cell(fmt(mr / mv, 2), 10) << cell(fmt(e_refined.rmse, 2) + "%", 10) << cell("", 9)
+            << cell(fmt(e_refined.max, 1) + "%", 10) << cell("", 9) << cell("", 9) << "   " << fmt(interpolated, 0)
+            << " % of pixels interpolated\n";
+        J["vtk"]["cases"].back()["refined"].push_back({{"refine_px", refinements[k].block},
+                                                       {"refine_tolerance_levels", refinements[k].tolerance_levels},
+                                                       {"ours_ms", mr},
+                                                       {"ours_cpu_ms", median(t_ref_cpu[k])},
+                                                       {"ratio", mr / mv},
+                                                       {"rmse_pct", e_refined.rmse},
+                                                       {"max_pct", e_refined.max},
+                                                       {"rays", rv.last.rays},
+                                                       {"rays_interpolated", rv.last.rays_interpolated}});
+        // A refined frame counts for the speed target only at no larger error than VTK's.
+        if (e_refined.rmse <= e_vtk.rmse)
+          target("ours " + what + " / VTK warm frame (its error " + fmt(e_refined.rmse, 2) + " % <= VTK's " +
+                     fmt(e_vtk.rmse, 2) + " %), " + c.name,
+                 mr / mv, 1.0 / 3.0, true, "x");
+        else
+          refined_not_judged.push_back(c.name + " " + what + " (error " + fmt(e_refined.rmse, 2) + " % > VTK's " +
+                                       fmt(e_vtk.rmse, 2) + " %)");
+      }
     }
     if (!refined_not_judged.empty()) {
       out << "  refined rows not judged against the speed target (their error exceeds VTK's):";
       for (const auto& n : refined_not_judged) out << " " << n << ";";
       out << "\n";
     }
-    out << "  (+ refine: ours with image-space refinement, --refine " << kPeersRefinePx << " --refine-tolerance "
-        << fmt(kPeersRefineTolerance, 0) << ", its rays cast only where a block's corners differ; judged against the "
-           "speed target only where its error is no larger than VTK's)\n";
+    out << "  (+ refine B tol L: ours with image-space refinement, --refine B --refine-tolerance L, timed "
+           "interleaved with the rows above; rays cast only where a block's corners differ; judged against the "
+           "speed target only where its error is no larger than VTK's; RVX_PEERS_REFINE=B:L,... chooses them)\n";
     out << "  (ms: warm frame medians; ours CPU = our frame's process CPU time, all threads (on a loaded machine the wall time also waits for others' work); VTK = the mapper's own time, VTK wall = the window's Render(), which adds "
            "showing the image through Xvfb's software OpenGL; err: RMSE of 8-bit RGB against our reference at 1/16 "
            "voxel without early termination, over pixels either image covers, % of full scale; max: largest channel "
