@@ -42,8 +42,8 @@ const char* kUsage =
     "  --azimuth DEG, --elevation DEG   view (default 30, 15)\n"
     "  --zoom F             magnification (default 1: the scene fills the image)\n"
     "  --no-vtk             leave VTK's points out even when its peer is installed\n"
-    "  --quick              18 configurations instead of 80 (steps 1, 1/2, 1/4: default, other phase,\n"
-    "                       pre-integrated, adaptive), for iterating\n"
+    "  --quick              20 configurations instead of 95 (steps 1, 1/2, 1/4: default, other phase,\n"
+    "                       pre-integrated, adaptive; --refine 4 at 1 and 1/2), for iterating\n"
     "  --images DIR         also write, per scene, the reference and the images of the settings at\n"
     "                       1/2 voxel with ERT 0.99 (fixed phase, jitter, pre-integrated, both) as PNG\n"
     "  --brain PATH, --head PATH        paper scene files (default Colin27 from mricron-data)\n";
