@@ -41,8 +41,10 @@
 namespace rvx {
 namespace {
 
-// The refinement `rvx bench peers` times beside our exact frame (RenderSettings::refine_px):
-// blocks of 4 at the default tolerance; RVX_PEERS_REFINE="B:L,B:L..." times those instead.
+// The refinements `rvx bench peers` times beside our exact frame (RenderSettings::refine_px):
+// blocks of 4 at the default tolerance (3 levels: the error hardly grows) and at 12 levels (fast,
+// its error still far below VTK's on these cases); RVX_PEERS_REFINE="B:L,B:L..." times those
+// instead.
 struct PeersRefinement {
   int block = 4;
   double tolerance_levels = RenderSettings().refine_tolerance_levels;
@@ -61,7 +63,7 @@ std::vector<PeersRefinement> peers_refinements() {
     if (r.block == 2 || r.block == 4) out.push_back(r);
     at = end + 1;
   }
-  if (out.empty()) out.push_back({});
+  if (out.empty()) out = {{4, RenderSettings().refine_tolerance_levels}, {4, 12.0}};
   return out;
 }
 
@@ -476,6 +478,9 @@ struct Bench {
                                                   {"rmse_next_best_pct", al.rmse_next}}},
                                    {"samples", ours.last.samples},
                                    {"repetitions", t_ours.size()}});
+      target("ours / VTK warm frame, " + c.name, mo / mv, 1.0 / 3.0, true, "x");
+      target("our error / VTK's against the 1/16-voxel reference, " + c.name, e_ours.rmse / std::max(e_vtk.rmse, 1e-9),
+             1.0, true, "x");
       for (std::size_t k = 0; k < refined.size(); ++k) {
         const OurView& rv = *refined[k];
         const ErrorPct e_refined = error_pct(rv.image.to_rgb8(), ref8, bg);
