@@ -233,7 +233,7 @@ void RenderController::render_view(const Job& job, const RenderSettings& base) {
   const BoundingSphere bounds = scene_bounds(scene_, &faces_);
   const View view = make_view(full, bounds.center, bounds.radius_mm);
   const std::size_t total_tiles =
-      centre_out_tiles(projected_scene_bounds(scene_, view, &faces_), full.width, full.height, base.tile_px).size();
+      render_tiles(projected_scene_bounds(scene_, view, &faces_), full.width, full.height, base).size();
 
   Image image;
   std::mutex tiles_mutex;
@@ -290,9 +290,7 @@ void RenderController::render_offscreen(const Job& job, const RenderSettings& ba
   const BoundingSphere bounds = scene_bounds(scene_, &faces_);
   const View view = make_view(job.camera, bounds.center, bounds.radius_mm);
   const std::size_t total_tiles =
-      centre_out_tiles(projected_scene_bounds(scene_, view, &faces_), job.camera.width, job.camera.height,
-                       base.tile_px)
-          .size();
+      render_tiles(projected_scene_bounds(scene_, view, &faces_), job.camera.width, job.camera.height, base).size();
   std::atomic<std::size_t> tiles_done{0};
   std::atomic<std::int64_t> last_post_ns{0};
   const auto start = SteadyClock::now();

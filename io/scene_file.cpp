@@ -347,7 +347,7 @@ SceneDescription description_from(const json& doc, const std::string& origin, co
   if (doc.contains("render")) {
     const json& r = doc["render"];
     check_keys(r, "render", {"method", "intersect", "cells", "step_mm", "ert_threshold", "opacity_correction",
-                             "empty_space_skipping", "shading", "classify"});
+                             "empty_space_skipping", "shading", "classify", "refine_px", "refine_tolerance_levels"});
     if (r.contains("method")) d.render.method = string(r["method"], "render.method");
     if (r.contains("intersect")) d.render.intersect = string(r["intersect"], "render.intersect");
     if (r.contains("cells")) d.render.cells = integer(r["cells"], "render.cells");
@@ -359,6 +359,9 @@ SceneDescription description_from(const json& doc, const std::string& origin, co
       d.render.empty_space_skipping = boolean(r["empty_space_skipping"], "render.empty_space_skipping");
     if (r.contains("shading")) d.render.shading = boolean(r["shading"], "render.shading");
     if (r.contains("classify")) d.render.classify = string(r["classify"], "render.classify");
+    if (r.contains("refine_px")) d.render.refine_px = integer(r["refine_px"], "render.refine_px");
+    if (r.contains("refine_tolerance_levels"))
+      d.render.refine_tolerance_levels = number(r["refine_tolerance_levels"], "render.refine_tolerance_levels");
   }
   if (doc.contains("background")) d.background = unit_colour(doc["background"], "background");
   if (doc.contains("radiotherapy")) d.radiotherapy = radiotherapy_from(doc["radiotherapy"], folder);
@@ -512,6 +515,11 @@ std::string scene_json(const SceneDescription& d, const std::string& folder) {
                    {"empty_space_skipping", r.empty_space_skipping},
                    {"shading", r.shading},
                    {"classify", r.classify}};
+  // Written only when on, so scene files without refinement stay as they were.
+  if (r.refine_px != 0) {
+    doc["render"]["refine_px"] = r.refine_px;
+    doc["render"]["refine_tolerance_levels"] = r.refine_tolerance_levels;
+  }
   doc["background"] = {d.background.r, d.background.g, d.background.b};
   if (!d.radiotherapy.empty()) doc["radiotherapy"] = radiotherapy_json(d.radiotherapy, folder);
   return doc.dump(2) + "\n";

@@ -19,6 +19,8 @@ Result<RenderSettings> render_settings_from(const RenderChoices& c) {
   s.opacity_correction = c.opacity_correction;
   s.empty_space_skipping = c.empty_space_skipping;
   s.shading = c.shading;
+  s.refine_px = c.refine_px;
+  s.refine_tolerance_levels = c.refine_tolerance_levels;
   if (auto why = s.validate()) return Error{"render." + why->message, why->field};
   return s;
 }
@@ -34,6 +36,8 @@ RenderChoices render_choices_from(const RenderSettings& s) {
   c.empty_space_skipping = s.empty_space_skipping;
   c.shading = s.shading;
   c.classify = to_string(s.classify);
+  c.refine_px = s.refine_px;
+  c.refine_tolerance_levels = s.refine_tolerance_levels;
   return c;
 }
 

@@ -659,10 +659,7 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
   frame.jitter = settings.jitter;
 
   const PixelRect scene_rect = projected_scene_bounds(scene, frame.view, frame.faces);
-  // Refinement's blocks lie on the viewport's grid, and so do its tiles (of a multiple of 4 pixels).
-  const bool refine = settings.refine_px > 0;
-  const std::vector<Tile> tiles = centre_out_tiles(scene_rect, camera.width, camera.height,
-                                                   refine ? (settings.tile_px + 3) / 4 * 4 : settings.tile_px, refine);
+  const std::vector<Tile> tiles = render_tiles(scene_rect, camera.width, camera.height, settings);
 
   const auto surface_start = Clock::now();
   SurfaceMethodSet methods{{}, frame.cache->parts().rects, frame.cache->parts().grid};
@@ -705,6 +702,12 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
 }
 
 }  // namespace
+
+std::vector<Tile> render_tiles(const PixelRect& bounds, int width, int height, const RenderSettings& settings) {
+  // Refinement's blocks lie on the viewport's grid, and so do its tiles (of a multiple of 4 pixels).
+  const bool refine = settings.refine_px > 0;
+  return centre_out_tiles(bounds, width, height, refine ? (settings.tile_px + 3) / 4 * 4 : settings.tile_px, refine);
+}
 
 Result<RenderStats> render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
                            Image& image) {

@@ -79,6 +79,10 @@ struct RenderSettings {
   std::optional<Error> validate() const;
 };
 
+// The tiles render() casts for `settings` inside the scene's projected `bounds`, centre out:
+// of settings.tile_px, or with refinement of a multiple of 4 on the viewport's grid.
+std::vector<Tile> render_tiles(const PixelRect& bounds, int width, int height, const RenderSettings& settings);
+
 // Renders `scene` seen by `camera` into `image` (resized; pixels outside the scene's projected
 // bounds get the background). Returns the frame's counts and times, or why it could not render.
 Result<RenderStats> render(const Scene& scene, const Camera& camera, const RenderSettings& settings,

@@ -18,9 +18,13 @@ TEST(SceneJob, RenderChoicesRoundTrip) {
   c.opacity_correction = false;
   c.empty_space_skipping = false;
   c.shading = true;
+  c.refine_px = 4;
+  c.refine_tolerance_levels = 6.0;
   auto s = render_settings_from(c);
   ASSERT_TRUE(s.ok()) << s.error();
   EXPECT_EQ(s->method, SurfaceMethod::brute);
+  EXPECT_EQ(s->refine_px, 4);
+  EXPECT_EQ(s->refine_tolerance_levels, 6.0);
   EXPECT_EQ(s->intersect, IntersectTest::watertight);
   EXPECT_TRUE(render_choices_from(*s) == c);
 }
@@ -36,6 +40,11 @@ TEST(SceneJob, BadChoicesNameTheSceneField) {
   s = render_settings_from(c);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().find("render.step_mm"), std::string::npos) << s.error();
+  c = {};
+  c.refine_px = 3;
+  s = render_settings_from(c);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().find("render.refine_px"), std::string::npos) << s.error();
 }
 
 TEST(SceneJob, OptionsOverASceneChangeTheViewNotTheData) {

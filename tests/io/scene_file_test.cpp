@@ -60,6 +60,8 @@ SceneDescription full_description(const std::string& folder) {
   d.render.opacity_correction = false;
   d.render.empty_space_skipping = false;
   d.render.shading = true;
+  d.render.refine_px = 2;
+  d.render.refine_tolerance_levels = 4.5;
   d.background = {0.1f, 0.2f, 0.3f};
   return d;
 }
@@ -93,6 +95,8 @@ TEST_F(SceneFile, RoundTripIsExact) {
   EXPECT_EQ(doc["objects"][0]["mesh"], "stem.stl");
   EXPECT_EQ(doc["labels"]["path"], "/elsewhere/seg.nii.gz");
   EXPECT_EQ(doc["version"], kSceneFileVersion);
+  EXPECT_EQ(doc["render"]["refine_px"], 2);
+  EXPECT_EQ(doc["render"]["refine_tolerance_levels"], 4.5);
 }
 
 TEST_F(SceneFile, RelativePathsFollowTheFile) {
