@@ -36,6 +36,18 @@ class RunAccumulator {
     return !(_mm_cvtss_f32(alpha_) < stop_at);
   }
 
+  // add() without the test, for a group of samples tested once after it: with opacities in
+  // [0, 1] the accumulated opacity never falls below 1 once it has reached it, and never falls at
+  // all below 1, so it reached a `stop_at` <= 1 inside the group only if it has at the end (and a
+  // NaN stays NaN).
+  [[gnu::always_inline]] void accumulate(const glm::vec4& rgba) {
+    const __m128 c = _mm_loadu_ps(&rgba.r);
+    const __m128 w = _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.f), alpha_), _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3)));
+    color_ = _mm_add_ps(color_, _mm_mul_ps(w, c));
+    alpha_ = _mm_add_ps(alpha_, w);
+  }
+  [[gnu::always_inline]] bool reached(float stop_at) const { return !(_mm_cvtss_f32(alpha_) < stop_at); }
+
   [[gnu::always_inline]] RayAccumulator result() const {
     alignas(16) float lanes[4];
     _mm_store_ps(lanes, color_);
@@ -54,6 +66,8 @@ class RunAccumulator {
     acc_.add(glm::vec3(rgba), rgba.a);
     return !(acc_.alpha < stop_at);
   }
+  void accumulate(const glm::vec4& rgba) { acc_.add(glm::vec3(rgba), rgba.a); }
+  bool reached(float stop_at) const { return !(acc_.alpha < stop_at); }
   RayAccumulator result() const { return acc_; }
 
  private:

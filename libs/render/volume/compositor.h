@@ -367,21 +367,20 @@ inline constexpr double kExitSlack = 1.0 / 16.0;
   return last;
 }
 
-// The voxels of the four samples from segment k asked of memory ahead of their use (the
-// samples of lanes 0 and 3: the rows either side in the slices either side), while the ray
-// goes on with this group. A ray inside tissue takes groups of four one after another, each
-// waiting on its voxels' cache lines (a 512x512x300 CT is far larger than the caches): the
-// next group's lines then come in while this one and the other interleaved rays' steps run.
-// A hint only (no load, no fault): the image is the same.
+// The voxels of the four samples located in `next` (the ray's next group) asked of memory ahead
+// of their use (the samples of lanes 0 and 3: the rows either side in the slices either side),
+// while the ray goes on with this group. A ray inside tissue takes groups of four one after
+// another, each waiting on its voxels' cache lines (a 512x512x300 CT is far larger than the
+// caches): the next group's lines then come in while this one and the other interleaved rays'
+// steps run. A hint only (no load, no fault): the image is the same.
 // The next group (8 ahead was no faster, docs/measurements.md; prefetching where a skip lands
-// was slower: most landings find another empty brick).
+// was slower: most landings find another empty brick). The group located here is the one the
+// ray's next step takes (HitFreeRun::Ray::ahead), so the prefetch costs no second location.
 inline constexpr int kPrefetchAhead = 4;
 template <class Voxel>
-[[gnu::always_inline]] inline void four_samples_prefetch(const VolumeSampler<Voxel>& sampler, const CellLanes& lanes,
-                                                         const RayLanes& ray, int k) {
+[[gnu::always_inline]] inline void four_samples_prefetch(const VolumeSampler<Voxel>& sampler, const Cells4& next) {
 #if defined(__SSE2__)
   const CellLocator& c = sampler.cells;
-  const Cells4 next = locate4(lanes, ray, k);
   for (int l = 0; l < 4; l += 3) {
     const Voxel* b = sampler.data + next.base[l];
     __builtin_prefetch(b);
@@ -460,6 +459,8 @@ struct HitFreeRun {
     // nothing, so only the skipping is delayed (by at most that many samples where the ray leaves
     // the tissue), while most samples save the brick lookup.
     int unchecked = 0;
+    // The next group of four, located by this one for its prefetch (Shaded: with its positions).
+    FourSamplesAhead<Shaded> ahead;
     Ray() : k(0), run(RayAccumulator{}) {}
     Ray(int k_, const RayAccumulator& acc) : k(k_), run(acc) {}
     // The run's result into the ray's accumulator and counts.
@@ -475,6 +476,76 @@ struct HitFreeRun {
         four(table_model && FourSamples::available && FourSamples::takes(*model_.sampler)),
         phong4(p_.phong, p_.gradient_to_world), cell_lanes(model_.sampler->cells), lut_lanes(table_of(model_)) {}
 
+  // Sample k's brick (lane 0's cell) empty: the skip from it (r.k after it); true then.
+  [[gnu::always_inline]] bool skips_bricks(const Segments& seg, const SampleCell& cell0, float next_hit_t,
+                                           MarchCounts& counts, Ray& r) const {
+    if (!ess) return false;
+    const std::uint8_t dist = ess->distance_of(cell0, seg.exits);
+    if (!dist) return false;
+    r.k = skip_empty_bricks(seg, cell0, dist, r.k, double(next_hit_t), counts.skipped) + 1;
+    return true;
+  }
+
+  // The four samples from segment r.k, located: the next group located (and kept in r.ahead)
+  // for its prefetch, these classified and composited; false when the ray terminated in them.
+  [[gnu::always_inline]] bool four_step(const Segments& seg, const glm::vec3& dir_world,
+                                        const FourSamples& four_samples, Ray& r) const {
+    const auto& sampler = *model.sampler;
+    const int k = r.k;
+    if (k + kPrefetchAhead + 4 < seg.count) {
+      static_assert(kPrefetchAhead == 4, "the group located ahead is the next step's");
+      FourSamples next(cell_lanes, seg.lanes, k + kPrefetchAhead);
+      next.at(cell_lanes);
+      four_samples_prefetch(sampler, next.cells);
+      next.keep(r.ahead, k + kPrefetchAhead);
+    }
+    std::uint32_t index[4];
+    four_samples.lookup(sampler, lut_lanes, index);
+    // The four added in turn and tested once (RunAccumulator::accumulate); where the ray
+    // terminates inside the group, again one by one up to the sample that terminated it.
+    auto add_group = [&](const auto& colour) __attribute__((always_inline)) {
+      RunAccumulator run = r.run;
+      run.accumulate(colour(0));
+      run.accumulate(colour(1));
+      run.accumulate(colour(2));
+      run.accumulate(colour(3));
+      if (!run.reached(ert)) {
+        r.run = run;
+        return 4;
+      }
+      int l = 0;
+      while (l < 4 && !r.run.add(colour(l), ert)) ++l;
+      return l;
+    };
+    int l;
+    if constexpr (Shaded) {
+      glm::vec4 c[4];
+      int lit = 0;
+      for (int j = 0; j < 4; ++j) {
+        c[j] = model.lut->rgba_step[index[j]];
+        if constexpr (Tinted) c[j] = beams.apply(c[j]);
+        lit += c[j].a > 0.f ? 1 : 0;
+      }
+      // Any lit: the four gradients and the lighting in four lanes (gradients4, PhongLanes:
+      // the scalar bits in each; transparent lanes stay unlit). One lit sample of four
+      // already costs about what its gradient alone costs one at a time.
+      if (lit > 0) four_samples.light(sampler, phong4, dir_world, c);
+      l = add_group([&](int j) __attribute__((always_inline)) -> const glm::vec4& { return c[j]; });
+    } else if constexpr (Tinted) {
+      l = add_group([&](int j) __attribute__((always_inline)) { return beams.apply(model.lut->rgba_step[index[j]]); });
+    } else {
+      l = add_group([&](int j) __attribute__((always_inline)) -> const glm::vec4& { return model.lut->rgba_step[index[j]]; });
+    }
+    r.classified += std::uint64_t(std::min(l + 1, 4));
+    if (l < 4) {
+      r.k = k + l;
+      r.stopped = true;
+      return false;
+    }
+    r.k = k + 4;
+    return true;
+  }
+
   // One step of ray r's run; false once it has ended (r.k, r.stopped: where and how).
   [[gnu::always_inline]] bool step(const Segments& seg, const glm::vec3& dir_world, float next_hit_t,
                                    MarchCounts& counts, Ray& r) const {
@@ -482,57 +553,28 @@ struct HitFreeRun {
     int k = r.k;
     if (!(k + 1 < segments)) return false;
     const auto& sampler = *model.sampler;
-    const glm::vec3 o = seg.o, d = seg.d;
-    const float t0 = seg.t0, s = seg.s;
     if constexpr (table_model && FourSamples::available) {
       // Segments k..k+3 full and hit-free, sample k due for its brick test (the next three go
       // unchecked anyway): the four at once, the brick tested on lane 0, then composited one by
       // one, so the result is bitwise the one-at-a-time path's.
-      if (four && r.unchecked == 0 && k + 4 < segments && next_hit_t >= (t0 + float(k + 3) * s) + s) {
-        // The four cells' axes first; lane 0's brick (its cell is the scalar locate's) tested
-        // before their offsets: most brick tests find an empty brick where a ray crosses air or
-        // transparent tissue, and then the four samples are never needed.
+      if (four && r.unchecked == 0 && k + 4 < segments && next_hit_t >= (seg.t0 + float(k + 3) * seg.s) + seg.s) {
+        // Lane 0's brick (its cell is the scalar locate's) tested before the cells' offsets:
+        // most brick tests find an empty brick where a ray crosses air or transparent tissue,
+        // and then the four samples are never needed. The group located by the step before (for
+        // its prefetch) has its cells already.
+        if (r.ahead.k == k) {
+          if (skips_bricks(seg, r.ahead.lane0(), next_hit_t, counts, r)) return true;
+          FourSamples four_samples(r.ahead);
+          return four_step(seg, dir_world, four_samples, r);
+        }
         FourSamples four_samples(cell_lanes, seg.lanes, k);
-        if (ess) {
-          const SampleCell cell0 = four_samples.lane0();
-          if (const std::uint8_t dist = ess->distance_of(cell0, seg.exits)) {
-            r.k = skip_empty_bricks(seg, cell0, dist, k, double(next_hit_t), counts.skipped) + 1;
-            return true;
-          }
-        }
+        if (skips_bricks(seg, four_samples.lane0(), next_hit_t, counts, r)) return true;
         four_samples.at(cell_lanes);
-        if (k + kPrefetchAhead + 4 < segments) four_samples_prefetch(sampler, cell_lanes, seg.lanes, k + kPrefetchAhead);
-        std::uint32_t index[4];
-        four_samples.lookup(sampler, lut_lanes, index);
-        int l = 0;
-        if constexpr (Shaded) {
-          glm::vec4 c[4];
-          int lit = 0;
-          for (int j = 0; j < 4; ++j) {
-            c[j] = model.lut->rgba_step[index[j]];
-            if constexpr (Tinted) c[j] = beams.apply(c[j]);
-            lit += c[j].a > 0.f ? 1 : 0;
-          }
-          // Any lit: the four gradients and the lighting in four lanes (gradients4, PhongLanes:
-          // the scalar bits in each; transparent lanes stay unlit). One lit sample of four
-          // already costs about what its gradient alone costs one at a time.
-          if (lit > 0) four_samples.light(sampler, phong4, dir_world, c);
-          while (l < 4 && !r.run.add(c[l], ert)) ++l;
-        } else if constexpr (Tinted) {
-          while (l < 4 && !r.run.add(beams.apply(model.lut->rgba_step[index[l]]), ert)) ++l;
-        } else {
-          while (l < 4 && !r.run.add(model.lut->rgba_step[index[l]], ert)) ++l;
-        }
-        r.classified += std::uint64_t(std::min(l + 1, 4));
-        if (l < 4) {
-          r.k = k + l;
-          r.stopped = true;
-          return false;
-        }
-        r.k = k + 4;
-        return true;
+        return four_step(seg, dir_world, four_samples, r);
       }
     }
+    const glm::vec3 o = seg.o, d = seg.d;
+    const float t0 = seg.t0, s = seg.s;
     const float seg_start = t0 + float(k) * s;
     if (!(next_hit_t >= seg_start + s)) return false;  // a hit in this segment (or a NaN t)
     const float mid = seg_start + 0.5f * s;

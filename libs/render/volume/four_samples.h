@@ -13,6 +13,22 @@
 namespace rvx {
 
 #if defined(__SSE2__)
+// Four samples located ahead of their step (for their prefetch) and kept for it: their first
+// segment k (-1: none kept), lane 0's cell indices (its brick), the cells and, where the samples
+// are lit (Positions), their positions.
+template <bool Positions>
+struct FourSamplesAhead {
+  struct None {};
+  struct Lanes {
+    __m128 v;
+  };
+  int k = -1;
+  int i0 = 0, j0 = 0, k0 = 0;
+  Cells4 cells{};
+  [[no_unique_address]] std::conditional_t<Positions, Lanes, None> px{}, py{}, pz{};
+  SampleCell lane0() const { return {0, i0, j0, k0, 0.f, 0.f, 0.f}; }
+};
+
 struct FourSamples {
   static constexpr bool available = true;
 
@@ -35,6 +51,19 @@ struct FourSamples {
     axes = axes4_at(c, px, py, pz);
   }
   [[gnu::always_inline]] void at(const CellLanes& c) { cells = cells4_of(c, axes); }
+  // A group located before (FourSamplesAhead: for its prefetch, by the step before), as keep()
+  // left it: the same cells and positions, so the same bits.
+  template <bool Positions>
+  [[gnu::always_inline]] explicit FourSamples(const FourSamplesAhead<Positions>& a) : cells(a.cells) {
+    if constexpr (Positions) px = a.px.v, py = a.py.v, pz = a.pz.v;
+  }
+  template <bool Positions>
+  [[gnu::always_inline]] void keep(FourSamplesAhead<Positions>& a, int k) const {
+    a.k = k;
+    a.i0 = axes.i0(), a.j0 = axes.j0(), a.k0 = axes.k0();
+    a.cells = cells;
+    if constexpr (Positions) a.px.v = px, a.py.v = py, a.pz.v = pz;
+  }
   // Lane 0's cell as CellLocator::locate gives it, its indices only (what the bricks read).
   [[gnu::always_inline]] SampleCell lane0() const { return {0, axes.i0(), axes.j0(), axes.k0(), 0.f, 0.f, 0.f}; }
 
@@ -79,8 +108,17 @@ struct FourSamples {
   __m128 px, py, pz;  // the positions
 };
 #else
+template <bool Positions>
+struct FourSamplesAhead {
+  int k = -1;
+  SampleCell lane0() const { return {}; }
+};
 struct FourSamples {
   static constexpr bool available = false;
+  template <bool Positions>
+  explicit FourSamples(const FourSamplesAhead<Positions>&) {}
+  template <bool Positions>
+  void keep(FourSamplesAhead<Positions>&, int) const {}
   template <class Voxel>
   static bool takes(const VolumeSampler<Voxel>&) { return false; }
   FourSamples(const CellLocator&, const glm::vec3&, const glm::vec3&, float, float, int) {}
