@@ -68,14 +68,32 @@ RenderSettingsPanel::RenderSettingsPanel(SceneModel* model, QWidget* parent) : Q
   form->addRow(ess_);
   opacity_correction_ = new QCheckBox(tr("Opacity correction at surfaces"));
   form->addRow(opacity_correction_);
+  jitter_ = new QCheckBox(tr("Jittered sampling phase (no contour rings)"));
+  jitter_->setToolTip(tr("Each pixel starts its samples at its own phase: the rings of a fixed phase become fine noise"));
+  form->addRow(jitter_);
+  refine_ = new QComboBox;
+  refine_->addItem(tr("off (every ray cast)"), 0);
+  refine_->addItem(tr("2 × 2 blocks"), 2);
+  refine_->addItem(tr("4 × 4 blocks"), 4);
+  refine_->setToolTip(tr("Fill blocks whose corner pixels agree by interpolation (faster; a feature narrower than a "
+                         "block between agreeing corners is lost; mesh edges stay exact)"));
+  form->addRow(tr("Image-space refinement"), refine_);
+  refine_tolerance_ = new QDoubleSpinBox;
+  refine_tolerance_->setRange(0.0, 255.0);
+  refine_tolerance_->setDecimals(1);
+  refine_tolerance_->setSingleStep(1.0);
+  refine_tolerance_->setSuffix(tr(" levels"));
+  refine_tolerance_->setKeyboardTracking(false);
+  refine_tolerance_->setToolTip(tr("Largest difference of the corners, in 8-bit levels, that still lets a block be interpolated"));
+  form->addRow(tr("Refinement tolerance"), refine_tolerance_);
   background_ = new QPushButton;
   form->addRow(tr("Background"), background_);
 
-  for (QComboBox* c : {method_, intersect_, classify_, projection_})
+  for (QComboBox* c : {method_, intersect_, classify_, projection_, refine_})
     connect(c, &QComboBox::currentIndexChanged, this, &RenderSettingsPanel::store);
   connect(cells_, &QSpinBox::valueChanged, this, &RenderSettingsPanel::store);
-  for (QDoubleSpinBox* s : {fov_, step_, ert_}) connect(s, &QDoubleSpinBox::valueChanged, this, &RenderSettingsPanel::store);
-  for (QCheckBox* c : {ess_, opacity_correction_}) connect(c, &QCheckBox::toggled, this, &RenderSettingsPanel::store);
+  for (QDoubleSpinBox* s : {fov_, step_, ert_, refine_tolerance_}) connect(s, &QDoubleSpinBox::valueChanged, this, &RenderSettingsPanel::store);
+  for (QCheckBox* c : {ess_, opacity_correction_, jitter_}) connect(c, &QCheckBox::toggled, this, &RenderSettingsPanel::store);
   connect(background_, &QPushButton::clicked, this, [this] {
     if (const auto chosen = pick_colour(model_->description().background, this, tr("Background")))
       model_->set_background(*chosen);
@@ -90,7 +108,7 @@ void RenderSettingsPanel::refresh(unsigned parts) {
   const auto& d = model_->description();
   {
     const QSignalBlocker b1(method_), b2(cells_), b3(intersect_), b4(projection_), b5(fov_), b6(step_), b7(ert_),
-        b8(ess_), b9(opacity_correction_), b10(classify_);
+        b8(ess_), b9(opacity_correction_), b10(classify_), b11(jitter_), b12(refine_), b13(refine_tolerance_);
     method_->setCurrentIndex(method_->findData(QString::fromStdString(d.render.method)));
     cells_->setValue(d.render.cells);
     cells_->setEnabled(d.render.method == "grid");
@@ -103,6 +121,10 @@ void RenderSettingsPanel::refresh(unsigned parts) {
     ert_->setValue(d.render.ert_threshold);
     ess_->setChecked(d.render.empty_space_skipping);
     opacity_correction_->setChecked(d.render.opacity_correction);
+    jitter_->setChecked(d.render.jitter);
+    refine_->setCurrentIndex(refine_->findData(d.render.refine_px));
+    refine_tolerance_->setValue(d.render.refine_tolerance_levels);
+    refine_tolerance_->setEnabled(d.render.refine_px != 0);
   }
   const QColor bg = to_qcolor(d.background);
   background_->setText(bg.name());
@@ -123,6 +145,9 @@ void RenderSettingsPanel::store() {
   r.ert_threshold = ert_->value();
   r.empty_space_skipping = ess_->isChecked();
   r.opacity_correction = opacity_correction_->isChecked();
+  r.jitter = jitter_->isChecked();
+  r.refine_px = refine_->currentData().toInt();
+  r.refine_tolerance_levels = refine_tolerance_->value();
   Camera c = model_->description().camera;
   const Projection p = projection_->currentIndex() == 0 ? Projection::parallel : Projection::perspective;
   if (c.projection != p || c.fov_deg != fov_->value()) {

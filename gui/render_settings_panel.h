@@ -1,7 +1,7 @@
 #pragma once
 // The render settings dock: surface method (brute, rects, grid) and its cells, the intersection
 // test, projection and field of view, sample step, early ray termination, empty-space skipping,
-// opacity correction, background.
+// opacity correction, sampling jitter, image-space refinement and its tolerance, background.
 #include <QWidget>
 
 #include "gui/scene_model.h"
@@ -20,6 +20,9 @@ class RenderSettingsPanel : public QWidget {
   explicit RenderSettingsPanel(SceneModel* model, QWidget* parent = nullptr);
   QComboBox* method() const { return method_; }
   QComboBox* classify() const { return classify_; }
+  QCheckBox* jitter() const { return jitter_; }
+  QComboBox* refine() const { return refine_; }
+  QDoubleSpinBox* refine_tolerance() const { return refine_tolerance_; }
 
  private:
   void refresh(unsigned parts);
@@ -36,6 +39,9 @@ class RenderSettingsPanel : public QWidget {
   QDoubleSpinBox* ert_ = nullptr;
   QCheckBox* ess_ = nullptr;
   QCheckBox* opacity_correction_ = nullptr;
+  QCheckBox* jitter_ = nullptr;
+  QComboBox* refine_ = nullptr;
+  QDoubleSpinBox* refine_tolerance_ = nullptr;
   QPushButton* background_ = nullptr;
   bool refreshing_ = false;
 };

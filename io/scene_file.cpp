@@ -347,7 +347,7 @@ SceneDescription description_from(const json& doc, const std::string& origin, co
   if (doc.contains("render")) {
     const json& r = doc["render"];
     check_keys(r, "render", {"method", "intersect", "cells", "step_mm", "ert_threshold", "opacity_correction",
-                             "empty_space_skipping", "shading", "classify", "refine_px", "refine_tolerance_levels"});
+                             "empty_space_skipping", "shading", "classify", "jitter", "refine_px", "refine_tolerance_levels"});
     if (r.contains("method")) d.render.method = string(r["method"], "render.method");
     if (r.contains("intersect")) d.render.intersect = string(r["intersect"], "render.intersect");
     if (r.contains("cells")) d.render.cells = integer(r["cells"], "render.cells");
@@ -359,6 +359,7 @@ SceneDescription description_from(const json& doc, const std::string& origin, co
       d.render.empty_space_skipping = boolean(r["empty_space_skipping"], "render.empty_space_skipping");
     if (r.contains("shading")) d.render.shading = boolean(r["shading"], "render.shading");
     if (r.contains("classify")) d.render.classify = string(r["classify"], "render.classify");
+    if (r.contains("jitter")) d.render.jitter = boolean(r["jitter"], "render.jitter");
     if (r.contains("refine_px")) d.render.refine_px = integer(r["refine_px"], "render.refine_px");
     if (r.contains("refine_tolerance_levels"))
       d.render.refine_tolerance_levels = number(r["refine_tolerance_levels"], "render.refine_tolerance_levels");
@@ -515,6 +516,8 @@ std::string scene_json(const SceneDescription& d, const std::string& folder) {
                    {"empty_space_skipping", r.empty_space_skipping},
                    {"shading", r.shading},
                    {"classify", r.classify}};
+  // Written only when off (the default is on), so scene files with jitter stay as they were.
+  if (!r.jitter) doc["render"]["jitter"] = false;
   // Written only when on, so scene files without refinement stay as they were.
   if (r.refine_px != 0) {
     doc["render"]["refine_px"] = r.refine_px;

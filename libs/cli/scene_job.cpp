@@ -19,6 +19,7 @@ Result<RenderSettings> render_settings_from(const RenderChoices& c) {
   s.opacity_correction = c.opacity_correction;
   s.empty_space_skipping = c.empty_space_skipping;
   s.shading = c.shading;
+  s.jitter = c.jitter;
   s.refine_px = c.refine_px;
   s.refine_tolerance_levels = c.refine_tolerance_levels;
   if (auto why = s.validate()) return Error{"render." + why->message, why->field};
@@ -36,6 +37,7 @@ RenderChoices render_choices_from(const RenderSettings& s) {
   c.empty_space_skipping = s.empty_space_skipping;
   c.shading = s.shading;
   c.classify = to_string(s.classify);
+  c.jitter = s.jitter;
   c.refine_px = s.refine_px;
   c.refine_tolerance_levels = s.refine_tolerance_levels;
   return c;

@@ -77,6 +77,7 @@ struct RenderChoices {
   bool empty_space_skipping = true;
   bool shading = false;
   std::string classify = "auto";  // "auto", "point", "preintegrated", "adaptive"
+  bool jitter = true;  // per-pixel sampling phase (RenderSettings::jitter)
   // Image-space refinement (RenderSettings::refine_px, refine_tolerance_levels; the same defaults).
   int refine_px = 0;  // 0: off; 2 or 4: block side in pixels
   double refine_tolerance_levels = 3.0;

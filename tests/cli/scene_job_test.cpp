@@ -20,8 +20,10 @@ TEST(SceneJob, RenderChoicesRoundTrip) {
   c.shading = true;
   c.refine_px = 4;
   c.refine_tolerance_levels = 6.0;
+  c.jitter = false;
   auto s = render_settings_from(c);
   ASSERT_TRUE(s.ok()) << s.error();
+  EXPECT_FALSE(s->jitter);
   EXPECT_EQ(s->method, SurfaceMethod::brute);
   EXPECT_EQ(s->refine_px, 4);
   EXPECT_EQ(s->refine_tolerance_levels, 6.0);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QListWidget>
@@ -149,6 +150,44 @@ TEST_F(Window, ClassificationMethodReachesTheRendererAndRvx) {
   }
   EXPECT_GT(differing_pixels(point, first_, 2), 20u);
   classify->setCurrentIndex(classify->findData(QString("auto")));
+  EXPECT_EQ(differing_pixels(settle(*w_), first_), 0u);
+}
+
+// The jitter box and the refinement controls reach the renderer and the saved scene: each
+// window image is the one rvx renders from the scene saved then; jitter off changes the demo's
+// image (its phase), refinement changes it again; both back give the first image bit for bit.
+TEST_F(Window, JitterAndRefinementReachTheRendererAndRvx) {
+  RenderSettingsPanel* panel = w_->render_settings_panel();
+  ASSERT_TRUE(panel->jitter()->isChecked());
+  ASSERT_EQ(panel->refine()->currentData().toInt(), 0);
+  EXPECT_FALSE(panel->refine_tolerance()->isEnabled());
+  auto same_as_rvx = [&](const char* name, const QImage& shown) {
+    const std::string scene = dir_ + "/" + name + ".rvxscene", png = dir_ + "/" + name + ".png";
+    ASSERT_TRUE(w_->save_scene(QString::fromStdString(scene)));
+    ASSERT_EQ(std::system((std::string(RVX_RVX_EXE) + " render --scene " + scene + " -o " + png + " >/dev/null").c_str()), 0);
+    auto rvx_image = read_png(png);
+    ASSERT_TRUE(rvx_image.ok()) << rvx_image.error();
+    const QImage from_rvx(rvx_image->rgb.data(), rvx_image->width, rvx_image->height, rvx_image->width * 3,
+                          QImage::Format_RGB888);
+    EXPECT_EQ(differing_pixels(from_rvx, shown), 0u) << name;
+  };
+  panel->jitter()->setChecked(false);
+  EXPECT_FALSE(w_->model()->description().render.jitter);
+  const QImage fixed_phase = settle(*w_);
+  EXPECT_GT(differing_pixels(fixed_phase, first_), 100u) << differing_pixels(fixed_phase, first_);
+  same_as_rvx("no_jitter", fixed_phase);
+
+  panel->refine()->setCurrentIndex(panel->refine()->findData(4));
+  panel->refine_tolerance()->setValue(12.0);
+  EXPECT_TRUE(panel->refine_tolerance()->isEnabled());
+  EXPECT_EQ(w_->model()->description().render.refine_px, 4);
+  EXPECT_EQ(w_->model()->description().render.refine_tolerance_levels, 12.0);
+  const QImage refined = settle(*w_);
+  EXPECT_GT(differing_pixels(refined, fixed_phase), 100u) << differing_pixels(refined, fixed_phase);
+  same_as_rvx("refined", refined);
+
+  panel->refine()->setCurrentIndex(panel->refine()->findData(0));
+  panel->jitter()->setChecked(true);
   EXPECT_EQ(differing_pixels(settle(*w_), first_), 0u);
 }
 

@@ -62,6 +62,7 @@ SceneDescription full_description(const std::string& folder) {
   d.render.shading = true;
   d.render.refine_px = 2;
   d.render.refine_tolerance_levels = 4.5;
+  d.render.jitter = false;
   d.background = {0.1f, 0.2f, 0.3f};
   return d;
 }
@@ -97,6 +98,7 @@ TEST_F(SceneFile, RoundTripIsExact) {
   EXPECT_EQ(doc["version"], kSceneFileVersion);
   EXPECT_EQ(doc["render"]["refine_px"], 2);
   EXPECT_EQ(doc["render"]["refine_tolerance_levels"], 4.5);
+  EXPECT_EQ(doc["render"]["jitter"], false);
 }
 
 TEST_F(SceneFile, RelativePathsFollowTheFile) {
