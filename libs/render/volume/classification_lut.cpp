@@ -25,6 +25,12 @@ ClassificationLut::ClassificationLut(const TransferFunction& tf, double step_mm,
     if (a > 0.0 && !(c.a > 0.f)) c.a = std::numeric_limits<float>::denorm_min();
     rgba_step[std::size_t(i)] = c;
   }
+  sub_t4.resize(rgba_step.size());
+  sub_t8.resize(rgba_step.size());
+  for (std::size_t i = 0; i < rgba_step.size(); ++i) {
+    sub_t4[i] = std::sqrt(std::sqrt(1.f - rgba_step[i].a));
+    sub_t8[i] = std::sqrt(sub_t4[i]);
+  }
   // Pieces by control-point interval (the count of control points at or below the value),
   // consecutive faint intervals merged into one (kFaintPieceOpacity).
   const std::size_t n = tf.points.size();

@@ -44,6 +44,11 @@ struct ClassificationLut {
   // piece see no bend of it between them, or only bends of a faint one (adaptive classification
   // refines between samples with different pieces).
   std::vector<std::uint16_t> piece;
+  // Adaptive classification's sub-samples: sub_t4[i] = sqrt(sqrt(1 - a)), the transmittance of a
+  // quarter step of entry i, and sub_t8[i] = sqrt(sub_t4[i]), of an eighth (the same float
+  // operations composite_sub4 did per sub-sample, baked: the same bits, and no square roots on
+  // the stretch's dependency chain).
+  std::vector<float> sub_t4, sub_t8;
   ClassificationLut() = default;
   ClassificationLut(const TransferFunction& tf, double step_mm, int size = 4096);
 
@@ -102,10 +107,9 @@ struct ClassificationLut {
     const __m128 c0 = _mm_loadu_ps(&rgba_step[index[0]].r), c1 = _mm_loadu_ps(&rgba_step[index[1]].r),
                  c2 = _mm_loadu_ps(&rgba_step[index[2]].r), c3 = _mm_loadu_ps(&rgba_step[index[3]].r);
     const __m128 one = _mm_set1_ps(1.f);
-    // The four opacities in one vector, and each sub-sample's transmittance (1 - a)^(1/n).
-    const __m128 a = _mm_movehl_ps(_mm_unpackhi_ps(c2, c3), _mm_unpackhi_ps(c0, c1));
-    __m128 t = _mm_sqrt_ps(_mm_sqrt_ps(_mm_sub_ps(one, a)));
-    if (eighth) t = _mm_sqrt_ps(t);
+    // Each sub-sample's transmittance (1 - a)^(1/n), from the table.
+    const float* const sub_t = eighth ? sub_t8.data() : sub_t4.data();
+    const __m128 t = _mm_setr_ps(sub_t[index[0]], sub_t[index[1]], sub_t[index[2]], sub_t[index[3]]);
     // Transmittance in front of each (exclusive prefix products: 1, t0, t0 t1, t0 t1 t2), times
     // the ray's so far.
     auto shift = [&](__m128 x, int lanes) {  // x moved up by `lanes`, ones shifted in
@@ -129,8 +133,7 @@ struct ClassificationLut {
 #else
     for (int j = 0; j < 4; ++j) {
       const glm::vec4& c = rgba_step[index[j]];
-      float t = std::sqrt(std::sqrt(1.f - c.a));
-      if (eighth) t = std::sqrt(t);
+      const float t = (eighth ? sub_t8 : sub_t4)[index[j]];
       rgb += (transmittance * (1.f - t)) * glm::vec3(c);
       transmittance *= t;
     }
