@@ -102,6 +102,17 @@ class Window : public ::testing::Test {
     first_ = settle(*w_);
   }
   void TearDown() override { w_.reset(); }
+  // The window's image `shown` is the one rvx renders from the scene saved now (as `name`).
+  void expect_rvx_renders_the_saved_scene(const std::string& name, const QImage& shown) {
+    const std::string scene = dir_ + "/" + name + ".rvxscene", png = dir_ + "/" + name + ".png";
+    ASSERT_TRUE(w_->save_scene(QString::fromStdString(scene)));
+    ASSERT_EQ(std::system((std::string(RVX_RVX_EXE) + " render --scene " + scene + " -o " + png + " >/dev/null").c_str()), 0);
+    auto rvx_image = read_png(png);
+    ASSERT_TRUE(rvx_image.ok()) << rvx_image.error();
+    const QImage from_rvx(rvx_image->rgb.data(), rvx_image->width, rvx_image->height, rvx_image->width * 3,
+                          QImage::Format_RGB888);
+    EXPECT_EQ(differing_pixels(from_rvx, shown), 0u) << name;
+  }
   test::ScratchDir scratch_{"rvx_gui"};
   const std::string dir_ = scratch_.str();
   std::unique_ptr<MainWindow> w_;
@@ -139,14 +150,7 @@ TEST_F(Window, ClassificationMethodReachesTheRendererAndRvx) {
     ASSERT_EQ(w_->model()->description().render.classify, m);
     const QImage shown = settle(*w_);
     if (std::string(m) == "point") point = shown;
-    const std::string scene = dir_ + "/" + m + ".rvxscene", png = dir_ + "/" + m + ".png";
-    ASSERT_TRUE(w_->save_scene(QString::fromStdString(scene)));
-    ASSERT_EQ(std::system((std::string(RVX_RVX_EXE) + " render --scene " + scene + " -o " + png + " >/dev/null").c_str()), 0);
-    auto rvx_image = read_png(png);
-    ASSERT_TRUE(rvx_image.ok()) << rvx_image.error();
-    const QImage from_rvx(rvx_image->rgb.data(), rvx_image->width, rvx_image->height, rvx_image->width * 3,
-                          QImage::Format_RGB888);
-    EXPECT_EQ(differing_pixels(from_rvx, shown), 0u) << m;
+    expect_rvx_renders_the_saved_scene(m, shown);
   }
   EXPECT_GT(differing_pixels(point, first_, 2), 20u);
   classify->setCurrentIndex(classify->findData(QString("auto")));
@@ -161,21 +165,11 @@ TEST_F(Window, JitterAndRefinementReachTheRendererAndRvx) {
   ASSERT_TRUE(panel->jitter()->isChecked());
   ASSERT_EQ(panel->refine()->currentData().toInt(), 0);
   EXPECT_FALSE(panel->refine_tolerance()->isEnabled());
-  auto same_as_rvx = [&](const char* name, const QImage& shown) {
-    const std::string scene = dir_ + "/" + name + ".rvxscene", png = dir_ + "/" + name + ".png";
-    ASSERT_TRUE(w_->save_scene(QString::fromStdString(scene)));
-    ASSERT_EQ(std::system((std::string(RVX_RVX_EXE) + " render --scene " + scene + " -o " + png + " >/dev/null").c_str()), 0);
-    auto rvx_image = read_png(png);
-    ASSERT_TRUE(rvx_image.ok()) << rvx_image.error();
-    const QImage from_rvx(rvx_image->rgb.data(), rvx_image->width, rvx_image->height, rvx_image->width * 3,
-                          QImage::Format_RGB888);
-    EXPECT_EQ(differing_pixels(from_rvx, shown), 0u) << name;
-  };
   panel->jitter()->setChecked(false);
   EXPECT_FALSE(w_->model()->description().render.jitter);
   const QImage fixed_phase = settle(*w_);
   EXPECT_GT(differing_pixels(fixed_phase, first_), 100u) << differing_pixels(fixed_phase, first_);
-  same_as_rvx("no_jitter", fixed_phase);
+  expect_rvx_renders_the_saved_scene("no_jitter", fixed_phase);
 
   panel->refine()->setCurrentIndex(panel->refine()->findData(4));
   panel->refine_tolerance()->setValue(12.0);
@@ -184,7 +178,7 @@ TEST_F(Window, JitterAndRefinementReachTheRendererAndRvx) {
   EXPECT_EQ(w_->model()->description().render.refine_tolerance_levels, 12.0);
   const QImage refined = settle(*w_);
   EXPECT_GT(differing_pixels(refined, fixed_phase), 100u) << differing_pixels(refined, fixed_phase);
-  same_as_rvx("refined", refined);
+  expect_rvx_renders_the_saved_scene("refined", refined);
 
   panel->refine()->setCurrentIndex(panel->refine()->findData(0));
   panel->jitter()->setChecked(true);
