@@ -217,12 +217,33 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
   const bool refine = block > 0 && (!has_faces || std::is_same_v<Method, ViewportGrid>);
   const float tolerance = float(settings.refine_tolerance_levels / 255.0);
 
+  // The volume part of rays[0, n) at pixels (xs[i], ys[i]), their surface hits already in
+  // st.row.hits, composited: each pixel's colour over the background, and whether its ray meets
+  // the volume's box.
+  auto composite_rays = [&](ThreadState& st, const Ray* rays, const int* xs, const int* ys, int n, glm::vec4* rgba,
+                            bool* in_box) {
+    VolumeSpan spans[kRowRays];
+    for (int i = 0; i < n; ++i) {
+      if (sampler) spans[i] = volume_span(frame, rays[i]);
+      else spans[i].dir_world = glm::vec3(rays[i].dir);
+      if (frame.jitter) spans[i].phase = sampling_phase(xs[i], ys[i]);
+    }
+    RayAccumulator acc[kRowRays];
+    if (label_model) composite_volumes(label_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
+    else composite_volumes(table_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
+    const glm::vec3 bg = frame.scene->background;
+    for (int i = 0; i < n; ++i) {
+      rgba[i] = glm::vec4(acc[i].color + (1.f - acc[i].alpha) * bg, acc[i].alpha);
+      in_box[i] = spans[i].t1 > spans[i].t0;
+    }
+    st.rays += std::uint64_t(n);
+  };
+
   // Casts the rays of pixels (xs[i], ys[i]), i < n <= kRowRays, into *out[i]: what the block
   // decisions need.
   auto cast_points = [&](ThreadState& st, const int* xs, const int* ys, int n, RefinePoint* const* out) {
     Ray rays[kRowRays];
     FloatRay frays[kRowRays];
-    VolumeSpan spans[kRowRays];
     for (int i = 0; i < n; ++i) {
       const int x = xs[i], y = ys[i];
       rays[i] = frame.view.pixel_ray(x, y);
@@ -233,23 +254,18 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
         method.template collect<Test>(x, y, frays[i], st.row.hits[i], st.row.counters);
         st.geometry_ticks += ticks() - g0;
       }
-      if (sampler) spans[i] = volume_span(frame, rays[i]);
-      else spans[i].dir_world = glm::vec3(rays[i].dir);
-      if (frame.jitter) spans[i].phase = sampling_phase(x, y);
     }
-    RayAccumulator acc[kRowRays];
-    if (label_model) composite_volumes(label_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
-    else composite_volumes(table_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
-    const glm::vec3 bg = frame.scene->background;
+    glm::vec4 rgba[kRowRays];
+    bool in_box[kRowRays];
+    composite_rays(st, rays, xs, ys, n, rgba, in_box);
     for (int i = 0; i < n; ++i) {
       RefinePoint& p = *out[i];
-      p.rgba = glm::vec4(acc[i].color + (1.f - acc[i].alpha) * bg, acc[i].alpha);
-      p.in_box = spans[i].t1 > spans[i].t0;
+      p.rgba = rgba[i];
+      p.in_box = in_box[i];
       const HitList& h = st.row.hits[i];
       p.faces = h.count > kRefineMaxFaces ? -1 : h.count;
       for (int k = 0; k < std::min(h.count, kRefineMaxFaces); ++k) p.face[k] = h.hits[k].face;
     }
-    st.rays += std::uint64_t(n);
   };
 
   // The frame's block corners (pixels at multiples of `block` inside the bounds), cast once each
@@ -448,19 +464,15 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
           method.template collect_row<Test>(x0, y, n, frays, st.row.hits, st.row.counters);
           st.geometry_ticks += ticks() - g0;
         }
-        VolumeSpan spans[kRowRays];
+        int xs[kRowRays], ys[kRowRays];
         for (int i = 0; i < n; ++i) {
-          if (sampler) spans[i] = volume_span(frame, rays[i]);
-          else spans[i].dir_world = glm::vec3(rays[i].dir);
-          if (frame.jitter) spans[i].phase = sampling_phase(x0 + i, y);
+          xs[i] = x0 + i;
+          ys[i] = y;
         }
-        RayAccumulator acc[kRowRays];
-        if (label_model) composite_volumes(label_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
-        else composite_volumes(table_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
-        const glm::vec3 bg = frame.scene->background;
-        for (int i = 0; i < n; ++i)
-          image.at(x0 + i, y) = glm::vec4(acc[i].color + (1.f - acc[i].alpha) * bg, acc[i].alpha);
-        st.rays += std::uint64_t(n);
+        glm::vec4 rgba[kRowRays];
+        bool in_box[kRowRays];
+        composite_rays(st, rays, xs, ys, n, rgba, in_box);
+        for (int i = 0; i < n; ++i) image.at(x0 + i, y) = rgba[i];
         st.pixels_cast += std::uint64_t(n);
       }
     if (settings.on_tile) settings.on_tile(tile);
