@@ -87,6 +87,15 @@ struct ClassificationLut {
   };
 #endif
 
+  // index() of four values in an array with the table's constants in lanes.
+  [[gnu::always_inline]] void index4(const Lanes& t, const float value[4], std::uint32_t out[4]) const {
+#if defined(__SSE2__)
+    index4(t, _mm_loadu_ps(value), out);
+#else
+    (void)t;
+    for (int l = 0; l < 4; ++l) out[l] = std::uint32_t(index(value[l]));
+#endif
+  }
   // index() of four values in an array (index4 where SSE2 is compiled in).
   [[gnu::always_inline]] void index4(const float value[4], std::uint32_t out[4]) const {
 #if defined(__SSE2__)
@@ -103,12 +112,16 @@ struct ClassificationLut {
   // bits.
   [[gnu::always_inline]] void composite_sub4(const std::uint32_t index[4], bool eighth, glm::vec3& rgb,
                                              float& transmittance) const {
+    composite_sub4(index, eighth ? sub_t8.data() : sub_t4.data(), rgb, transmittance);
+  }
+  // The same with the sub-samples' transmittance table chosen (sub_t4 or sub_t8).
+  [[gnu::always_inline]] void composite_sub4(const std::uint32_t index[4], const float* sub_t, glm::vec3& rgb,
+                                             float& transmittance) const {
 #if defined(__SSE2__)
     const __m128 c0 = _mm_loadu_ps(&rgba_step[index[0]].r), c1 = _mm_loadu_ps(&rgba_step[index[1]].r),
                  c2 = _mm_loadu_ps(&rgba_step[index[2]].r), c3 = _mm_loadu_ps(&rgba_step[index[3]].r);
     const __m128 one = _mm_set1_ps(1.f);
     // Each sub-sample's transmittance (1 - a)^(1/n), from the table.
-    const float* const sub_t = eighth ? sub_t8.data() : sub_t4.data();
     const __m128 t = _mm_setr_ps(sub_t[index[0]], sub_t[index[1]], sub_t[index[2]], sub_t[index[3]]);
     // Transmittance in front of each (exclusive prefix products: 1, t0, t0 t1, t0 t1 t2), times
     // the ray's so far.
@@ -133,7 +146,7 @@ struct ClassificationLut {
 #else
     for (int j = 0; j < 4; ++j) {
       const glm::vec4& c = rgba_step[index[j]];
-      const float t = (eighth ? sub_t8 : sub_t4)[index[j]];
+      const float t = sub_t[index[j]];
       rgb += (transmittance * (1.f - t)) * glm::vec3(c);
       transmittance *= t;
     }

@@ -634,13 +634,20 @@ struct AdaptiveParts {
 [[gnu::always_inline]] inline glm::vec4 adaptive_half(const glm::vec4& c) {
   return glm::vec4(glm::vec3(c), 1.f - std::sqrt(1.f - c.a));
 }
-// i: the right sample's table entry (value v); the pending sample's value pv, colour pc.
+// The frame's constants the refined stretches read, in lanes (built once per run).
+struct AdaptiveLanes {
+  CellLanes cells;
+  ClassificationLut::Lanes lut;
+  explicit AdaptiveLanes(const CellLocator& c, const ClassificationLut& t) : cells(c), lut(t) {}
+};
+// The right sample's value v and piece q; the pending sample's value pv, piece pq, colour pc.
 template <bool Shaded, bool Tinted, class Voxel>
 [[gnu::noinline]] AdaptiveParts adaptive_parts(const VolumeSampler<Voxel>& sampler, const ClassificationLut& lut,
-                                               const CompositeParams& p, const glm::vec3& dir_world,
-                                               const glm::vec3& mid_k, const glm::vec3& step_dir, float s, float pv,
-                                               float v, std::uint32_t i, bool both_clear, bool left_taken,
-                                               const glm::vec4& pc, const BeamInside& beams) {
+                                               const AdaptiveLanes& lanes, const CompositeParams& p,
+                                               const glm::vec3& dir_world, const glm::vec3& mid_k,
+                                               const glm::vec3& step_dir, float s, float pv, float v, int q, int pq,
+                                               bool both_clear, bool left_taken, const glm::vec4& pc,
+                                               const BeamInside& beams) {
   static_assert(kAdaptiveSubSamples == 4, "the sub-samples come in the four lanes of sample4_along");
   const CellLocator& cells = sampler.cells;
   bool bend = std::isfinite(v - pv);
@@ -656,18 +663,19 @@ template <bool Shaded, bool Tinted, class Voxel>
     return parts;
   }
   if (!left_taken) parts.sample = adaptive_half(pc);
-  const int crossed = std::abs(int(lut.piece[i]) - int(lut.piece[lut.index(pv)]));
-  const int n = crossed > 1 ? 2 * kAdaptiveSubSamples : kAdaptiveSubSamples;
+  const bool eighth = std::abs(q - pq) > 1;
+  const int n = eighth ? 2 * kAdaptiveSubSamples : kAdaptiveSubSamples;
   const float l = s / float(n);
+  const float* const sub_t = eighth ? lut.sub_t8.data() : lut.sub_t4.data();
   // The sub-samples at mid_k + (j + 1/2) l d, composited front to back into one colour.
   glm::vec3 rgb(0.f);
   float transmittance = 1.f;
   for (int first = 0; first < n; first += 4) {
     float value[4];
     std::uint32_t index[4];
-    sampler.sample4_along(mid_k, step_dir, first, l, value);
-    lut.index4(value, index);
-    lut.composite_sub4(index, n == 8, rgb, transmittance);
+    sampler.sample4_along(lanes.cells, mid_k, step_dir, first, l, value);
+    lut.index4(lanes.lut, value, index);
+    lut.composite_sub4(index, sub_t, rgb, transmittance);
   }
   const float alpha = 1.f - transmittance;
   glm::vec4 c = alpha > 0.f ? glm::vec4(rgb / alpha, alpha) : glm::vec4(0.f);
@@ -718,6 +726,7 @@ template <bool Shaded, bool Tinted, class Voxel>
   const float t0 = seg.t0, s = seg.s;
   const int segments = seg.count;
   const bool four = FourSamples::available && FourSamples::takes(sampler);
+  const AdaptiveLanes lanes(cells, lut);
   RunAccumulator run(acc);
   // Counted in locals (a store through `counts` would make the compiler reload what it may alias).
   std::uint64_t classified = 0, skipped = 0;
@@ -758,8 +767,8 @@ template <bool Shaded, bool Tinted, class Voxel>
       return right.a > 0.f && run.add(right, ert);
     }
     const bool both_clear = !(pc.a > 0.f) && !(rgba[i].a > 0.f);
-    const AdaptiveParts parts = adaptive_parts<Shaded, Tinted>(sampler, lut, p, dir_world, mid_of(pk), d, s, pv, v, i,
-                                                               both_clear, left_taken, pc, beams);
+    const AdaptiveParts parts = adaptive_parts<Shaded, Tinted>(sampler, lut, lanes, p, dir_world, mid_of(pk), d, s, pv, v,
+                                                               piece[i], ppiece, both_clear, left_taken, pc, beams);
     left_taken = parts.pair.a >= 0.f;
     if (parts.sample.a > 0.f && run.add(parts.sample, ert)) return true;
     return left_taken && run.add(parts.pair, ert);
@@ -774,9 +783,10 @@ template <bool Shaded, bool Tinted, class Voxel>
   // An empty-space skip from sample k (in an empty brick, `cell`): k settles a pending occupied
   // sample, and the last skipped sample becomes pending, lazily. Where that settling terminates
   // the ray, only k is counted (as skipped): the march without skipping stops counting there too.
+  // `cell`: sample k's cell; its indices at least (the bricks), located whole here if needed.
   auto skip = [&](const SampleCell& cell, std::uint8_t dist) __attribute__((always_inline)) {
     if (pending && !lazy) {
-      const float v = sampler.interpolate(cell);
+      const float v = sampler.interpolate(cells.locate(mid_of(k)));
       if (settle(v, std::uint32_t(lut.index(v)))) {
         ++skipped;
         return true;
@@ -791,8 +801,10 @@ template <bool Shaded, bool Tinted, class Voxel>
   for (; k + 1 < segments; ++k) {
     if constexpr (FourSamples::available) {
       if (four && unchecked == 0 && k + 4 < segments && next_hit_t >= (t0 + float(k + 3) * s) + s) {
+        // Lane 0's brick tested from the cells' indices, before their offsets (as the point run).
+        FourSamples four_samples(lanes.cells, seg.lanes, k);
         if (ess) {
-          const SampleCell cell0 = cells.locate(mid_of(k));
+          const SampleCell cell0 = four_samples.lane0();
           if (const std::uint8_t dist = ess->distance_of(cell0, seg.exits)) {
             if (skip(cell0, dist)) {
               k = pk;
@@ -802,10 +814,10 @@ template <bool Shaded, bool Tinted, class Voxel>
             continue;
           }
         }
-        const FourSamples four_samples(cells, o, d, t0, s, k);
+        four_samples.at(lanes.cells);
         std::uint32_t index[4];
         float value[4];
-        four_samples.lookup(sampler, lut, index, value);
+        four_samples.lookup(sampler, lanes.lut, index, value);
         // Counted as the one-at-a-time path counts them: where the ray terminates, the samples
         // up to the one whose value settled the terminating sample.
         const std::uint32_t q0 = piece[index[0]], q1 = piece[index[1]], q2 = piece[index[2]], q3 = piece[index[3]];

@@ -79,6 +79,16 @@ struct FourSamples {
                                      std::uint32_t index[4]) const {
     if constexpr (kFourLaneVoxel<Voxel>) ClassificationLut::index4(lut, sampler.interpolate4(cells), index);
   }
+  // The same with the table's constants in lanes, keeping the four interpolated values too.
+  template <class Voxel>
+  [[gnu::always_inline]] void lookup(const VolumeSampler<Voxel>& sampler, const ClassificationLut::Lanes& lut,
+                                     std::uint32_t index[4], float value[4]) const {
+    if constexpr (kFourLaneVoxel<Voxel>) {
+      const __m128 v = sampler.interpolate4(cells);
+      _mm_storeu_ps(value, v);
+      ClassificationLut::index4(lut, v, index);
+    }
+  }
   // The same, keeping the four interpolated values too.
   template <class Voxel>
   [[gnu::always_inline]] void lookup(const VolumeSampler<Voxel>& sampler, const ClassificationLut& lut,
@@ -131,6 +141,8 @@ struct FourSamples {
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4], float[4]) const {}
   template <class Voxel>
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut::Lanes&, std::uint32_t[4]) const {}
+  template <class Voxel>
+  void lookup(const VolumeSampler<Voxel>&, const ClassificationLut::Lanes&, std::uint32_t[4], float[4]) const {}
   template <class Voxel>
   void light(const VolumeSampler<Voxel>&, const PhongLanes&, const glm::vec3&, glm::vec4[4]) const {}
 };

@@ -548,6 +548,24 @@ struct VolumeSampler {
 #endif
     for (int j = 0; j < 4; ++j) out[j] = interpolate(cells.locate(p + ((float(first + j) + 0.5f) * l) * d));
   }
+  // The same with the cells' constants in lanes (CellLanes, built once per run: the same bits).
+  [[gnu::always_inline]] void sample4_along(const CellLanes& lanes, const glm::vec3& p, const glm::vec3& d, int first,
+                                            float l, float out[4]) const {
+#if defined(__SSE2__)
+    if constexpr (kFourLaneVoxel<Voxel>) {
+      if (cells.di == 1 && cells.offsets32) {
+        const __m128 t = _mm_mul_ps(_mm_add_ps(_mm_cvtepi32_ps(_mm_add_epi32(_mm_set1_epi32(first), _mm_setr_epi32(0, 1, 2, 3))),
+                                               _mm_set1_ps(0.5f)),
+                                    _mm_set1_ps(l));
+        auto axis = [&](float pa, float da) { return _mm_add_ps(_mm_set1_ps(pa), _mm_mul_ps(t, _mm_set1_ps(da))); };
+        _mm_storeu_ps(out, interpolate4(locate4_at(lanes, axis(p.x, d.x), axis(p.y, d.y), axis(p.z, d.z))));
+        return;
+      }
+    }
+#endif
+    (void)lanes;
+    sample4_along(p, d, first, l, out);
+  }
   // The six samples one at a time (cells outside the interior): the reference gradient4 is
   // tested against.
   glm::vec3 gradient_sampled(const glm::vec3& p) const {
