@@ -81,6 +81,15 @@ struct ClassificationLut {
     const __m128 g = _mm_or_ps(_mm_and_ps(ordered, f), _mm_andnot_ps(ordered, t.transparent));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_cvttps_epi32(g));
   }
+  // index4 of four finite values (interpolated 8- or 16-bit voxels, never NaN: the transparent
+  // entry's blend is not needed) as byte offsets into rgba_step (index * sizeof(glm::vec4)), for
+  // the point march: one shift of the lanes instead of a scaled address per sample.
+  [[gnu::always_inline]] static __m128i byte_offsets4_finite(const Lanes& t, __m128 value) {
+    const __m128 f =
+        _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(_mm_sub_ps(value, t.lo), t.scale), t.half), _mm_setzero_ps()), t.last);
+    static_assert(sizeof(glm::vec4) == 16);
+    return _mm_slli_epi32(_mm_cvttps_epi32(f), 4);
+  }
 #else
   struct Lanes {
     explicit Lanes(const ClassificationLut&) {}

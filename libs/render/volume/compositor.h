@@ -447,6 +447,13 @@ struct HitFreeRun {
     else return m;
   }
   const std::conditional_t<table_model, ClassificationLut::Lanes, NoTableLanes> lut_lanes;
+  // The table's entries (table models; null otherwise), read by byte offset in the four-sample
+  // steps: one load of the frame's constants instead of three dependent ones per group.
+  static const glm::vec4* rgba_of(const Model& m) {
+    if constexpr (table_model) return m.lut->rgba_step.data();
+    else return nullptr;
+  }
+  const glm::vec4* const rgba;
 
   // One ray's run.
   struct Ray {
@@ -474,7 +481,8 @@ struct HitFreeRun {
   [[gnu::always_inline]] HitFreeRun(const Model& model_, const CompositeParams& p_, const BeamInside& beams_)
       : model(model_), p(p_), beams(beams_), cells(model_.sampler->cells), ess(p_.ess), ert(p_.ert_threshold),
         four(table_model && FourSamples::available && FourSamples::takes(*model_.sampler)),
-        phong4(p_.phong, p_.gradient_to_world), cell_lanes(model_.sampler->cells), lut_lanes(table_of(model_)) {}
+        phong4(p_.phong, p_.gradient_to_world), cell_lanes(model_.sampler->cells), lut_lanes(table_of(model_)),
+        rgba(rgba_of(model_)) {}
 
   // Sample k's brick (lane 0's cell) empty: the skip from it (r.k after it); true then.
   [[gnu::always_inline]] bool skips_bricks(const Segments& seg, const SampleCell& cell0, float next_hit_t,
@@ -486,21 +494,31 @@ struct HitFreeRun {
     return true;
   }
 
+  // Segments k..k+3 full and hit-free: the four-sample step may take them.
+  [[gnu::always_inline]] static bool four_fit(const Segments& seg, float next_hit_t, int k) {
+    return k + 4 < seg.count && next_hit_t >= (seg.t0 + float(k + 3) * seg.s) + seg.s;
+  }
+
   // The four samples from segment r.k, located: the next group located (and kept in r.ahead)
   // for its prefetch, these classified and composited; false when the ray terminated in them.
-  [[gnu::always_inline]] bool four_step(const Segments& seg, const glm::vec3& dir_world,
+  // The next group is located only where the next step takes it (four_fit), so that step need
+  // not test again.
+  [[gnu::always_inline]] bool four_step(const Segments& seg, const glm::vec3& dir_world, float next_hit_t,
                                         const FourSamples& four_samples, Ray& r) const {
     const auto& sampler = *model.sampler;
     const int k = r.k;
-    if (k + kPrefetchAhead + 4 < seg.count) {
+    if (four_fit(seg, next_hit_t, k + kPrefetchAhead)) {
       static_assert(kPrefetchAhead == 4, "the group located ahead is the next step's");
       FourSamples next(cell_lanes, seg.lanes, k + kPrefetchAhead);
       next.at(cell_lanes);
       four_samples_prefetch(sampler, next.cells);
       next.keep(r.ahead, k + kPrefetchAhead);
     }
-    std::uint32_t index[4];
-    four_samples.lookup(sampler, lut_lanes, index);
+    std::uint32_t offset[4];
+    four_samples.table_offsets(sampler, lut_lanes, offset);
+    auto entry = [&](int j) __attribute__((always_inline)) -> const glm::vec4& {
+      return *reinterpret_cast<const glm::vec4*>(reinterpret_cast<const char*>(rgba) + offset[j]);
+    };
     // The four added in turn and tested once (RunAccumulator::accumulate); where the ray
     // terminates inside the group, again one by one up to the sample that terminated it.
     auto add_group = [&](const auto& colour) __attribute__((always_inline)) {
@@ -522,7 +540,7 @@ struct HitFreeRun {
       glm::vec4 c[4];
       int lit = 0;
       for (int j = 0; j < 4; ++j) {
-        c[j] = model.lut->rgba_step[index[j]];
+        c[j] = entry(j);
         if constexpr (Tinted) c[j] = beams.apply(c[j]);
         lit += c[j].a > 0.f ? 1 : 0;
       }
@@ -532,9 +550,9 @@ struct HitFreeRun {
       if (lit > 0) four_samples.light(sampler, phong4, dir_world, c);
       l = add_group([&](int j) __attribute__((always_inline)) -> const glm::vec4& { return c[j]; });
     } else if constexpr (Tinted) {
-      l = add_group([&](int j) __attribute__((always_inline)) { return beams.apply(model.lut->rgba_step[index[j]]); });
+      l = add_group([&](int j) __attribute__((always_inline)) { return beams.apply(entry(j)); });
     } else {
-      l = add_group([&](int j) __attribute__((always_inline)) -> const glm::vec4& { return model.lut->rgba_step[index[j]]; });
+      l = add_group(entry);
     }
     r.classified += std::uint64_t(std::min(l + 1, 4));
     if (l < 4) {
@@ -549,28 +567,31 @@ struct HitFreeRun {
   // One step of ray r's run; false once it has ended (r.k, r.stopped: where and how).
   [[gnu::always_inline]] bool step(const Segments& seg, const glm::vec3& dir_world, float next_hit_t,
                                    MarchCounts& counts, Ray& r) const {
-    const int segments = seg.count;
     int k = r.k;
-    if (!(k + 1 < segments)) return false;
-    const auto& sampler = *model.sampler;
     if constexpr (table_model && FourSamples::available) {
       // Segments k..k+3 full and hit-free, sample k due for its brick test (the next three go
       // unchecked anyway): the four at once, the brick tested on lane 0, then composited one by
       // one, so the result is bitwise the one-at-a-time path's.
-      if (four && r.unchecked == 0 && k + 4 < segments && next_hit_t >= (seg.t0 + float(k + 3) * seg.s) + seg.s) {
-        // Lane 0's brick (its cell is the scalar locate's) tested before the cells' offsets:
-        // most brick tests find an empty brick where a ray crosses air or transparent tissue,
-        // and then the four samples are never needed. The group located by the step before (for
-        // its prefetch) has its cells already.
-        if (r.ahead.k == k) {
-          if (skips_bricks(seg, r.ahead.lane0(), next_hit_t, counts, r)) return true;
-          FourSamples four_samples(r.ahead);
-          return four_step(seg, dir_world, four_samples, r);
-        }
+      // Lane 0's brick (its cell is the scalar locate's) tested before the cells' offsets: most
+      // brick tests find an empty brick where a ray crosses air or transparent tissue, and then
+      // the four samples are never needed. The group located by the four-sample step before (for
+      // its prefetch, only where four_fit holds: that step left unchecked at 0) has its cells
+      // already, and every test below is known to pass for it.
+      if (r.ahead.k == k) {
+        if (skips_bricks(seg, r.ahead.lane0(), next_hit_t, counts, r)) return true;
+        FourSamples four_samples(r.ahead);
+        return four_step(seg, dir_world, next_hit_t, four_samples, r);
+      }
+    }
+    const int segments = seg.count;
+    if (!(k + 1 < segments)) return false;
+    const auto& sampler = *model.sampler;
+    if constexpr (table_model && FourSamples::available) {
+      if (four && r.unchecked == 0 && four_fit(seg, next_hit_t, k)) {
         FourSamples four_samples(cell_lanes, seg.lanes, k);
         if (skips_bricks(seg, four_samples.lane0(), next_hit_t, counts, r)) return true;
         four_samples.at(cell_lanes);
-        return four_step(seg, dir_world, four_samples, r);
+        return four_step(seg, dir_world, next_hit_t, four_samples, r);
       }
     }
     const glm::vec3 o = seg.o, d = seg.d;

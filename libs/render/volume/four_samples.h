@@ -79,6 +79,18 @@ struct FourSamples {
                                      std::uint32_t index[4]) const {
     if constexpr (kFourLaneVoxel<Voxel>) ClassificationLut::index4(lut, sampler.interpolate4(cells), index);
   }
+  // The four samples' entries as byte offsets into the table's rgba_step
+  // (ClassificationLut::byte_offsets4_finite: an interpolated 8- or 16-bit value is finite, so
+  // the entries are index4's).
+  template <class Voxel>
+  [[gnu::always_inline]] void table_offsets(const VolumeSampler<Voxel>& sampler, const ClassificationLut::Lanes& lut,
+                                            std::uint32_t offset[4]) const {
+    if constexpr (kFourLaneVoxel<Voxel>)
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(offset),
+                       ClassificationLut::byte_offsets4_finite(lut, sampler.interpolate4(cells)));
+    else
+      for (int l = 0; l < 4; ++l) offset[l] = 0;  // no four-lane path for this voxel type (never taken)
+  }
   // The same, keeping the four interpolated values too.
   template <class Voxel>
   [[gnu::always_inline]] void lookup(const VolumeSampler<Voxel>& sampler, const ClassificationLut& lut,
@@ -131,6 +143,8 @@ struct FourSamples {
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut&, std::uint32_t[4], float[4]) const {}
   template <class Voxel>
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut::Lanes&, std::uint32_t[4]) const {}
+  template <class Voxel>
+  void table_offsets(const VolumeSampler<Voxel>&, const ClassificationLut::Lanes&, std::uint32_t[4]) const {}
   template <class Voxel>
   void light(const VolumeSampler<Voxel>&, const PhongLanes&, const glm::vec3&, glm::vec4[4]) const {}
 };

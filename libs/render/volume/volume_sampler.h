@@ -279,15 +279,18 @@ struct VolumeSampler {
         v = _mm_insert_epi16(v, pair16(q[3] + r1), 7);
         return v;
       };
-      const __m128i zero = _mm_setzero_si128(), low = _mm_set1_epi16(0xff);
-      // Rows r0 and r1 (lanes 0-3, 4-7) lerped along x.
+      const __m128i zero = _mm_setzero_si128(), low = _mm_set1_epi32(0xffff);
+      const __m128i rise = _mm_set1_epi32(0x0001ffff);  // 16-bit lanes (-1, 1): hi - lo by pmaddwd
+      // Rows r0 and r1 (lanes 0-3, 4-7) lerped along x. The bytes widened to 16 bits put each
+      // pair's two voxels in one 32-bit lane; lo and hi - lo from it in one instruction each
+      // (float(hi - lo) is float(hi) - float(lo) exactly: the same bits, two fewer conversions).
       auto lerp_rows = [&](std::size_t r0, std::size_t r1, __m128& a, __m128& b) __attribute__((always_inline)) {
         const __m128i v = rows(r0, r1);
-        const __m128i lo = _mm_and_si128(v, low), hi = _mm_srli_epi16(v, 8);
-        const __m128 lo0 = _mm_cvtepi32_ps(_mm_unpacklo_epi16(lo, zero)), hi0 = _mm_cvtepi32_ps(_mm_unpacklo_epi16(hi, zero));
-        const __m128 lo1 = _mm_cvtepi32_ps(_mm_unpackhi_epi16(lo, zero)), hi1 = _mm_cvtepi32_ps(_mm_unpackhi_epi16(hi, zero));
-        a = _mm_add_ps(lo0, _mm_mul_ps(_mm_sub_ps(hi0, lo0), c.fx));
-        b = _mm_add_ps(lo1, _mm_mul_ps(_mm_sub_ps(hi1, lo1), c.fx));
+        const __m128i w0 = _mm_unpacklo_epi8(v, zero), w1 = _mm_unpackhi_epi8(v, zero);
+        const __m128 lo0 = _mm_cvtepi32_ps(_mm_and_si128(w0, low)), d0 = _mm_cvtepi32_ps(_mm_madd_epi16(w0, rise));
+        const __m128 lo1 = _mm_cvtepi32_ps(_mm_and_si128(w1, low)), d1 = _mm_cvtepi32_ps(_mm_madd_epi16(w1, rise));
+        a = _mm_add_ps(lo0, _mm_mul_ps(d0, c.fx));
+        b = _mm_add_ps(lo1, _mm_mul_ps(d1, c.fx));
       };
       __m128 c00, c10, c01, c11;
       lerp_rows(0, dj, c00, c10);
@@ -304,19 +307,23 @@ struct VolumeSampler {
     };
     auto lerp_x = [&](std::size_t offset) __attribute__((always_inline)) {
       const __m128i v = _mm_setr_epi32(pair(0, offset), pair(1, offset), pair(2, offset), pair(3, offset));
-      __m128i lo_i, hi_i;
-      if constexpr (std::is_same_v<Voxel, std::uint8_t>) {
-        lo_i = _mm_and_si128(v, _mm_set1_epi32(0xff));
-        hi_i = _mm_srli_epi32(v, 8);
-      } else if constexpr (std::is_same_v<Voxel, std::uint16_t>) {
-        lo_i = _mm_and_si128(v, _mm_set1_epi32(0xffff));
-        hi_i = _mm_srli_epi32(v, 16);
-      } else {  // int16: sign-extended halves
-        lo_i = _mm_srai_epi32(_mm_slli_epi32(v, 16), 16);
-        hi_i = _mm_srai_epi32(v, 16);
+      if constexpr (std::is_same_v<Voxel, std::int16_t>) {
+        // The sign-extended low half, and hi - lo by pmaddwd (16-bit lanes -1, 1): float(hi - lo)
+        // is float(hi) - float(lo) exactly, the same bits with one conversion fewer.
+        const __m128 lo = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_slli_epi32(v, 16), 16));
+        return _mm_add_ps(lo, _mm_mul_ps(_mm_cvtepi32_ps(_mm_madd_epi16(v, _mm_set1_epi32(0x0001ffff))), c.fx));
+      } else {
+        __m128i lo_i, hi_i;
+        if constexpr (std::is_same_v<Voxel, std::uint8_t>) {
+          lo_i = _mm_and_si128(v, _mm_set1_epi32(0xff));
+          hi_i = _mm_srli_epi32(v, 8);
+        } else {  // uint16 (pmaddwd's lanes are signed)
+          lo_i = _mm_and_si128(v, _mm_set1_epi32(0xffff));
+          hi_i = _mm_srli_epi32(v, 16);
+        }
+        const __m128 lo = _mm_cvtepi32_ps(lo_i), hi = _mm_cvtepi32_ps(hi_i);
+        return _mm_add_ps(lo, _mm_mul_ps(_mm_sub_ps(hi, lo), c.fx));
       }
-      const __m128 lo = _mm_cvtepi32_ps(lo_i), hi = _mm_cvtepi32_ps(hi_i);
-      return _mm_add_ps(lo, _mm_mul_ps(_mm_sub_ps(hi, lo), c.fx));
     };
     const __m128 c00 = lerp_x(0), c10 = lerp_x(dj), c01 = lerp_x(dk), c11 = lerp_x(dk + dj);
     const __m128 c0 = _mm_add_ps(c00, _mm_mul_ps(_mm_sub_ps(c10, c00), c.fy));
