@@ -28,6 +28,7 @@ add_library(rvx_render
   render/stats.h render/stats.cpp
   render/tiles.h render/tiles.cpp
   render/pixel_rect.h
+  render/refine.h render/refine.cpp
   render/timing.h
   render/frame_cache.h render/frame_cache_parts.h render/frame_cache.cpp
   render/surface/methods.h render/surface/methods.cpp

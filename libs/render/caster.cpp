@@ -14,7 +14,7 @@
 #include <memory>
 
 #include "render/frame_cache_parts.h"
-#include "render/refine_point.h"
+#include "render/refine.h"
 #include "render/surface/dispatch.h"
 #include "render/surface/prepared_faces.h"
 #include "render/timing.h"
@@ -36,24 +36,13 @@ inline std::uint64_t ticks() {
 }
 #endif
 
-// A tile pixel's state under refinement.
-enum RefineState : std::uint8_t { kUndecided, kInterpolated, kToCast };
-// kSeeded: a block corner, cast before the tiles (its pixel written then).
-enum RefineRay : std::uint8_t { kNotCast, kQueued, kCastDone, kSeeded };
-
 struct ThreadState {
   RowHits row;
   CompositeCounters composite;
   std::uint64_t geometry_ticks = 0;
   std::uint64_t rays = 0;
-  std::uint64_t pixels_cast = 0;       // of `rays`, those that wrote their own pixel
-  std::uint64_t rays_interpolated = 0;
-  // The tile's pixels and its far row and column (refinement only; grown once, kept).
-  std::vector<RefinePoint> points;
-  std::vector<std::uint8_t> known;  // RefineRay: points[i] holds a cast ray
-  std::vector<std::uint8_t> state;  // RefineState
-  std::vector<int> queue;           // local indices to cast
-  std::vector<int> blocks, split;   // the tile's blocks; those of side 4 split in four
+  RefineCounts pixels;  // pixels_cast: of `rays`, those that wrote their own pixel
+  RefineScratch refine;
 };
 
 // Everything the tiles read, fixed for the frame.
@@ -164,38 +153,19 @@ VolumeSpan volume_span(const Frame& f, const Ray& ray) {
   return span;
 }
 
-// Whether a block's corners let it be filled by interpolation: colours within the tolerance, all
-// in the volume's box or none, and every face whose rectangle overlaps the block (its corners
-// included) met by all four corner rays. Then every ray inside meets the same faces: a projected
-// triangle is convex, and so holds the block, the convex hull of its corners.
-template <class Method>
-bool block_is_smooth(const Method& method, bool has_faces, const RefinePoint* const c[4], const PixelRect& block,
-                     float tolerance) {
-  for (int k = 0; k < 4; ++k) {
-    const float lo = std::min(std::min(c[0]->rgba[k], c[1]->rgba[k]), std::min(c[2]->rgba[k], c[3]->rgba[k]));
-    const float hi = std::max(std::max(c[0]->rgba[k], c[1]->rgba[k]), std::max(c[2]->rgba[k], c[3]->rgba[k]));
-    if (!(hi - lo <= tolerance)) return false;
-  }
-  if (c[0]->in_box != c[1]->in_box || c[0]->in_box != c[2]->in_box || c[0]->in_box != c[3]->in_box) return false;
-  if (!has_faces) return true;
-  for (int k = 0; k < 4; ++k)
-    if (c[k]->faces != c[0]->faces || c[k]->faces < 0) return false;
-  if constexpr (std::is_same_v<Method, ViewportGrid>) {
-    std::uint32_t faces[kRefineMaxFaces];
-    const int n = method.faces_overlapping(block, faces, kRefineMaxFaces);
-    if (n != c[0]->faces) return false;  // also -1: too many
-    for (int f = 0; f < n; ++f)
-      for (int k = 0; k < 4; ++k) {
-        bool hit = false;
-        for (int i = 0; i < n && !hit; ++i) hit = c[k]->face[i] == faces[f];
-        if (!hit) return false;
-      }
-    return true;
-  } else {
-    (void)method;
-    (void)block;
-    return false;  // brute and rects have no cheap list of a block's faces: cast
-  }
+// refine.h's face rule with the grid's cell lists: the faces whose rectangles overlap the block
+// are exactly those the corners met. Brute and rects have no cheap list of a block's faces.
+bool grid_faces_cover_block(const ViewportGrid& grid, const RefinePoint* const c[4], const PixelRect& block) {
+  std::uint32_t faces[kRefineMaxFaces];
+  const int n = grid.faces_overlapping(block, faces, kRefineMaxFaces);
+  if (n != c[0]->faces) return false;  // also -1: too many
+  for (int f = 0; f < n; ++f)
+    for (int k = 0; k < 4; ++k) {
+      bool hit = false;
+      for (int i = 0; i < n && !hit; ++i) hit = c[k]->face[i] == faces[f];
+      if (!hit) return false;
+    }
+  return true;
 }
 
 template <IntersectTest Test, class Voxel, class Method>
@@ -268,155 +238,6 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
     }
   };
 
-  // The frame's block corners (pixels at multiples of `block` inside the bounds), cast once each
-  // by the tile that holds them, before any tile decides its blocks.
-  std::vector<RefinePoint>& corners = frame.cache->parts().refine_corners;
-  const int corner_cols = image.width / std::max(block, 1) + 1;
-  if (refine) corners.resize(std::size_t(corner_cols) * std::size_t(image.height / block + 1));
-  auto corner = [&](int x, int y) -> RefinePoint& {
-    return corners[std::size_t(y / block) * std::size_t(corner_cols) + std::size_t(x / block)];
-  };
-  auto cast_corners = [&](const Tile& tile, ThreadState& st) {
-    int xs[kRowRays], ys[kRowRays];
-    RefinePoint* out[kRowRays];
-    int n = 0;
-    auto flush = [&] {
-      cast_points(st, xs, ys, n, out);
-      for (int i = 0; i < n; ++i) image.at(xs[i], ys[i]) = out[i]->rgba;
-      st.pixels_cast += std::uint64_t(n);
-      n = 0;
-    };
-    const int bx0 = (tile.x0 + block - 1) / block * block, by0 = (tile.y0 + block - 1) / block * block;
-    for (int y = by0; y <= tile.y1; y += block)
-      for (int x = bx0; x <= tile.x1; x += block) {
-        xs[n] = x;
-        ys[n] = y;
-        out[n] = &corner(x, y);
-        if (++n == kRowRays) flush();
-      }
-    if (n > 0) flush();
-  };
-
-  // One tile under refinement, after cast_corners. Blocks lie on the viewport's grid of `block`
-  // pixels (tiles are aligned to it), each pixel decided by the block that holds it, so the image
-  // does not depend on the tiles or the threads. A block reaching past the scene's bounds is cast
-  // whole; a sub-block corner on the tile's far edge is cast again by the next tile if it needs it.
-  auto refine_tile = [&](const Tile& tile, ThreadState& st) {
-    const int tw = tile.x1 - tile.x0 + 1, th = tile.y1 - tile.y0 + 1;
-    const int w = tw + 1, h = th + 1;  // with the far column and row
-    const std::size_t count = std::size_t(w) * std::size_t(h);
-    if (st.points.size() < count) {
-      st.points.resize(count);
-      st.known.resize(count);
-      st.state.resize(count);
-    }
-    std::fill_n(st.known.begin(), count, std::uint8_t(kNotCast));
-    std::fill_n(st.state.begin(), count, std::uint8_t(kToCast));
-    st.queue.clear();
-    auto at = [&](int x, int y) { return (y - tile.y0) * w + (x - tile.x0); };
-    // The block corners of the tile and of its far column and row, cast before the tiles.
-    const int bx0 = (tile.x0 + block - 1) / block * block, by0 = (tile.y0 + block - 1) / block * block;
-    for (int y = by0; y <= std::min(tile.y1 + 1, bounds.y1); y += block)
-      for (int x = bx0; x <= std::min(tile.x1 + 1, bounds.x1); x += block) {
-        st.points[std::size_t(at(x, y))] = corner(x, y);
-        st.known[std::size_t(at(x, y))] = kSeeded;
-      }
-    auto need = [&](int x, int y) {  // queues a point's ray once
-      const int i = at(x, y);
-      if (st.known[std::size_t(i)] == kNotCast) {
-        st.known[std::size_t(i)] = kQueued;
-        st.queue.push_back(i);
-      }
-    };
-    auto cast_queue = [&] {
-      for (std::size_t q = 0; q < st.queue.size(); q += kRowRays) {
-        const int n = int(std::min<std::size_t>(kRowRays, st.queue.size() - q));
-        int xs[kRowRays], ys[kRowRays];
-        RefinePoint* out[kRowRays];
-        for (int i = 0; i < n; ++i) {
-          const int idx = st.queue[q + std::size_t(i)];
-          xs[i] = tile.x0 + idx % w;
-          ys[i] = tile.y0 + idx / w;
-          out[i] = &st.points[std::size_t(idx)];
-          st.known[std::size_t(idx)] = kCastDone;
-        }
-        cast_points(st, xs, ys, n, out);
-      }
-      st.queue.clear();
-    };
-    // The blocks of the tile that can be refined: inside the tile, far corner inside the bounds.
-    const int xlim = std::min(tile.x1 + 1, bounds.x1), ylim = std::min(tile.y1 + 1, bounds.y1);
-    std::vector<int>& blocks = st.blocks;
-    blocks.clear();
-    for (int y = by0; y + block <= ylim; y += block)
-      for (int x = bx0; x + block <= xlim; x += block) {
-        blocks.push_back(at(x, y));
-        for (int yy = y; yy < y + block; ++yy)
-          for (int xx = x; xx < x + block; ++xx) st.state[std::size_t(at(xx, yy))] = kUndecided;
-      }
-    // Decides the block of side s at (x, y): interpolated, else its undecided pixels cast.
-    auto decide = [&](int x, int y, int s, bool last_level) {
-      const RefinePoint* c[4] = {&st.points[std::size_t(at(x, y))], &st.points[std::size_t(at(x + s, y))],
-                                 &st.points[std::size_t(at(x, y + s))], &st.points[std::size_t(at(x + s, y + s))]};
-      const bool smooth = block_is_smooth(method, has_faces, c, PixelRect{x, y, x + s, y + s}, tolerance);
-      if (!smooth && !last_level) return false;
-      for (int yy = y; yy < y + s; ++yy)
-        for (int xx = x; xx < x + s; ++xx) {
-          const std::size_t i = std::size_t(at(xx, yy));
-          if (st.known[i] || st.state[i] != kUndecided) continue;
-          if (!smooth) {
-            st.state[i] = kToCast;
-            continue;
-          }
-          // Bilinear, in a form exact where the corners are equal.
-          const float u = float(xx - x) / float(s), v = float(yy - y) / float(s);
-          const glm::vec4 top = c[0]->rgba + (c[1]->rgba - c[0]->rgba) * u;
-          const glm::vec4 bottom = c[2]->rgba + (c[3]->rgba - c[2]->rgba) * u;
-          image.at(xx, yy) = top + (bottom - top) * v;
-          st.state[i] = kInterpolated;
-          ++st.rays_interpolated;
-        }
-      return true;
-    };
-    if (block == 4) {
-      std::vector<int>& split = st.split;
-      split.clear();
-      for (const int b : blocks)
-        if (!decide(tile.x0 + b % w, tile.y0 + b / w, 4, false)) split.push_back(b);
-      for (const int b : split) {
-        const int x = tile.x0 + b % w, y = tile.y0 + b / w;
-        need(x + 2, y);
-        need(x, y + 2);
-        need(x + 2, y + 2);
-        need(x + 4, y + 2);
-        need(x + 2, y + 4);
-      }
-      cast_queue();
-      for (const int b : split) {
-        const int x = tile.x0 + b % w, y = tile.y0 + b / w;
-        for (int sy = 0; sy < 4; sy += 2)
-          for (int sx = 0; sx < 4; sx += 2) decide(x + sx, y + sy, 2, true);
-      }
-    } else {
-      for (const int b : blocks) decide(tile.x0 + b % w, tile.y0 + b / w, block, true);
-    }
-    // The rest of the tile's pixels.
-    for (int y = tile.y0; y <= tile.y1; ++y)
-      for (int x = tile.x0; x <= tile.x1; ++x) {
-        const int i = at(x, y);
-        if (st.known[std::size_t(i)] == kNotCast && st.state[std::size_t(i)] == kToCast) st.queue.push_back(i);
-      }
-    cast_queue();
-    // Cast pixels of the tile into the image, unless their block was interpolated (a point cast
-    // for a neighbouring block's sub-blocks).
-    for (int y = tile.y0; y <= tile.y1; ++y)
-      for (int x = tile.x0; x <= tile.x1; ++x) {
-        const std::size_t i = std::size_t(at(x, y));
-        if (st.known[i] != kCastDone || st.state[i] == kInterpolated) continue;
-        image.at(x, y) = st.points[i].rgba;
-        ++st.pixels_cast;
-      }
-  };
   // f(tile, thread state) for every tile, in parallel, started in centre-out order; stops when
   // the frame is cancelled.
   auto for_tiles = [&](auto&& f) {
@@ -439,10 +260,29 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
         tbb::simple_partitioner());
   };
   if (refine) {
-    for_tiles(cast_corners);
+    // The frame's block corners (pixels at multiples of `block` inside the bounds), cast once
+    // each by the tile that holds them, before any tile decides its blocks.
+    const BlockCorners corners = block_corners(frame.cache->parts().refine_corners, block, image.width, image.height);
+    auto faces_cover = [&](const RefinePoint* const c[4], const PixelRect& r) {
+      if constexpr (std::is_same_v<Method, ViewportGrid>) return grid_faces_cover_block(method, c, r);
+      else return false;
+    };
+    const FacesCoverBlock check_faces = faces_cover;
+    // This thread's batches of pixels, cast by cast_points.
+    auto cast_for = [&](ThreadState& st) {
+      return [&st, &cast_points](const int* xs, const int* ys, int n, RefinePoint* const* out) {
+        cast_points(st, xs, ys, n, out);
+      };
+    };
+    for_tiles([&](const Tile& tile, ThreadState& st) {
+      auto cast = cast_for(st);
+      cast_block_corners(tile, corners, RefineCaster{cast, has_faces, &check_faces}, image, st.pixels);
+    });
     if (cancelled) return;
     for_tiles([&](const Tile& tile, ThreadState& st) {
-      refine_tile(tile, st);
+      auto cast = cast_for(st);
+      refine_tile(tile, bounds, corners, tolerance, RefineCaster{cast, has_faces, &check_faces}, st.refine, image,
+                  st.pixels);
       if (settings.on_tile) settings.on_tile(tile);
     });
     return;
@@ -473,7 +313,7 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
         bool in_box[kRowRays];
         composite_rays(st, rays, xs, ys, n, rgba, in_box);
         for (int i = 0; i < n; ++i) image.at(x0 + i, y) = rgba[i];
-        st.pixels_cast += std::uint64_t(n);
+        st.pixels.pixels_cast += std::uint64_t(n);
       }
     if (settings.on_tile) settings.on_tile(tile);
   });
@@ -695,8 +535,8 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
   std::uint64_t geometry_ticks = 0, pixels_cast = 0;
   for (const ThreadState& st : states) {
     stats.rays += st.rays;
-    stats.rays_interpolated += st.rays_interpolated;
-    pixels_cast += st.pixels_cast;
+    stats.rays_interpolated += st.pixels.rays_interpolated;
+    pixels_cast += st.pixels.pixels_cast;
     stats.samples += st.composite.samples;
     stats.samples_skipped += st.composite.samples_skipped;
     stats.rays_terminated_early += st.composite.rays_terminated_early;

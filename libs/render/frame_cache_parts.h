@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "render/frame_cache.h"
-#include "render/refine_point.h"
+#include "render/refine.h"
 #include "render/surface/bounding_rects.h"
 #include "render/surface/viewport_grid.h"
 #include "render/volume/empty_space.h"

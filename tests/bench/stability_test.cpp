@@ -42,7 +42,9 @@ TEST(Stability, QuickCases) {
   // times (watertight test); no NaN/Inf pixel; methods and thread counts bitwise identical.
   for (const auto& r : rows) {
     const std::string where = r.case_name + ": " + r.variant + " " + to_string(r.test) + " " + to_string(r.method);
-    if (r.test == IntersectTest::watertight) EXPECT_EQ(r.odd_rays, 0u) << where;
+    if (r.test == IntersectTest::watertight) {
+      EXPECT_EQ(r.odd_rays, 0u) << where;
+    }
     EXPECT_EQ(r.nonfinite_pixels, 0u) << where;
     EXPECT_EQ(r.differ_from_brute, 0u) << where;
     EXPECT_EQ(r.differ_across_threads, 0u) << where;
@@ -68,7 +70,9 @@ TEST(Stability, FarFromOriginAtExtremeZoomMethodsAgree) {
   for (const auto& r : *result) {
     ASSERT_EQ(r.case_name, "far from origin");
     const std::string where = r.variant + " " + to_string(r.test) + " " + to_string(r.method);
-    if (r.test == IntersectTest::watertight) EXPECT_EQ(r.odd_rays, 0u) << where;
+    if (r.test == IntersectTest::watertight) {
+      EXPECT_EQ(r.odd_rays, 0u) << where;
+    }
     EXPECT_EQ(r.differ_from_brute, 0u) << where;
     EXPECT_EQ(r.differ_across_threads, 0u) << where;
     EXPECT_EQ(r.nonfinite_pixels, 0u) << where;

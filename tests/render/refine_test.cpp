@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "render/caster.h"
+#include "render/refine.h"
 #include "render/test_scenes.h"
 #include "scene/demo_scene.h"
 
@@ -192,6 +193,83 @@ TEST(Refine, SettingsAreChecked) {
   s.refine_tolerance_levels = -1.0;
   ASSERT_TRUE(s.validate().has_value());
   EXPECT_EQ(s.validate()->field, "refine_tolerance_levels");
+}
+
+// refine_tile on its own, with a cast function of the pixel position standing in for the caster.
+struct CastCalls {
+  std::vector<int> count;  // per pixel of a 16 x 16 viewport
+  CastCalls() : count(256, 0) {}
+};
+
+template <class F>
+Image refine_alone(F colour, int block, float tolerance, CastCalls& calls, RefineCounts& counts) {
+  Image image(16, 16, glm::vec4(-1.f));
+  std::vector<RefinePoint> storage;
+  const BlockCorners corners = block_corners(storage, block, 16, 16);
+  auto cast = [&](const int* xs, const int* ys, int n, RefinePoint* const* out) {
+    for (int i = 0; i < n; ++i) {
+      out[i]->rgba = colour(xs[i], ys[i]);
+      out[i]->in_box = true;
+      ++calls.count[std::size_t(ys[i] * 16 + xs[i])];
+    }
+  };
+  const RefineCaster caster{cast, false, nullptr};
+  const Tile tile{0, 0, 15, 15};
+  const PixelRect bounds{0, 0, 15, 15};
+  RefineScratch scratch;
+  cast_block_corners(tile, corners, caster, image, counts);
+  refine_tile(tile, bounds, corners, tolerance, caster, scratch, image, counts);
+  return image;
+}
+
+TEST(RefineTile, LinearRampIsInterpolatedExactlyAndEveryPixelWrittenOnce) {
+  // Half an 8-bit level a pixel: a 4-block's corners differ by 2 levels, within 3.
+  auto ramp = [](int x, int y) { return glm::vec4(0.5f * float(x) / 255.f, 0.5f * float(y) / 255.f, 0.25f, 1.f); };
+  CastCalls calls;
+  RefineCounts counts;
+  const Image image = refine_alone(ramp, 4, 3.f / 255.f, calls, counts);
+  // Blocks need their far corner inside the bounds (x + 4 <= 15): x, y in {0, 4, 8}: 9 blocks of
+  // 16 pixels, each with its own corner cast: 9 x 15 interpolated; the other 121 pixels cast.
+  EXPECT_EQ(counts.rays_interpolated, 135u);
+  EXPECT_EQ(counts.pixels_cast, 121u);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) {
+      const bool in_block = x < 12 && y < 12;
+      const bool corner = x % 4 == 0 && y % 4 == 0;
+      EXPECT_EQ(calls.count[std::size_t(y * 16 + x)], in_block && !corner ? 0 : 1) << x << "," << y;
+      for (int k = 0; k < 4; ++k) EXPECT_NEAR(image.at(x, y)[k], ramp(x, y)[k], 1e-7f) << x << "," << y;
+    }
+}
+
+TEST(RefineTile, AnEdgeInsideABlockSplitsItAndItsPixelsAreCast) {
+  // A step from 0 to 1 between columns 5 and 6: the blocks at x = 4 hold it.
+  auto step = [](int x, int) { return x >= 6 ? glm::vec4(1.f) : glm::vec4(0.f, 0.f, 0.f, 1.f); };
+  CastCalls calls;
+  RefineCounts counts;
+  const Image image = refine_alone(step, 4, 3.f / 255.f, calls, counts);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) EXPECT_EQ(image.at(x, y), step(x, y)) << x << "," << y;
+  // Each of the 3 blocks at x = 4 splits in four 2-blocks: those at x = 4 (corners 4 and 6)
+  // straddle the step and cast their 3 other pixels; those at x = 6 agree and are interpolated.
+  // The 6 blocks left and right of them: 15 interpolated each.
+  EXPECT_EQ(counts.rays_interpolated, 6u * 15u + 3u * 2u * 3u);
+  EXPECT_EQ(counts.pixels_cast + counts.rays_interpolated, 256u);
+}
+
+TEST(RefineTile, CornersAgreeOnlyWithinToleranceAndTheSameBoxSide) {
+  RefinePoint a, b, c, d;
+  a.rgba = b.rgba = c.rgba = d.rgba = glm::vec4(0.5f);
+  a.in_box = b.in_box = c.in_box = d.in_box = true;
+  const RefinePoint* corners[4] = {&a, &b, &c, &d};
+  EXPECT_TRUE(corners_agree(corners, 0.f));
+  d.rgba.w = 0.5f + 0.01f;
+  EXPECT_FALSE(corners_agree(corners, 0.009f));
+  EXPECT_TRUE(corners_agree(corners, 0.011f));
+  d.in_box = false;
+  EXPECT_FALSE(corners_agree(corners, 1.f));
+  d.in_box = true;
+  d.rgba.x = std::nanf("");
+  EXPECT_FALSE(corners_agree(corners, 1.f));  // NaN never agrees
 }
 
 }  // namespace

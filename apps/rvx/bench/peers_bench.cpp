@@ -23,6 +23,7 @@
 
 #include "bench/ct_phantom.h"
 #include "bench/embree_all_hits.h"
+#include "bench/embree_peer.h"
 #include "bench/head_mesh.h"
 #include "bench/image_compare.h"
 #include "bench/vtk_peer.h"
@@ -264,6 +265,7 @@ struct Bench {
         << " faces (interleaved, medians of " << reps << "; load " << load_average() << ")\n";
     out << "  prepare_faces " << fmt(median(ours), 1) << " ms";
     if (!embree.empty()) out << ", Embree BVH build " << fmt(median(embree), 1) << " ms";
+    else out << "; Embree peer absent (" << kEmbreePeerModule << " is looked up beside this rvx), not judged";
     out << "\n";
     J["faces_vs_embree"] = {{"faces", meshes[0].triangles.size()}, {"prepare_faces_ms", median(ours)},
                             {"embree_build_ms", embree.empty() ? json(nullptr) : json(median(embree))}};
