@@ -155,6 +155,7 @@ struct FourSamples {
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut::Lanes&, std::uint32_t[4]) const {}
   template <class Voxel>
   void lookup(const VolumeSampler<Voxel>&, const ClassificationLut::Lanes&, std::uint32_t[4], float[4]) const {}
+  template <class Voxel>
   void table_offsets(const VolumeSampler<Voxel>&, const ClassificationLut::Lanes&, std::uint32_t[4]) const {}
   template <class Voxel>
   void light(const VolumeSampler<Voxel>&, const PhongLanes&, const glm::vec3&, glm::vec4[4]) const {}
