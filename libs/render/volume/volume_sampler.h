@@ -7,7 +7,9 @@
 #include <vector>
 
 #include <type_traits>
-#if defined(__SSE2__)
+#if defined(__SSE4_1__)
+#include <smmintrin.h>  // mul_u32's _mm_mullo_epi32
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
@@ -38,6 +40,10 @@ struct CellLocator {
   // Every voxel index fits 32 bits (fewer than 2^32 voxels): the four-lane path computes cell
   // offsets in 32-bit lanes (locate4_at) and keeps to volumes where it may.
   bool offsets32 = false;
+  // Fewer than 2^24 voxels: every cell offset k stride_z + j stride_y + i, and every partial sum
+  // of it, is an integer below 2^24, exact in float, so the four-lane path computes the offsets
+  // from the indices it already holds as floats (cells4_of; SSE2 has no 32-bit lane multiply).
+  bool offsets_in_float = false;
 
   CellLocator() = default;
   explicit CellLocator(const glm::ivec3& dims)
@@ -46,7 +52,8 @@ struct CellLocator {
         dj(ny > 1 ? stride_y : 0), dk(nz > 1 ? stride_z : 0), x_max(float(nx - 1)),
         y_max(float(ny - 1)), z_max(float(nz - 1)), i_max(std::max(nx - 2, 0)),
         j_max(std::max(ny - 2, 0)), k_max(std::max(nz - 2, 0)),
-        offsets32(std::uint64_t(nx) * std::uint64_t(ny) * std::uint64_t(nz) <= std::uint64_t(UINT32_MAX)) {}
+        offsets32(std::uint64_t(nx) * std::uint64_t(ny) * std::uint64_t(nz) <= std::uint64_t(UINT32_MAX)),
+        offsets_in_float(std::uint64_t(nx) * std::uint64_t(ny) * std::uint64_t(nz) <= (std::uint64_t(1) << 24)) {}
 
   // min(max(.)) is std::clamp for every non-NaN value and compiles to two select instructions.
   [[gnu::always_inline]] SampleCell locate(const glm::vec3& p) const {
@@ -91,11 +98,16 @@ struct CellLanes {
   __m128 max_index[3];  // x_max, y_max, z_max
   __m128 max_cell[3];   // float(i_max), float(j_max), float(k_max)
   __m128i stride_y, stride_z;
+  __m128 stride_y_f, stride_z_f;  // the same as floats (exact where offsets_in_float)
+  // CellLocator::offsets_in_float; a test may clear it to take the integer offsets (the same
+  // values) on a small volume.
+  bool offsets_in_float;
   explicit CellLanes(const CellLocator& c)
       : max_index{_mm_set1_ps(c.x_max), _mm_set1_ps(c.y_max), _mm_set1_ps(c.z_max)},
         max_cell{_mm_set1_ps(float(c.i_max)), _mm_set1_ps(float(c.j_max)), _mm_set1_ps(float(c.k_max))},
         stride_y(_mm_set1_epi32(int(std::uint32_t(c.stride_y)))),
-        stride_z(_mm_set1_epi32(int(std::uint32_t(c.stride_z)))) {}
+        stride_z(_mm_set1_epi32(int(std::uint32_t(c.stride_z)))), stride_y_f(_mm_set1_ps(float(c.stride_y))),
+        stride_z_f(_mm_set1_ps(float(c.stride_z))), offsets_in_float(c.offsets_in_float) {}
 };
 
 // Four positions, one per lane, located each exactly as CellLocator::locate does (same bits;
@@ -106,6 +118,7 @@ struct CellLanes {
 // compositor tests lane 0's brick between the two (an empty brick needs no offsets).
 struct Axes4 {
   __m128i i, j, k;
+  __m128 fi, fj, fk;  // i, j, k as floats (for the fractions, and the offsets in float)
   __m128 fx, fy, fz;
   // Lane 0's cell indices (what CellLocator::locate gives for lane 0's position).
   int i0() const { return _mm_cvtsi128_si32(i); }
@@ -114,25 +127,31 @@ struct Axes4 {
 };
 [[gnu::always_inline]] inline Axes4 axes4_at(const CellLanes& c, __m128 px, __m128 py, __m128 pz) {
   const __m128 zero = _mm_setzero_ps();
-  auto axis = [&](__m128 p, int a, __m128& frac) __attribute__((always_inline)) {
+  auto axis = [&](__m128 p, int a, __m128& index, __m128& frac) __attribute__((always_inline)) {
     const __m128 x = _mm_min_ps(_mm_max_ps(p, zero), c.max_index[a]);
     // min(int(x), max_cell) = int(min(x, max_cell)) for x >= 0: one conversion, no integer min
     // (SSE2 has none for 32-bit lanes).
     const __m128i i = _mm_cvttps_epi32(_mm_min_ps(x, c.max_cell[a]));
-    frac = _mm_sub_ps(x, _mm_cvtepi32_ps(i));
+    index = _mm_cvtepi32_ps(i);
+    frac = _mm_sub_ps(x, index);
     return i;
   };
   Axes4 r;
-  r.i = axis(px, 0, r.fx);
-  r.j = axis(py, 1, r.fy);
-  r.k = axis(pz, 2, r.fz);
+  r.i = axis(px, 0, r.fi, r.fx);
+  r.j = axis(py, 1, r.fj, r.fy);
+  r.k = axis(pz, 2, r.fk, r.fz);
   return r;
 }
 [[gnu::always_inline]] inline Cells4 cells4_of(const CellLanes& c, const Axes4& a) {
   Cells4 r;
   r.fx = a.fx, r.fy = a.fy, r.fz = a.fz;
-  // k stride_z + j stride_y + i < 2^32 (offsets32), so the 32-bit lanes hold it whole.
-  const __m128i base = _mm_add_epi32(_mm_add_epi32(mul_u32(a.k, c.stride_z), mul_u32(a.j, c.stride_y)), a.i);
+  // k stride_z + j stride_y + i < 2^32 (offsets32), so the 32-bit lanes hold it whole; below
+  // 2^24 (offsets_in_float) every product and sum of it is exact in float: 5 instructions
+  // instead of the 14 of two emulated 32-bit multiplies (ch2bet's 7.1M voxels take it).
+  const __m128i base =
+      c.offsets_in_float
+          ? _mm_cvttps_epi32(_mm_add_ps(_mm_add_ps(_mm_mul_ps(a.fk, c.stride_z_f), _mm_mul_ps(a.fj, c.stride_y_f)), a.fi))
+          : _mm_add_epi32(_mm_add_epi32(mul_u32(a.k, c.stride_z), mul_u32(a.j, c.stride_y)), a.i);
   _mm_storeu_si128(reinterpret_cast<__m128i*>(r.base), base);
   return r;
 }
@@ -258,35 +277,32 @@ struct VolumeSampler {
   {
     const std::size_t dj = cells.dj, dk = cells.dk;
     if constexpr (std::is_same_v<Voxel, std::uint8_t>) {
-      // 8-bit: the corner pairs of two rows in the eight 16-bit lanes of one vector (one insert
-      // per pair, straight from memory), split into the two voxels by a mask and a shift: the
-      // same integers as the 32-bit lanes below, so the same floats and bits, with a third fewer
-      // instructions (the 32-bit lanes took a load, a move and a share of the shuffles a pair).
+      // 8-bit: a row's four corner pairs in 16-bit lanes (one insert per pair, straight from
+      // memory), widened: the same integers as the 32-bit lanes below, so the same floats and
+      // bits, with a third fewer instructions (the 32-bit lanes took a load, a move and a share
+      // of the shuffles a pair).
       const std::uint8_t* const q[4] = {data + c.base[0], data + c.base[1], data + c.base[2], data + c.base[3]};
       auto pair16 = [](const std::uint8_t* p) __attribute__((always_inline)) {
         std::uint16_t v;
         std::memcpy(&v, p, 2);
         return int(v);
       };
-      auto rows = [&](std::size_t r0, std::size_t r1) __attribute__((always_inline)) {
-        __m128i v = _mm_cvtsi32_si128(pair16(q[0] + r0));
-        v = _mm_insert_epi16(v, pair16(q[1] + r0), 1);
-        v = _mm_insert_epi16(v, pair16(q[2] + r0), 2);
-        v = _mm_insert_epi16(v, pair16(q[3] + r0), 3);
-        v = _mm_insert_epi16(v, pair16(q[0] + r1), 4);
-        v = _mm_insert_epi16(v, pair16(q[1] + r1), 5);
-        v = _mm_insert_epi16(v, pair16(q[2] + r1), 6);
-        v = _mm_insert_epi16(v, pair16(q[3] + r1), 7);
+      // One row's four pairs in 16-bit lanes 0-3 (two rows in two registers rather than one: two
+      // chains of four inserts instead of one of eight, the same instructions).
+      auto row = [&](std::size_t r) __attribute__((always_inline)) {
+        __m128i v = _mm_cvtsi32_si128(pair16(q[0] + r));
+        v = _mm_insert_epi16(v, pair16(q[1] + r), 1);
+        v = _mm_insert_epi16(v, pair16(q[2] + r), 2);
+        v = _mm_insert_epi16(v, pair16(q[3] + r), 3);
         return v;
       };
       const __m128i zero = _mm_setzero_si128(), low = _mm_set1_epi32(0xffff);
       const __m128i rise = _mm_set1_epi32(0x0001ffff);  // 16-bit lanes (-1, 1): hi - lo by pmaddwd
-      // Rows r0 and r1 (lanes 0-3, 4-7) lerped along x. The bytes widened to 16 bits put each
-      // pair's two voxels in one 32-bit lane; lo and hi - lo from it in one instruction each
-      // (float(hi - lo) is float(hi) - float(lo) exactly: the same bits, two fewer conversions).
+      // Rows r0 and r1 lerped along x. The bytes widened to 16 bits put each pair's two voxels in
+      // one 32-bit lane; lo and hi - lo from it in one instruction each (float(hi - lo) is
+      // float(hi) - float(lo) exactly: the same bits as converting both, two conversions fewer).
       auto lerp_rows = [&](std::size_t r0, std::size_t r1, __m128& a, __m128& b) __attribute__((always_inline)) {
-        const __m128i v = rows(r0, r1);
-        const __m128i w0 = _mm_unpacklo_epi8(v, zero), w1 = _mm_unpackhi_epi8(v, zero);
+        const __m128i w0 = _mm_unpacklo_epi8(row(r0), zero), w1 = _mm_unpacklo_epi8(row(r1), zero);
         const __m128 lo0 = _mm_cvtepi32_ps(_mm_and_si128(w0, low)), d0 = _mm_cvtepi32_ps(_mm_madd_epi16(w0, rise));
         const __m128 lo1 = _mm_cvtepi32_ps(_mm_and_si128(w1, low)), d1 = _mm_cvtepi32_ps(_mm_madd_epi16(w1, rise));
         a = _mm_add_ps(lo0, _mm_mul_ps(d0, c.fx));

@@ -123,6 +123,14 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
       two_step.at(CellLanes(sampler.cells));
       for (int l = 0; l < 4; ++l) ASSERT_EQ(two_step.cells.base[l], c4.base[l]) << "lane " << l;
       {
+        // These small grids take the offsets in float; the integer offsets are the same.
+        CellLanes integer(sampler.cells);
+        ASSERT_TRUE(integer.offsets_in_float);
+        integer.offsets_in_float = false;
+        const Cells4 ci = locate4(integer, RayLanes(o, d, t0, s), k);
+        for (int l = 0; l < 4; ++l) ASSERT_EQ(ci.base[l], c4.base[l]) << "lane " << l;
+      }
+      {
         const SampleCell cell0 = sampler.cells.locate(o + ((t0 + float(k) * s) + 0.5f * s) * d);
         ASSERT_EQ(lane0.i, cell0.i);
         ASSERT_EQ(lane0.j, cell0.j);
@@ -130,8 +138,11 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
       }
       alignas(16) float values[4];
       _mm_store_ps(values, sampler.interpolate4(c4));
-      std::uint32_t index[4];
+      std::uint32_t index[4], offset[4];
       lut.index4(_mm_load_ps(values), index);
+      // The point march's byte offsets into the table (finite values: no NaN blend).
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(offset),
+                       ClassificationLut::byte_offsets4_finite(ClassificationLut::Lanes(lut), _mm_load_ps(values)));
       for (int l = 0; l < 4; ++l) {
         const float seg_start = t0 + float(k + l) * s;
         const float mid = seg_start + 0.5f * s;
@@ -143,6 +154,7 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
         std::memcpy(&b, &v, 4);
         ASSERT_EQ(a, b) << "type " << type << " lane " << l << " value " << values[l] << " vs " << v;
         ASSERT_EQ(index[l], lut.index(v)) << "lane " << l;
+        ASSERT_EQ(offset[l], lut.index(v) * sizeof(glm::vec4)) << "lane " << l;
       }
     }
     };
@@ -150,6 +162,40 @@ TEST(VolumeSampler, FourLanePathAgreesBitwiseWithScalar) {
     if (type == 1) check(VolumeSampler<std::int16_t>(volume));
     if (type == 2) check(VolumeSampler<std::uint16_t>(volume));
     }
+}
+
+// The four-lane cell offsets in float (grids of at most 2^24 voxels) and in 32-bit integers
+// (larger ones) against the scalar locate(), at the far corners of grids at and beyond the bound,
+// where the offsets are largest.
+TEST(VolumeSampler, FourLaneCellOffsetsInFloatAndIntegerAgreeWithScalar) {
+  ASSERT_TRUE(CellLocator(glm::ivec3(256, 256, 256)).offsets_in_float);
+  ASSERT_TRUE(CellLocator(glm::ivec3(4096, 4096, 1)).offsets_in_float);
+  ASSERT_FALSE(CellLocator(glm::ivec3(4096, 4096, 2)).offsets_in_float);
+  ASSERT_FALSE(CellLocator(glm::ivec3(181, 217, 428)).offsets_in_float);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> u(-0.2f, 1.2f), w(-1.f, 1.f);
+  for (const glm::ivec3 dims : {glm::ivec3(256, 256, 256), glm::ivec3(255, 257, 256), glm::ivec3(4096, 4096, 1),
+                                glm::ivec3(181, 217, 428), glm::ivec3(512, 512, 300), glm::ivec3(1024, 1024, 1024)}) {
+    const CellLocator cells(dims);
+    for (int i = 0; i < 4000; ++i) {
+      // Mostly near the far corner (the largest offsets), some anywhere or outside (clamped).
+      const float near = i % 4 == 0 ? 1.f : 0.02f;
+      const glm::vec3 o((1.f - near * u(rng)) * float(dims.x), (1.f - near * u(rng)) * float(dims.y),
+                        (1.f - near * u(rng)) * float(dims.z));
+      const glm::vec3 d(w(rng), w(rng), w(rng));
+      const float t0 = w(rng), s = 0.05f + std::abs(w(rng));
+      const int k = int(std::abs(w(rng)) * 8.f);
+      const Cells4 c4 = locate4(cells, o, d, t0, s, k);
+      CellLanes integer(cells);
+      integer.offsets_in_float = false;
+      const Cells4 ci = locate4(integer, RayLanes(o, d, t0, s), k);
+      for (int l = 0; l < 4; ++l) {
+        const SampleCell cell = cells.locate(o + ((t0 + float(k + l) * s) + 0.5f * s) * d);
+        ASSERT_EQ(std::size_t(c4.base[l]), cell.base) << dims.x << "x" << dims.y << "x" << dims.z << " lane " << l;
+        ASSERT_EQ(std::size_t(ci.base[l]), cell.base) << dims.x << "x" << dims.y << "x" << dims.z << " lane " << l;
+      }
+    }
+  }
 }
 
 // sample4_along (the adaptive march's sub-samples) against locate() and interpolate() one
