@@ -685,19 +685,22 @@ template <bool Shaded, bool Tinted, class Voxel>
   }
   if (!left_taken) parts.sample = adaptive_half(pc);
   const bool eighth = std::abs(q - pq) > 1;
-  const int n = eighth ? 2 * kAdaptiveSubSamples : kAdaptiveSubSamples;
-  const float l = s / float(n);
+  // s / n for n = 4 or 8 (a power of two: the same bits as the division), chosen without a branch.
+  const float l = s * (eighth ? 0.125f : 0.25f);
   const float* const sub_t = eighth ? lut.sub_t8.data() : lut.sub_t4.data();
-  // The sub-samples at mid_k + (j + 1/2) l d, composited front to back into one colour.
+  // The sub-samples at mid_k + (j + 1/2) l d, composited front to back into one colour: the first
+  // four, and the next four where there are eight (one branch, not a loop's two).
   glm::vec3 rgb(0.f);
   float transmittance = 1.f;
-  for (int first = 0; first < n; first += 4) {
+  auto four = [&](int first) __attribute__((always_inline)) {
     float value[4];
     std::uint32_t index[4];
     sampler.sample4_along(lanes.cells, mid_k, step_dir, first, l, value);
     lut.index4(lanes.lut, value, index);
     lut.composite_sub4(index, sub_t, rgb, transmittance);
-  }
+  };
+  four(0);
+  if (eighth) four(4);
   const float alpha = 1.f - transmittance;
   glm::vec4 c = alpha > 0.f ? glm::vec4(rgb / alpha, alpha) : glm::vec4(0.f);
   if constexpr (Tinted) c = beams.apply(c);
