@@ -43,6 +43,7 @@ add_library(rvx_render
   render/volume/classification_lut.h render/volume/classification_lut.cpp
   render/volume/label_classifier.h render/volume/label_classifier.cpp
   render/volume/empty_space.h render/volume/empty_space.cpp
+  render/volume/occupied_depth.h render/volume/occupied_depth.cpp
   render/volume/shading.h
   render/volume/preintegration.h render/volume/preintegration.cpp
   render/volume/accumulator.h

@@ -73,6 +73,7 @@ struct Frame {
   FrameCache* cache = nullptr;  // settings.cache, else own_cache
   std::unique_ptr<FrameCache> own_cache;
   EmptySpaceView ess_view;
+  const OccupiedDepth* occupied = nullptr;  // the pixels' occupied-brick depth bounds, when used
   std::vector<glm::vec3> face_normals;  // unit, world; only when shading
   // Beam highlighting (empty when no beam is highlighted): CompositeParams' tables.
   std::vector<std::int8_t> beam_slot_of_mesh;
@@ -227,6 +228,9 @@ void cast_tiles(const Frame& frame, const Method& method, const std::vector<Tile
       if (sampler) spans[i] = volume_span(frame, rays[i]);
       else spans[i].dir_world = glm::vec3(rays[i].dir);
       if (frame.jitter) spans[i].phase = sampling_phase(xs[i], ys[i]);
+      if (frame.occupied && frame.occupied->covers(xs[i], ys[i])) {
+        spans[i].empty_before = frame.occupied->front[frame.occupied->at(xs[i], ys[i])];
+      }
     }
     RayAccumulator acc[kRowRays];
     if (label_model) composite_volumes(label_model.get(), spans, st.row.hits, n, frame.params, st.composite, acc);
@@ -671,6 +675,18 @@ Result<RenderStats> render_frame(const Scene& scene, const Camera& camera, const
   frame.jitter = settings.jitter;
 
   const PixelRect scene_rect = projected_scene_bounds(scene, frame.view, frame.faces);
+  // The rays' occupied-brick depth bounds, for the interleaved point march that uses them.
+  if (frame.params.ess && settings.empty_space_depth && !scene.labels && !frame.params.preintegrated && !frame.params.adaptive &&
+      !frame.params.reference_path && !scene_rect.empty()) {
+    const auto depth_start = Clock::now();
+    EmptySpaceCache& ess = frame.cache->parts().empty_space;
+    ess.prepare_shell();
+    OccupiedDepth& depth = frame.cache->parts().occupied_depth;
+    build_occupied_depth(ess.map(), frame.view, scene.volume->geometry.index_to_world_matrix(), scene_rect.x0,
+                         scene_rect.y0, scene_rect.x1, scene_rect.y1, depth);
+    frame.occupied = &depth;
+    stats.occupied_depth_ms = ms_since(depth_start);
+  }
   const std::vector<Tile> tiles = render_tiles(scene_rect, camera.width, camera.height, settings);
 
   const auto surface_start = Clock::now();

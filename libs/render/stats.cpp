@@ -51,6 +51,7 @@ std::string RenderStats::to_json() const {
   d("occupancy_ms", occupancy_ms);
   d("lut_ms", lut_ms);
   d("surface_prepare_ms", surface_prepare_ms);
+  d("occupied_depth_ms", occupied_depth_ms);
   d("geometry_ms", geometry_ms);
   o << "  \"render_ms\": " << render_ms << "\n}\n";
   return o.str();

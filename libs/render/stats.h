@@ -42,6 +42,7 @@ struct RenderStats {
   double occupancy_ms = 0.0;
   double lut_ms = 0.0;
   double surface_prepare_ms = 0.0;  // per frame: projection, rectangles, cell lists
+  double occupied_depth_ms = 0.0;   // per frame: the rays' occupied-brick depth bounds (and, once per map, its shell)
   double geometry_ms = 0.0;    // intersection work, summed over threads (CPU time)
   double render_ms = 0.0;      // wall time of the whole frame, pre-processing included
   int threads = 0;

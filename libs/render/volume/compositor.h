@@ -103,6 +103,10 @@ struct VolumeSpan {
   glm::vec3 dir_world{0.f, 1.f, 0.f};  // the ray's direction, for shading
   // In [0, 1): the segment grid starts phase * step before t0 (0: at t0, every pixel alike).
   float phase = 0.f;
+  // Every sample before empty_before lies in an empty brick (the pixel's OccupiedDepth; -inf: not
+  // known): the march of composite_interleaved_rays passes over those segments at once, as the
+  // brick skips would one cube at a time.
+  float empty_before = -std::numeric_limits<float>::infinity();
 };
 
 // The per-pixel phase of the sampling start (RenderSettings::jitter): interleaved gradient noise
@@ -231,6 +235,12 @@ struct Segments {
       const glm::dvec3 o_idx(span.origin_idx), d_idx(span.dir_idx);
       exits = ess->exits(o_idx, d_idx, 1.0 / d_idx);
     }
+  }
+
+  // count for the span and step, without the rest.
+  static int count_of(const VolumeSpan& span, float step) {
+    const float t0 = span.t0 - span.phase * step;
+    return int(std::ceil((span.t1 - t0) * (1.f / step)));
   }
 
   float start(int k) const { return t0 + float(k) * s; }
@@ -365,6 +375,26 @@ inline constexpr double kExitSlack = 1.0 / 16.0;
   if (last <= k) return k;
   skipped += std::uint64_t(last - k);
   return last;
+}
+
+// The ray's segments before the span's empty_before (the pixel's OccupiedDepth), passed over and
+// counted as skipped (as far as the next hit allows, as skip_empty_bricks): the segment the march
+// starts at. Segment m is passed over when its midpoint t0 + (m + 0.5) s lies before
+// empty_before (less kExitSlack segments), so its sample lies in an empty brick; a
+// phase-shortened first segment, whose midpoint lies between those of full segments 0 and 1,
+// only with segment 1. The brick skips from there reach the same first occupied sample in the
+// same state (nothing classified before it, no unchecked samples), so the march after it is the
+// same. (A bound at the far end, where the last occupied brick can lie, gained nothing: the
+// octant distances leave the tissue for the volume's exit in one or two skips; docs/measurements.md.)
+[[gnu::always_inline]] inline int pass_empty_front(const Segments& seg, const VolumeSpan& span, double next_hit_t,
+                                                   std::uint64_t& skipped) {
+  const double x_front = (double(span.empty_before) - double(seg.t0)) * seg.inv_s_d - (0.5 + kExitSlack);
+  const double x_hit = (next_hit_t - double(seg.t0)) * seg.inv_s_d - 2.0;
+  const double x = std::min({x_front, x_hit, double(seg.count - 1)});
+  if (!(x >= (seg.first_partial ? 1.0 : 0.0))) return 0;
+  const int last = int(x);
+  skipped += std::uint64_t(last) + 1;
+  return last + 1;
 }
 
 // The voxels of the four samples located in `next` (the ray's next group) asked of memory ahead
@@ -1210,8 +1240,15 @@ struct InterleavedRay {
       return;
     }
     next_hit_t = hits.next_t();
+    if (ctx.ess && !hits.more() && sp.empty_before >= sp.t1) {
+      // No occupied brick on the ray's stretch in the volume (every sample's midpoint lies before
+      // t1): all its segments passed over, as the skips would.
+      counts.skipped += std::uint64_t(Segments::count_of(sp, ctx.p.step_mm));
+      done = true;
+      return;
+    }
     seg = Segments(sp, ctx.p.step_mm, ctx.p.ess);
-    begin_at(ctx, 0);
+    begin_at(ctx, ctx.ess ? pass_empty_front(seg, sp, double(next_hit_t), counts.skipped) : 0);
   }
 
   // The surfaces after the volume; the ray is done.

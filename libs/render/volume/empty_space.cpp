@@ -588,6 +588,42 @@ const EmptySpaceMap& EmptySpaceCache::get(const Volume& volume, const LabelVolum
   return map_;
 }
 
+std::vector<std::uint32_t> occupied_shell(const EmptySpaceMap& m) {
+  const glm::ivec3 sc = super_count(m.count);
+  const std::size_t n = std::size_t(sc.x) * std::size_t(sc.y) * std::size_t(sc.z);
+  std::vector<std::uint8_t> occupied(n, 0);
+  const std::size_t cx = std::size_t(m.count.x), cy = std::size_t(m.count.y);
+  for (int z = 0; z < m.count.z; ++z)
+    for (int y = 0; y < m.count.y; ++y) {
+      const std::uint8_t* row = m.distance.data() + (std::size_t(z) * cy + std::size_t(y)) * cx;
+      std::uint8_t* srow = occupied.data() + (std::size_t(z >> kSuperBrickShift) * std::size_t(sc.y) +
+                                              std::size_t(y >> kSuperBrickShift)) * std::size_t(sc.x);
+      for (int x = 0; x < m.count.x; ++x) srow[x >> kSuperBrickShift] |= row[x] == 0 ? 1 : 0;
+    }
+  std::vector<std::uint32_t> shell;
+  auto at = [&](int x, int y, int z) {
+    return (std::size_t(z) * std::size_t(sc.y) + std::size_t(y)) * std::size_t(sc.x) + std::size_t(x);
+  };
+  for (int z = 0; z < sc.z; ++z)
+    for (int y = 0; y < sc.y; ++y)
+      for (int x = 0; x < sc.x; ++x) {
+        if (!occupied[at(x, y, z)]) continue;
+        const bool inner = x > 0 && x + 1 < sc.x && y > 0 && y + 1 < sc.y && z > 0 && z + 1 < sc.z &&
+                           occupied[at(x - 1, y, z)] && occupied[at(x + 1, y, z)] && occupied[at(x, y - 1, z)] &&
+                           occupied[at(x, y + 1, z)] && occupied[at(x, y, z - 1)] && occupied[at(x, y, z + 1)];
+        if (!inner) shell.push_back(std::uint32_t(at(x, y, z)));
+      }
+  return shell;
+}
+
+double EmptySpaceCache::prepare_shell() {
+  if (!have_map_ || map_.has_shell) return 0.0;
+  const auto start = Clock::now();
+  map_.shell = occupied_shell(map_);
+  map_.has_shell = true;
+  return ms_since(start);
+}
+
 double EmptySpaceCache::prepare_octants(unsigned mask) {
   if (!have_map_) return 0.0;
   int todo[8], n = 0;

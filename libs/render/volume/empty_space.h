@@ -67,7 +67,23 @@ struct EmptySpaceMap {
   // the holder). Built for the octants a view needs (EmptySpaceCache::prepare_octants); empty
   // otherwise, and a ray then uses `distance`.
   std::vector<std::uint8_t> octant[8];
+  // The occupied super-bricks (kSuperBricks bricks a side) on the shell of the occupied ones:
+  // those with a face neighbour that is not occupied or outside the grid (index x + sx (y + sy z)
+  // in super-bricks, sx, sy: super_count's). Enough to bound where a ray can first and last meet an
+  // occupied brick (occupied_depth.h). Built on demand (EmptySpaceCache::prepare_shell).
+  std::vector<std::uint32_t> shell;
+  bool has_shell = false;
 };
+
+// Super-bricks of 4 bricks (16 cells) a side: coarse enough that the occupied ones on the shell
+// are a few hundred to a few thousand, fine enough that a ray starts a few bricks before tissue.
+inline constexpr int kSuperBrickShift = 2;
+inline glm::ivec3 super_count(const glm::ivec3& bricks) {
+  constexpr int n = 1 << kSuperBrickShift;
+  return (bricks + (n - 1)) / n;
+}
+// EmptySpaceMap::shell of `m`, from its distances.
+std::vector<std::uint32_t> occupied_shell(const EmptySpaceMap& m);
 
 // The octant distances of `m` (EmptySpaceMap::octant[octant]) from its occupancy (distance 0):
 // one pass from the far corner of the octant, each brick from its 7 neighbours ahead.
@@ -100,6 +116,10 @@ class EmptySpaceCache {
   // EmptySpaceMap::octant[o]) that it lacks, in parallel; they are kept until the map changes.
   // Returns the milliseconds spent (0 when all were there).
   double prepare_octants(unsigned mask);
+  // Builds EmptySpaceMap::shell of the map get() returned when it lacks it; kept until the map
+  // changes. Returns the milliseconds spent (0 when it was there).
+  double prepare_shell();
+  const EmptySpaceMap& map() const { return map_; }  // what get() returned last
   int brick_builds = 0;   // how often the min/max bricks were (re)built (not when the volume's were taken)
   int map_builds = 0;     // how often the occupancy was (re)computed
   int octant_builds = 0;  // how many octant distances were built

@@ -13,6 +13,7 @@
 #include "render/caster.h"
 #include "render/frame_cache.h"
 #include "render/volume/empty_space.h"
+#include "render/volume/occupied_depth.h"
 #include "scene/demo_scene.h"
 #include "render/test_scenes.h"
 #include "test_support.h"
@@ -666,6 +667,192 @@ TEST(EmptySpace, OctantSkipsBitwiseIdenticalForEveryVoxelType) {
   expect_octant_skips_exact<std::int16_t>(1500, 40, -1000);
   expect_octant_skips_exact<std::uint16_t>(3000, 1100, 10);
   expect_octant_skips_exact<float>(1500.f, 40.f, -1000.f);
+}
+
+// The occupied super-bricks on the shell: a 3x3x3 block of occupied super-bricks inside a 5x5x5
+// grid has 26 on its shell (its centre's six neighbours are occupied); filled, the grid's 98 on
+// its faces; one occupied brick makes its super-brick the shell; none, no shell.
+TEST(EmptySpace, ShellHoldsTheOccupiedSuperBricksWithAnEmptyOrOutsideNeighbour) {
+  constexpr int side = 1 << kSuperBrickShift;
+  auto map_of = [](const glm::ivec3& count, auto occupied) {
+    EmptySpaceMap m;
+    m.count = count;
+    m.distance.assign(std::size_t(count.x) * count.y * count.z, 7);
+    for (int z = 0; z < count.z; ++z)
+      for (int y = 0; y < count.y; ++y)
+        for (int x = 0; x < count.x; ++x)
+          if (occupied(glm::ivec3(x, y, z)))
+            m.distance[(std::size_t(z) * count.y + std::size_t(y)) * count.x + std::size_t(x)] = 0;
+    return m;
+  };
+  const glm::ivec3 count(5 * side, 5 * side - 1, 5 * side - 2);  // the last super-bricks partial
+  auto block = [&](const glm::ivec3& b) {
+    const glm::ivec3 s = b / side;
+    return s.x >= 1 && s.x <= 3 && s.y >= 1 && s.y <= 3 && s.z >= 1 && s.z <= 3 && (b.x + b.y + b.z) % 5 == 0;
+  };
+  const std::vector<std::uint32_t> shell = occupied_shell(map_of(count, block));
+  EXPECT_EQ(shell.size(), 26u);
+  const std::uint32_t centre = (2u * 5u + 2u) * 5u + 2u;
+  EXPECT_EQ(std::count(shell.begin(), shell.end(), centre), 0);
+  EXPECT_EQ(occupied_shell(map_of(count, [](const glm::ivec3&) { return true; })).size(), 5u * 5u * 5u - 27u);
+  const std::vector<std::uint32_t> one = occupied_shell(map_of(count, [](const glm::ivec3& b) { return b == glm::ivec3(9, 0, 13); }));
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0], std::uint32_t((3 * 5 + 0) * 5 + 9 / side));
+  EXPECT_TRUE(occupied_shell(map_of(count, [](const glm::ivec3&) { return false; })).empty());
+}
+
+// Every point of every pixel's ray whose cell lies in an occupied brick lies at or after the
+// pixel's front (rays marched densely in double; parallel and perspective views, the volume's
+// index space rotated and anisotropic), and most rays, meeting no occupied brick's super-brick
+// box, have front +inf.
+TEST(EmptySpace, OccupiedDepthBoundsEveryOccupiedPointOfEveryRay) {
+  const glm::ivec3 dims(45, 38, 29);
+  VolumeGeometry g;
+  g.dims = dims;
+  g.spacing_mm = {0.9, 1.1, 1.6};
+  g.origin_mm = {-20.0, -15.0, -25.0};
+  const double c = std::cos(0.4), s = std::sin(0.4);
+  g.direction = glm::dmat3(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0);
+  const glm::ivec3 count((dims - 1 + kBrickCells - 1) / kBrickCells);
+  EmptySpaceMap m;
+  m.count = count;
+  m.distance.assign(std::size_t(count.x) * count.y * count.z, 3);
+  auto occupied = [&](const glm::ivec3& b) {
+    return (b.x == 2 && b.y == 3 && b.z == 1) || (b.x == 9 && b.y == 1 && b.z == 5) || (b.x == 0 && b.y == 9 && b.z == 6);
+  };
+  for (int z = 0; z < count.z; ++z)
+    for (int y = 0; y < count.y; ++y)
+      for (int x = 0; x < count.x; ++x)
+        if (occupied({x, y, z})) m.distance[(std::size_t(z) * count.y + std::size_t(y)) * count.x + std::size_t(x)] = 0;
+  m.shell = occupied_shell(m);
+  m.has_shell = true;
+  const glm::dmat4 to_world = g.index_to_world_matrix(), to_index = g.world_to_index_matrix();
+  const glm::dvec3 centre = glm::dvec3(to_world * glm::dvec4(glm::dvec3(dims - 1) * 0.5, 1.0));
+  int checked = 0, met = 0, missed = 0;
+  for (auto proj : {Projection::parallel, Projection::perspective})
+    for (double az : {0.0, 33.0, 141.0, 270.0})
+      for (double el : {0.0, 27.0, -80.0}) {
+        Camera cam;
+        cam.width = cam.height = 23;
+        cam.projection = proj;
+        cam.azimuth_deg = az;
+        cam.elevation_deg = el;
+        const View view = make_view(cam, centre, 45.0);
+        OccupiedDepth depth;
+        build_occupied_depth(m, view, to_world, 0, 0, cam.width - 1, cam.height - 1, depth);
+        for (int y = 0; y < cam.height; ++y)
+          for (int x = 0; x < cam.width; ++x) {
+            const Ray r = view.pixel_ray(x, y);
+            const float front = depth.front[depth.at(x, y)];
+            bool any = false;
+            // The ray's stretch inside the volume's box (slabs in index space).
+            const glm::dvec3 o = glm::dvec3(to_index * glm::dvec4(r.origin, 1.0));
+            const glm::dvec3 d = glm::dvec3(to_index * glm::dvec4(r.dir, 0.0));
+            double t0 = r.t_min, t1 = 1e9;
+            for (int a = 0; a < 3; ++a) {
+              double ta = (-0.5 - o[a]) / d[a], tb = (dims[a] - 0.5 - o[a]) / d[a];
+              if (ta > tb) std::swap(ta, tb);
+              t0 = std::max(t0, ta);
+              t1 = std::min(t1, tb);
+            }
+            for (double t = t0; t < t1; t += 0.02) {
+              const glm::dvec3 p = o + t * d;
+              const glm::ivec3 cell = glm::clamp(glm::ivec3(glm::floor(p)), glm::ivec3(0), dims - 2);
+              if (!occupied(cell / kBrickCells)) continue;
+              any = true;
+              ASSERT_GE(t, double(front)) << x << " " << y;
+            }
+            met += any ? 1 : 0;
+            missed += std::isinf(front) ? 1 : 0;
+          }
+        ++checked;
+      }
+  EXPECT_EQ(checked, 24);
+  EXPECT_GT(met, 0);
+  EXPECT_GT(missed, 24 * 23 * 23 / 4);  // three small boxes: most rays meet none
+}
+
+// The march from the pixels' occupied-brick depth bounds: bitwise the image of the brick skips
+// alone, with the same counts of samples classified and passed over, for every voxel type,
+// parallel and perspective views, shaded, jittered or not, and with a mesh (the demo's
+// instrument: a jump stops before a surface hit's segment).
+template <class T>
+void expect_depth_bounds_exact(T bone, T soft, T air) {
+  Scene scene;
+  Volume v;
+  v.geometry.dims = {61, 70, 38};
+  v.geometry.spacing_mm = {0.5, 0.45, 0.8};
+  std::vector<T> voxels(v.geometry.voxel_count());
+  for (int k = 0; k < v.geometry.dims.z; ++k)
+    for (int j = 0; j < v.geometry.dims.y; ++j)
+      for (int i = 0; i < v.geometry.dims.x; ++i) {
+        const double x = (i - 28) * 0.5, y = (j - 36) * 0.45, z = (k - 18) * 0.8;
+        const double r = std::sqrt(x * x + y * y + z * z), r2 = std::sqrt((x - 9) * (x - 9) + y * y + (z + 8) * (z + 8));
+        const bool shell = std::abs(r - 9.0) < 0.7 || r2 < 2.5 || (std::abs(x - 3.0) < 0.6 && r < 9.0);
+        voxels[v.geometry.linear_index(i, j, k)] = shell ? bone : r < 9.0 ? soft : air;
+      }
+  v.voxels = voxels;
+  scene.volume = v;
+  scene.transfer_function.points = {{double(soft) + 0.25 * (double(bone) - double(soft)), {1.f, 1.f, 1.f, 0.f}},
+                                    {double(bone), {1.f, 0.9f, 0.8f, 0.3f}}};
+  int checked = 0;
+  for (auto proj : {Projection::parallel, Projection::perspective})
+    for (double az : {0.0, 30.0, 200.0})
+      for (double el : {0.0, 10.0, -63.0})
+        for (bool shading : {false, true}) {
+          const Camera cam = square_view(proj, az, el, 40);
+          RenderSettings rs;
+          rs.step_mm = el == 10.0 ? 0.31 : 0.0;
+          rs.shading = shading;
+          rs.jitter = az != 30.0;
+          SCOPED_TRACE("proj " + std::to_string(int(proj)) + " az " + std::to_string(az) + " el " + std::to_string(el));
+          Image with, without;
+          rs.empty_space_depth = true;
+          const auto a = render(scene, cam, rs, with);
+          rs.empty_space_depth = false;
+          const auto b = render(scene, cam, rs, without);
+          ASSERT_TRUE(a.ok() && b.ok());
+          EXPECT_TRUE(bitwise_equal(with, without));
+          EXPECT_EQ(a->samples, b->samples);
+          EXPECT_EQ(a->samples_skipped, b->samples_skipped);
+          EXPECT_EQ(a->rays_terminated_early, b->rays_terminated_early);
+          EXPECT_GT(a->samples_skipped, a->samples);
+          ++checked;
+        }
+  EXPECT_EQ(checked, 36);
+}
+
+TEST(EmptySpace, DepthBoundsBitwiseTheBrickSkipsForEveryVoxelType) {
+  expect_depth_bounds_exact<std::uint8_t>(220, 60, 5);
+  expect_depth_bounds_exact<std::int16_t>(1500, 40, -1000);
+  expect_depth_bounds_exact<std::uint16_t>(3000, 1100, 10);
+  expect_depth_bounds_exact<float>(1500.f, 40.f, -1000.f);
+}
+
+TEST(EmptySpace, DepthBoundsBitwiseTheBrickSkipsWithAMesh) {
+  const Scene scene = make_demo_scene();
+  ASSERT_FALSE(scene.meshes.empty());
+  int checked = 0;
+  for (auto proj : {Projection::parallel, Projection::perspective})
+    for (double az : {0.0, 37.0, 200.0})
+      for (double el : {0.0, -60.0}) {
+        const Camera cam = square_view(proj, az, el, 48);
+        RenderSettings rs;
+        rs.step_mm = az == 37.0 ? 0.37 : 0.0;
+        rs.shading = el != 0.0;
+        Image with, without;
+        const auto a = render(scene, cam, rs, with);
+        rs.empty_space_depth = false;
+        const auto b = render(scene, cam, rs, without);
+        ASSERT_TRUE(a.ok() && b.ok());
+        SCOPED_TRACE("az " + std::to_string(az) + " el " + std::to_string(el));
+        EXPECT_TRUE(bitwise_equal(with, without));
+        EXPECT_EQ(a->samples, b->samples);
+        EXPECT_EQ(a->samples_skipped, b->samples_skipped);
+        EXPECT_EQ(a->rays_terminated_early, b->rays_terminated_early);
+        ++checked;
+      }
+  EXPECT_EQ(checked, 12);
 }
 
 // A view builds the octant distances its rays need, once; a turn into another octant builds
