@@ -620,12 +620,11 @@ TEST(EmptySpace, OctantDistanceEqualsTheChessboardDistanceToTheNearestOccupiedBr
   EXPECT_EQ(checked, 56);
 }
 
-// Views whose rays lie in one octant or straddle several (perspective), with direction
-// components exactly 0 (axis-aligned parallel views), through shells in air and in a
-// transparent interior, for every voxel type: skips by the octant distances pass over
-// opacity-0 samples only (bitwise the image without skipping, and the same sample counts).
-template <class T>
-void expect_octant_skips_exact(T bone, T soft, T air) {
+// A 61 x 70 x 38 grid of anisotropic voxels: `bone` where shell(x, y, z, r) holds (mm from the
+// grid's centre voxel (28, 36, 18), r the distance), `soft` inside radius_mm, `air` outside; the
+// table shows bone only, so the soft interior and the air are both empty space.
+template <class T, class Shell>
+Scene shells_scene(T bone, T soft, T air, double radius_mm, Shell shell) {
   Scene scene;
   Volume v;
   v.geometry.dims = {61, 70, 38};
@@ -636,13 +635,24 @@ void expect_octant_skips_exact(T bone, T soft, T air) {
       for (int i = 0; i < v.geometry.dims.x; ++i) {
         const double x = (i - 28) * 0.5, y = (j - 36) * 0.45, z = (k - 18) * 0.8;
         const double r = std::sqrt(x * x + y * y + z * z);
-        const bool shell = std::abs(r - 12.0) < 0.7 || std::abs(r - 5.0) < 0.5 || (std::abs(x - 3.0) < 0.6 && r < 12.0);
-        voxels[v.geometry.linear_index(i, j, k)] = shell ? bone : r < 12.0 ? soft : air;
+        voxels[v.geometry.linear_index(i, j, k)] = shell(x, y, z, r) ? bone : r < radius_mm ? soft : air;
       }
   v.voxels = voxels;
   scene.volume = v;
   scene.transfer_function.points = {{double(soft) + 0.25 * (double(bone) - double(soft)), {1.f, 1.f, 1.f, 0.f}},
                                     {double(bone), {1.f, 0.9f, 0.8f, 0.3f}}};
+  return scene;
+}
+
+// Views whose rays lie in one octant or straddle several (perspective), with direction
+// components exactly 0 (axis-aligned parallel views), through shells in air and in a
+// transparent interior, for every voxel type: skips by the octant distances pass over
+// opacity-0 samples only (bitwise the image without skipping, and the same sample counts).
+template <class T>
+void expect_octant_skips_exact(T bone, T soft, T air) {
+  const Scene scene = shells_scene(bone, soft, air, 12.0, [](double x, double, double, double r) {
+    return std::abs(r - 12.0) < 0.7 || std::abs(r - 5.0) < 0.5 || (std::abs(x - 3.0) < 0.6 && r < 12.0);
+  });
   int checked = 0;
   for (auto proj : {Projection::parallel, Projection::perspective})
     for (double az : {0.0, 30.0, 90.0, 200.0})
@@ -778,23 +788,10 @@ TEST(EmptySpace, OccupiedDepthBoundsEveryOccupiedPointOfEveryRay) {
 // instrument: a jump stops before a surface hit's segment).
 template <class T>
 void expect_depth_bounds_exact(T bone, T soft, T air) {
-  Scene scene;
-  Volume v;
-  v.geometry.dims = {61, 70, 38};
-  v.geometry.spacing_mm = {0.5, 0.45, 0.8};
-  std::vector<T> voxels(v.geometry.voxel_count());
-  for (int k = 0; k < v.geometry.dims.z; ++k)
-    for (int j = 0; j < v.geometry.dims.y; ++j)
-      for (int i = 0; i < v.geometry.dims.x; ++i) {
-        const double x = (i - 28) * 0.5, y = (j - 36) * 0.45, z = (k - 18) * 0.8;
-        const double r = std::sqrt(x * x + y * y + z * z), r2 = std::sqrt((x - 9) * (x - 9) + y * y + (z + 8) * (z + 8));
-        const bool shell = std::abs(r - 9.0) < 0.7 || r2 < 2.5 || (std::abs(x - 3.0) < 0.6 && r < 9.0);
-        voxels[v.geometry.linear_index(i, j, k)] = shell ? bone : r < 9.0 ? soft : air;
-      }
-  v.voxels = voxels;
-  scene.volume = v;
-  scene.transfer_function.points = {{double(soft) + 0.25 * (double(bone) - double(soft)), {1.f, 1.f, 1.f, 0.f}},
-                                    {double(bone), {1.f, 0.9f, 0.8f, 0.3f}}};
+  const Scene scene = shells_scene(bone, soft, air, 9.0, [](double x, double y, double z, double r) {
+    const double r2 = std::sqrt((x - 9) * (x - 9) + y * y + (z + 8) * (z + 8));
+    return std::abs(r - 9.0) < 0.7 || r2 < 2.5 || (std::abs(x - 3.0) < 0.6 && r < 9.0);
+  });
   int checked = 0;
   for (auto proj : {Projection::parallel, Projection::perspective})
     for (double az : {0.0, 30.0, 200.0})
