@@ -47,8 +47,8 @@ struct RenderSettings {
   bool ert_mean_fill = true;
   bool empty_space_skipping = true;  // same image either way; off only to measure
   // With empty_space_skipping: each ray's march starts where an occupied brick can first lie on
-  // it and ends where one can last lie (per-pixel bounds from the occupied bricks' projected
-  // boxes, render/volume/occupied_depth.h). Same image and counts either way; off only to measure.
+  // it (per-pixel bounds from the occupied bricks' projected boxes, render/volume/occupied_depth.h).
+  // Same image and counts either way; off only to measure.
   bool empty_space_depth = true;
   bool shading = false;              // gradient Phong for volume samples, face-normal Phong for meshes
   SegmentClassification classify = SegmentClassification::automatic;

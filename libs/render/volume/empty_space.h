@@ -69,8 +69,8 @@ struct EmptySpaceMap {
   std::vector<std::uint8_t> octant[8];
   // The occupied super-bricks (kSuperBricks bricks a side) on the shell of the occupied ones:
   // those with a face neighbour that is not occupied or outside the grid (index x + sx (y + sy z)
-  // in super-bricks, sx, sy: super_count's). Enough to bound where a ray can first and last meet an
-  // occupied brick (occupied_depth.h). Built on demand (EmptySpaceCache::prepare_shell).
+  // in super-bricks, sx, sy: super_count's). Enough to bound where a ray can first meet an occupied
+  // brick (occupied_depth.h). Built on demand (EmptySpaceCache::prepare_shell).
   std::vector<std::uint32_t> shell;
   bool has_shell = false;
 };
