@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include <cstring>
+#include <initializer_list>
 #include <limits>
 #include <type_traits>
 
@@ -644,6 +645,26 @@ Scene shells_scene(T bone, T soft, T air, double radius_mm, Shell shell) {
   return scene;
 }
 
+// f(camera, settings) for the shell scenes' views: parallel and perspective, each azimuth, elevations
+// 0, 10 (at a step of 0.31 mm, off the voxel grid) and -63, flat and shaded. Returns how many.
+template <class F>
+int for_each_shell_view(std::initializer_list<double> azimuths, F f) {
+  int n = 0;
+  for (auto proj : {Projection::parallel, Projection::perspective})
+    for (double az : azimuths)
+      for (double el : {0.0, 10.0, -63.0})
+        for (bool shading : {false, true}) {
+          const Camera cam = square_view(proj, az, el, 40);
+          RenderSettings rs;
+          rs.step_mm = el == 10.0 ? 0.31 : 0.0;
+          rs.shading = shading;
+          SCOPED_TRACE("proj " + std::to_string(int(proj)) + " az " + std::to_string(az) + " el " + std::to_string(el));
+          f(cam, rs);
+          ++n;
+        }
+  return n;
+}
+
 // Views whose rays lie in one octant or straddle several (perspective), with direction
 // components exactly 0 (axis-aligned parallel views), through shells in air and in a
 // transparent interior, for every voxel type: skips by the octant distances pass over
@@ -653,22 +674,12 @@ void expect_octant_skips_exact(T bone, T soft, T air) {
   const Scene scene = shells_scene(bone, soft, air, 12.0, [](double x, double, double, double r) {
     return std::abs(r - 12.0) < 0.7 || std::abs(r - 5.0) < 0.5 || (std::abs(x - 3.0) < 0.6 && r < 12.0);
   });
-  int checked = 0;
-  for (auto proj : {Projection::parallel, Projection::perspective})
-    for (double az : {0.0, 30.0, 90.0, 200.0})
-      for (double el : {0.0, 10.0, -63.0})
-        for (bool shading : {false, true}) {
-          const Camera cam = square_view(proj, az, el, 40);
-          RenderSettings rs;
-          rs.step_mm = el == 10.0 ? 0.31 : 0.0;
-          rs.shading = shading;
-          SCOPED_TRACE("proj " + std::to_string(int(proj)) + " az " + std::to_string(az) + " el " + std::to_string(el));
-          const Pair p = render_both(scene, cam, rs);
-          EXPECT_TRUE(bitwise_equal(p.on, p.off));
-          EXPECT_EQ(p.on_stats.samples + p.on_stats.samples_skipped, p.off_stats.samples);
-          EXPECT_GT(p.on_stats.samples_skipped, 0u);
-          ++checked;
-        }
+  const int checked = for_each_shell_view({0.0, 30.0, 90.0, 200.0}, [&](const Camera& cam, const RenderSettings& rs) {
+    const Pair p = render_both(scene, cam, rs);
+    EXPECT_TRUE(bitwise_equal(p.on, p.off));
+    EXPECT_EQ(p.on_stats.samples + p.on_stats.samples_skipped, p.off_stats.samples);
+    EXPECT_GT(p.on_stats.samples_skipped, 0u);
+  });
   EXPECT_EQ(checked, 48);
 }
 
@@ -792,30 +803,20 @@ void expect_depth_bounds_exact(T bone, T soft, T air) {
     const double r2 = std::sqrt((x - 9) * (x - 9) + y * y + (z + 8) * (z + 8));
     return std::abs(r - 9.0) < 0.7 || r2 < 2.5 || (std::abs(x - 3.0) < 0.6 && r < 9.0);
   });
-  int checked = 0;
-  for (auto proj : {Projection::parallel, Projection::perspective})
-    for (double az : {0.0, 30.0, 200.0})
-      for (double el : {0.0, 10.0, -63.0})
-        for (bool shading : {false, true}) {
-          const Camera cam = square_view(proj, az, el, 40);
-          RenderSettings rs;
-          rs.step_mm = el == 10.0 ? 0.31 : 0.0;
-          rs.shading = shading;
-          rs.jitter = az != 30.0;
-          SCOPED_TRACE("proj " + std::to_string(int(proj)) + " az " + std::to_string(az) + " el " + std::to_string(el));
-          Image with, without;
-          rs.empty_space_depth = true;
-          const auto a = render(scene, cam, rs, with);
-          rs.empty_space_depth = false;
-          const auto b = render(scene, cam, rs, without);
-          ASSERT_TRUE(a.ok() && b.ok());
-          EXPECT_TRUE(bitwise_equal(with, without));
-          EXPECT_EQ(a->samples, b->samples);
-          EXPECT_EQ(a->samples_skipped, b->samples_skipped);
-          EXPECT_EQ(a->rays_terminated_early, b->rays_terminated_early);
-          EXPECT_GT(a->samples_skipped, a->samples);
-          ++checked;
-        }
+  const int checked = for_each_shell_view({0.0, 30.0, 200.0}, [&](const Camera& cam, RenderSettings rs) {
+    rs.jitter = cam.azimuth_deg != 30.0;
+    Image with, without;
+    rs.empty_space_depth = true;
+    const auto a = render(scene, cam, rs, with);
+    rs.empty_space_depth = false;
+    const auto b = render(scene, cam, rs, without);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_TRUE(bitwise_equal(with, without));
+    EXPECT_EQ(a->samples, b->samples);
+    EXPECT_EQ(a->samples_skipped, b->samples_skipped);
+    EXPECT_EQ(a->rays_terminated_early, b->rays_terminated_early);
+    EXPECT_GT(a->samples_skipped, a->samples);
+  });
   EXPECT_EQ(checked, 36);
 }
 
